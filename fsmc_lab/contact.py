@@ -1,0 +1,229 @@
+"""Contact environment: surfaces, penalty normal force with Coulomb friction, and the force sensor.
+
+SPEC §3. The normal n1 points **into** the surface (the direction the tool pushes). Penetration δ is
+the depth of the tool point inside the surface along n1; the normal force the tool exerts is
+f_n = max(k_e δ + b_e δ̇, 0) for δ > 0 and 0 otherwise (contact can be lost and regained). The surface
+pushes back on the robot with F_env = −f_n n1 − μ f_n v_t/‖v_t‖ (friction smoothed near v_t = 0).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+
+class Plane:
+    """Plane through ``point`` with unit normal ``normal`` pointing into the material.
+
+    Examples
+    --------
+    >>> plane = Plane(point=(0.3, 0.0, 0.0), normal=(1.0, 0.0, 0.0))
+    >>> plane.penetration(np.array([0.301, 0.0, 0.0]))[0]
+    0.001...
+    """
+
+    def __init__(self, point, normal) -> None:
+        self.point = np.asarray(point, dtype=float)
+        n = np.asarray(normal, dtype=float)
+        self.normal = n / np.linalg.norm(n)
+        self._offset = float(self.normal @ self.point)
+
+    def penetration(self, p: np.ndarray) -> tuple[float, np.ndarray]:
+        """(δ, n1): signed depth (positive inside) and the inward unit normal at the closest point."""
+        return float(self.normal @ p) - self._offset, self.normal
+
+    def closest_point(self, p: np.ndarray) -> np.ndarray:
+        """Projection of ``p`` on the undeformed surface."""
+        depth, n = self.penetration(p)
+        return p - depth * n
+
+    @classmethod
+    def rotated_about_y(cls, point, angle_rad: float) -> Plane:
+        """Horizontal plane (material below, n1 = −z) tilted about the world y axis by ``angle_rad``.
+
+        J's tilted surface: n1 = Ry(θ)(0, 0, −1) = (−sin θ, 0, −cos θ).
+        """
+        return cls(point, (-math.sin(angle_rad), 0.0, -math.cos(angle_rad)))
+
+
+class EllipticCylinder:
+    """Elliptic cylinder with vertical axis: centre (c_x, c_y), semi-axes a (along x, rotated by
+    ``angle_rad`` about z) and b, spanning z in ``z_range``. The tool is outside and pushes in.
+
+    Penetration is the exact closest-point distance to the ellipse in the horizontal plane (Newton on
+    the angle parameter), positive inside; n1 is the inward normal at the closest point. Outside the
+    height range there is no contact.
+    """
+
+    def __init__(self, center, semi_axes, z_range, angle_rad: float = 0.0) -> None:
+        self.center = np.asarray(center, dtype=float)[:2]
+        self.a, self.b = (float(v) for v in semi_axes)
+        if not (self.a > 0 and self.b > 0):
+            raise ValueError("semi_axes must be positive")
+        self.z_range = (float(z_range[0]), float(z_range[1]))
+        self.angle = float(angle_rad)
+        self._cos, self._sin = math.cos(self.angle), math.sin(self.angle)
+
+    def _local(self, p: np.ndarray) -> tuple[float, float]:
+        dx, dy = p[0] - self.center[0], p[1] - self.center[1]
+        return self._cos * dx + self._sin * dy, -self._sin * dx + self._cos * dy
+
+    def closest_parameter(self, u: float, v: float) -> float:
+        """Angle t of the ellipse point (a cos t, b sin t) closest to local (u, v)."""
+        a, b = self.a, self.b
+        t = math.atan2(a * v, b * u)
+        for _ in range(8):
+            ct, st = math.cos(t), math.sin(t)
+            # f(t) = d/dt ½|P(t) − X|², Newton on f.
+            f = (a * a - b * b) * st * ct - u * a * st + v * b * ct
+            df = (a * a - b * b) * (ct * ct - st * st) - u * a * ct - v * b * st
+            if df == 0.0:
+                break
+            step = f / df
+            t -= step
+            if abs(step) < 1e-14:
+                break
+        return t
+
+    def penetration(self, p: np.ndarray) -> tuple[float, np.ndarray]:
+        u, v = self._local(p)
+        t = self.closest_parameter(u, v)
+        ct, st = math.cos(t), math.sin(t)
+        px, py = self.a * ct, self.b * st
+        # Outward normal of the ellipse at t is (b cos t, a sin t), normalized.
+        nx, ny = self.b * ct, self.a * st
+        norm = math.hypot(nx, ny)
+        nx, ny = nx / norm, ny / norm
+        inside = (u / self.a) ** 2 + (v / self.b) ** 2 < 1.0
+        distance = math.hypot(u - px, v - py)
+        depth = distance if inside else -distance
+        if not (self.z_range[0] <= p[2] <= self.z_range[1]):
+            depth = min(depth, -1.0)
+        # Inward normal in world axes.
+        n1 = np.array([-(self._cos * nx - self._sin * ny), -(self._sin * nx + self._cos * ny), 0.0])
+        return depth, n1
+
+    def closest_point(self, p: np.ndarray) -> np.ndarray:
+        u, v = self._local(p)
+        t = self.closest_parameter(u, v)
+        px, py = self.a * math.cos(t), self.b * math.sin(t)
+        return np.array([self.center[0] + self._cos * px - self._sin * py,
+                         self.center[1] + self._sin * px + self._cos * py, p[2]])
+
+    def distance_to_contour(self, xy: np.ndarray) -> np.ndarray:
+        """Horizontal closest-point distance of points (N, 2) to the ellipse (unsigned), m."""
+        out = np.empty(len(xy))
+        for k, (x, y) in enumerate(xy):
+            u, v = self._local((x, y))
+            t = self.closest_parameter(u, v)
+            out[k] = math.hypot(u - self.a * math.cos(t), v - self.b * math.sin(t))
+        return out
+
+
+@dataclass
+class ContactModel:
+    """Penalty contact with Coulomb friction (SPEC §3).
+
+    surface : Plane or EllipticCylinder
+        Geometry with ``penetration(p) -> (δ, n1)``.
+    stiffness : float
+        k_e, N/m (> 0).
+    damping : float
+        b_e, N s/m (≥ 0).
+    friction_coefficient : float
+        μ (≥ 0).
+    friction_smoothing : float
+        v_ε of the smoothed direction v_t/√(‖v_t‖² + v_ε²), m/s.
+    """
+
+    surface: object
+    stiffness: float
+    damping: float = 0.0
+    friction_coefficient: float = 0.0
+    friction_smoothing: float = 1e-3
+
+    def __post_init__(self) -> None:
+        if not self.stiffness > 0:
+            raise ValueError("contact stiffness k_e must be > 0")
+        if self.damping < 0 or self.friction_coefficient < 0:
+            raise ValueError("contact damping and friction coefficient must be >= 0")
+
+    def force(self, p: np.ndarray, v: np.ndarray) -> tuple[np.ndarray | None, float, float, np.ndarray]:
+        """Contact force on the robot at tool position ``p`` and velocity ``v``.
+
+        Returns
+        -------
+        F_env : (3,) force of the surface on the robot (None when out of contact, to save work);
+        f_n : normal force magnitude the tool exerts, N (≥ 0);
+        depth : penetration δ, m (negative out of contact); n1 : inward normal.
+        """
+        depth, n1 = self.surface.penetration(p)
+        if depth <= 0.0:
+            return None, 0.0, depth, n1
+        v_n = float(n1 @ v)
+        f_n = self.stiffness * depth + self.damping * v_n
+        if f_n <= 0.0:
+            return None, 0.0, depth, n1
+        force = -f_n * n1
+        if self.friction_coefficient > 0.0:
+            v_t = v - v_n * n1
+            speed = math.sqrt(float(v_t @ v_t) + self.friction_smoothing**2)
+            force = force - (self.friction_coefficient * f_n / speed) * v_t
+        return force, f_n, depth, n1
+
+
+class ForceSensor:
+    """The controller's view of the contact force: optional bias, Gaussian noise, delay and filter.
+
+    Returns the force the tool exerts on the environment (−F_env), in world axes.
+
+    Parameters
+    ----------
+    noise_std : float
+        σ of white noise per axis, N (seeded by ``rng``).
+    bias : array (3,)
+        Constant offset, N.
+    delay_samples : int
+        Pure delay in control samples.
+    filter_time_constant : float
+        First-order low-pass time constant, s (0 = none).
+    rng : numpy Generator, optional
+        Source of the noise (required when ``noise_std > 0``).
+    """
+
+    def __init__(self, noise_std: float = 0.0, bias=(0.0, 0.0, 0.0), delay_samples: int = 0,
+                 filter_time_constant: float = 0.0, rng: np.random.Generator | None = None) -> None:
+        if noise_std > 0 and rng is None:
+            raise ValueError("a noisy force sensor needs a seeded rng")
+        self.noise_std = float(noise_std)
+        self.bias = np.asarray(bias, dtype=float)
+        self.delay_samples = int(delay_samples)
+        self.filter_time_constant = float(filter_time_constant)
+        self.rng = rng
+        self.ideal = self.noise_std == 0 and not self.bias.any() and self.delay_samples == 0 \
+            and self.filter_time_constant == 0
+        self.reset()
+
+    def reset(self) -> None:
+        self._buffer = [np.zeros(3) for _ in range(self.delay_samples)]
+        self._filtered = None
+
+    def measure(self, exerted_force: np.ndarray, dt: float) -> np.ndarray:
+        """Sensor output for the true exerted force at this control sample (period ``dt``)."""
+        if self.ideal:
+            return exerted_force
+        f = exerted_force + self.bias
+        if self.noise_std > 0:
+            f = f + self.rng.normal(0.0, self.noise_std, 3)
+        if self.delay_samples:
+            self._buffer.append(f)
+            f = self._buffer.pop(0)
+        if self.filter_time_constant > 0:
+            if self._filtered is None:
+                self._filtered = f.copy()
+            alpha = dt / (self.filter_time_constant + dt)
+            self._filtered = self._filtered + alpha * (f - self._filtered)
+            f = self._filtered
+        return f

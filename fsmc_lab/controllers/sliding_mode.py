@@ -1,0 +1,232 @@
+"""Sliding mode force/position control with boundary layer and its fuzzy variants (M99).
+
+- ``smc``  : sat(s/φ) switching, M99 §4.1 eqs. (18)–(21).
+- ``fsmc1``: one-input fuzzy switching F1(s/φ), M99 §3 eq. (14), §4.2, Table 1.
+- ``fsmc2``: two-input fuzzy switching y(s_p, d) on the normalized phase plane, M99 Fig. 2, eq. (13),
+  Table 2 (reconstructed, SPEC §6.3).
+
+Per task axis i (decentralized, task frame, e = x − x_d):
+s_i = ė_i + λ_i e_i,  ū_i = ẍ_di − λ_i ė_i + k_i y_i,  u = Ĥ_x G ū + ĥ_x + f_e,  τ = Jᵀu,
+with y = −sat(s/φ), −F1(s/φ) or the fsmc2 table output (which already opposes s).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from fsmc_lab.controllers.base import TaskSpaceModel
+from fsmc_lab.fuzzy import FuzzySystem1, FuzzySystem2
+
+SQRT2 = math.sqrt(2.0)
+
+
+class SaturationLaw:
+    """y = −sat(s/φ) (M99 eq. 20)."""
+
+    name = "smc"
+    slope_at_origin = 1.0
+
+    def __call__(self, e: float, ed: float, lam: float, phi: float) -> float:
+        x = (ed + lam * e) / phi
+        return -1.0 if x >= 1.0 else (1.0 if x <= -1.0 else -x)
+
+
+class FuzzyLaw1:
+    """y = −F1(s/φ): seven-set one-input TS system (M99 Table 1, eq. 14).
+
+    cores, outputs : array
+        Input cores and output singletons (SPEC §6.2 defaults in ``conf/controller/fsmc1.yaml``).
+    """
+
+    name = "fsmc1"
+
+    def __init__(self, cores, outputs) -> None:
+        self.system = FuzzySystem1(cores, outputs)
+        self.slope_at_origin = float(self.system.slope_at(0.0))
+
+    def __call__(self, e: float, ed: float, lam: float, phi: float) -> float:
+        return -self.system((ed + lam * e) / phi)
+
+
+class FuzzyLaw2:
+    """Two-input TS switching on the normalized phase plane (M99 Fig. 2, eq. 13; SPEC §6.3).
+
+    e_N = λe/φ, ė_N = ė/φ; s_p = (e_N + ė_N)/√2 ∈ [−√2, √2]; d = G_d |ė_N − e_N|/√2 ∈ [0, √2].
+
+    cores_sp, cores_d : array
+        Cores of s_p (columns) and d (rows).
+    table : array (len(cores_d), len(cores_sp))
+        Output singleton per rule (row = d set from Z upwards, column = s_p set from NH).
+    d_gain : float
+        G_d, the normalization gain of d (M99 leaves it to "a correlation process").
+    """
+
+    name = "fsmc2"
+
+    def __init__(self, cores_sp, cores_d, table, d_gain: float = 1.0) -> None:
+        self.system = FuzzySystem2(cores_sp, cores_d, table)
+        self.d_gain = float(d_gain)
+        self.sp_max = float(self.system.partition_x.cores[-1])
+        self.d_max = float(self.system.partition_y.cores[-1])
+        # dy/d(s/φ) at the origin along s (d = 0 row): s_p = (s/φ)/√2.
+        cores = self.system.partition_x.cores
+        i = int(np.searchsorted(cores, 0.0)) - 1
+        row = self.system.table[0]
+        self.slope_at_origin = float(abs(row[i + 1] - row[i]) / (cores[i + 1] - cores[i]) / SQRT2)
+
+    def __call__(self, e: float, ed: float, lam: float, phi: float) -> float:
+        e_n, ed_n = lam * e / phi, ed / phi
+        sp = (e_n + ed_n) / SQRT2
+        d = self.d_gain * abs(ed_n - e_n) / SQRT2
+        # clipping to the universes happens inside the partitions
+        return self.system(sp, d)
+
+
+@dataclass
+class SlidingModeGains:
+    """Per-task-axis gains (length = task dimension).
+
+    lam : λ_i, 1/s.   phi : boundary layer φ_i, m/s (rad/s on orientation axes).
+    k : switching gain k_i, m/s² (rad/s²).   g : G_i, inverse of the estimated control gain.
+    """
+
+    lam: np.ndarray
+    phi: np.ndarray
+    k: np.ndarray
+    g: np.ndarray
+
+    def __post_init__(self) -> None:
+        for key in ("lam", "phi", "k", "g"):
+            value = np.asarray(getattr(self, key), dtype=float)
+            setattr(self, key, value)
+            if np.any(value <= 0) and key in ("phi", "g"):
+                raise ValueError(f"controller.{key} must be > 0")
+            if np.any(value < 0):
+                raise ValueError(f"controller.{key} must be >= 0")
+
+
+class SlidingModeController:
+    """Decentralized task-space sliding mode controller (M99 §4).
+
+    Parameters
+    ----------
+    model : Robot
+        The controller's nominal model (perturbed copy of the plant).
+    gains : SlidingModeGains
+        λ, φ, k, G per task axis.
+    law : SaturationLaw, FuzzyLaw1 or FuzzyLaw2
+        The switching function.
+    """
+
+    stateful = False
+
+    def __init__(self, model, gains: SlidingModeGains, law) -> None:
+        self.name = law.name
+        self.model = model
+        self.gains = gains
+        self.law = law
+        self.task = TaskSpaceModel(model)
+        m = model.task_dim
+        for key in ("lam", "phi", "k", "g"):
+            if getattr(gains, key).shape != (m,):
+                raise ValueError(f"controller.{key} needs {m} values (one per task axis) for {model.name}")
+        self._lam, self._phi = gains.lam.tolist(), gains.phi.tolist()
+        self._k, self._g = gains.k.tolist(), gains.g.tolist()
+        self.signal_names = tuple(f"s_{i}" for i in range(m)) + tuple(f"switch_{i}" for i in range(m))
+        self.signals = np.zeros(2 * m)
+        self._ubar = np.zeros(m)
+
+    def reset(self) -> None:
+        self.signals[:] = 0.0
+
+    def sampling_figure(self, period: float, b: float = 1.0) -> np.ndarray:
+        """K_d T per axis, K_d ≈ b G (λ + slope k/φ) (SPEC §4 plane): ZOH is stable while < 2."""
+        g = self.gains
+        return b * g.g * (g.lam + self.law.slope_at_origin * g.k / g.phi) * period
+
+    def step(self, t, q, qd, force, ref) -> np.ndarray:
+        task = self.task
+        task.evaluate(q, qd, ref)
+        e, ed, xdd = task.e.tolist(), task.ed.tolist(), task.xdd_d.tolist()
+        law, lam, phi, k, g = self.law, self._lam, self._phi, self._k, self._g
+        m = len(e)
+        ubar, signals = self._ubar, self.signals
+        for i in range(m):
+            y = law(e[i], ed[i], lam[i], phi[i])
+            signals[i] = ed[i] + lam[i] * e[i]
+            signals[m + i] = y
+            ubar[i] = g[i] * (xdd[i] - lam[i] * ed[i] + k[i] * y)
+        return task.torque(ubar, force)
+
+
+def make_switching_law(kind: str, **params):
+    """``smc`` → saturation, ``fsmc1`` → FuzzyLaw1(cores, outputs), ``fsmc2`` → FuzzyLaw2(...)."""
+    if kind == "smc":
+        return SaturationLaw()
+    if kind == "fsmc1":
+        return FuzzyLaw1(params["cores"], params["outputs"])
+    if kind == "fsmc2":
+        return FuzzyLaw2(params["cores_sp"], params["cores_d"], params["table"], params.get("d_gain", 1.0))
+    raise ValueError(f"unknown sliding-mode law {kind!r}; allowed: smc, fsmc1, fsmc2")
+
+
+def design_gains(plant, nominal, task, lam, phi, eta, period: float, slope: float = 1.0,
+                 n_samples: int = 60) -> tuple[SlidingModeGains, dict]:
+    """G and K from the plant/model mismatch along the task path (M99 eqs. 22–25; SPEC §6.1).
+
+    Along ``n_samples`` points of the desired path (q by inverse kinematics, q̇ = J⁻¹ẋ_d) it evaluates,
+    in task coordinates, b = H_x⁻¹Ĥ_x and the dynamics error Δf = H_x⁻¹(ĥ_x − h_x) (plant friction
+    included, so the controller's missing friction model is covered). Then (our reading of eqs. 22–25):
+
+    - G_i = (β_min,i β_max,i)^(−1/2) with β the range of b_ii (eq. 22);
+    - k_i = β_i (max|Δf_i| + Σ_{j≠i} max|(bG)_ij| max|ū_j| + η_i) + (β_i − 1) max|ū_i|,
+      β_i = (β_max,i/β_min,i)^(1/2), ū_j ≈ max|ẍ_dj| (eqs. 23–25, Slotine's bound with coupling);
+    - φ_i ≥ G_i β_max,i slope k_i T / (2 − λ_i T): the sampling floor of SPEC §6.1.
+
+    Returns the gains and a dict of what was found (β ranges, Δf bounds, whether φ was raised).
+    """
+    from fsmc_lab.tasks.base import Reference  # noqa: F401  (type of task.new_reference())
+
+    m = plant.task_dim
+    lam = np.broadcast_to(np.asarray(lam, dtype=float), (m,)).copy()
+    phi = np.broadcast_to(np.asarray(phi, dtype=float), (m,)).copy()
+    eta = np.broadcast_to(np.asarray(eta, dtype=float), (m,)).copy()
+    ref = task.new_reference()
+    q, _ = task.initial_state(plant)
+    b_diag, couplings, df_max, xdd_max = [], np.zeros((m, m)), np.zeros(m), np.zeros(m)
+    helper = TaskSpaceModel(plant)
+    for t in np.linspace(0.0, task.duration, n_samples):
+        task.update_reference(ref, t)
+        q = plant.inverse_kinematics_position(ref.position, q, target_axis=(
+            ref.rotation[:, 2] if m == 5 else ref.rotation if m == 6 else None))
+        helper.evaluate(q, np.zeros(plant.n), ref)
+        xd_vec = np.concatenate([ref.velocity, np.zeros(m - 3)])
+        qd = np.linalg.solve(helper.jac, xd_vec)
+        h_true, hx_true = plant.task_dynamics(q, qd)
+        h_hat, hx_hat = nominal.task_dynamics(q, qd)
+        rot = np.eye(m)
+        rot[:3, :3] = ref.frame
+        if m == 6:
+            rot[3:, 3:] = ref.frame
+        b = rot.T @ np.linalg.solve(h_true, h_hat) @ rot
+        delta_f = rot.T @ np.linalg.solve(h_true, hx_hat - hx_true)
+        b_diag.append(np.diag(b))
+        couplings = np.maximum(couplings, np.abs(b - np.diag(np.diag(b))))
+        df_max = np.maximum(df_max, np.abs(delta_f))
+        helper.evaluate(q, qd, ref)
+        xdd_max = np.maximum(xdd_max, np.abs(helper.xdd_d))
+    b_diag = np.array(b_diag)
+    beta_min, beta_max = b_diag.min(axis=0), b_diag.max(axis=0)
+    g = 1.0 / np.sqrt(beta_min * beta_max)
+    beta = np.sqrt(beta_max / beta_min)
+    coupling = (couplings * g[None, :]) @ xdd_max
+    k = beta * (df_max + coupling + eta) + (beta - 1.0) * xdd_max
+    phi_floor = g * beta_max * slope * k * period / (2.0 - lam * period)
+    raised = phi < phi_floor
+    phi = np.maximum(phi, phi_floor)
+    found = {"beta_min": beta_min.tolist(), "beta_max": beta_max.tolist(), "delta_f_max": df_max.tolist(),
+             "phi_raised_to_sampling_floor": raised.tolist()}
+    return SlidingModeGains(lam=lam, phi=phi, k=k, g=g), found

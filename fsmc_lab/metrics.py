@@ -1,0 +1,77 @@
+"""Run metrics (SPEC §8). Every figure except the three wall-clock fields is a deterministic function
+of the logged time series.
+
+The force SSE is M99's figure of merit, Σ_k (f_n(t_k) − f_d(t_k))² over samples t_k spaced by
+``sse_sample_period`` (M99 sampled at 1 ms: 3000 samples for the 3 s plane task). It is taken from the
+control-rate log (every n-th sample), so a 2 kHz controller is scored on the same 1 ms grid as the paper.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+#: Names of the metrics that depend on the machine, not on the config.
+WALL_CLOCK_FIELDS = ("wall_time_s", "steps_per_second", "real_time_factor")
+
+
+def _rms(x: np.ndarray) -> float:
+    return float(np.sqrt(np.mean(np.square(x)))) if len(x) else float("nan")
+
+
+def _max_abs(x: np.ndarray) -> float:
+    return float(np.max(np.abs(x))) if len(x) else float("nan")
+
+
+def force_sse(t: np.ndarray, f_n: np.ndarray, f_d: np.ndarray, sample_period: float) -> tuple[float, int]:
+    """(SSE in N², number of samples) on the grid t = 0, T, 2T, … (T = ``sample_period``)."""
+    if len(t) < 2:
+        return float("nan"), 0
+    log_period = t[1] - t[0]
+    stride = max(1, int(round(sample_period / log_period)))
+    err = f_n[::stride] - f_d[::stride]
+    return float(np.sum(err**2)), int(len(err))
+
+
+def chattering_index(t: np.ndarray, tau: np.ndarray) -> float:
+    """Total variation of the joint torques per second, N m/s (summed over joints)."""
+    if len(t) < 2:
+        return float("nan")
+    span = t[-1] - t[0]
+    return float(np.sum(np.abs(np.diff(tau, axis=0))) / span)
+
+
+def per_window_rms(t: np.ndarray, x: np.ndarray, window: float) -> list[float]:
+    """RMS of ``x`` over consecutive windows of length ``window`` (periods or laps)."""
+    if len(t) == 0:
+        return []
+    idx = np.floor((t - t[0]) / window + 1e-9).astype(int)
+    n = int(round((t[-1] - t[0]) / window))
+    return [_rms(x[idx == k]) for k in range(max(n, 1))]
+
+
+def compute_metrics(series: dict, sse_sample_period: float = 1e-3) -> dict:
+    """Core metrics from logged arrays.
+
+    ``series`` needs ``t`` (N,), ``f_n`` and ``f_d`` (N,), ``tau`` (N, n), ``e_task`` (N, m) (task-frame
+    error, axis 0 normal), ``depth`` (N,).
+    """
+    t, f_n, f_d, tau = series["t"], series["f_n"], series["f_d"], series["tau"]
+    e_task = series["e_task"]
+    force_error = f_n - f_d
+    sse, n_sse = force_sse(t, f_n, f_d, sse_sample_period)
+    tangential = np.linalg.norm(e_task[:, 1:3], axis=1) if len(t) else np.zeros(0)
+    dt_log = float(t[1] - t[0]) if len(t) > 1 else 0.0
+    lost = (f_n <= 0.0) & (f_d > 0.0)
+    return {
+        "force_sse": sse,
+        "force_sse_samples": n_sse,
+        "force_sse_sample_period": sse_sample_period,
+        "force_error_rms": _rms(force_error),
+        "force_error_max": _max_abs(force_error),
+        "tangential_error_rms": _rms(tangential),
+        "tangential_error_max": _max_abs(tangential),
+        "chattering_index": chattering_index(t, tau),
+        "peak_torque": _max_abs(tau),
+        "time_out_of_contact": float(np.count_nonzero(lost) * dt_log),
+        "max_penetration": float(np.max(series["depth"])) if len(t) else float("nan"),
+    }

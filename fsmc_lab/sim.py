@@ -1,0 +1,280 @@
+"""Fixed-step RK4 simulation of the robot in contact under a sampled controller (SPEC §7).
+
+Plant: M(q)q̈ + C(q, q̇)q̇ + g(q) = τ + τ_f(q̇) + J_pᵀF_env + τ_dist, solved with Pinocchio's aba (rotor
+inertia as armature). The contact force is evaluated at every RK4 stage. The controller runs at its
+own rate (a multiple of dt) with zero-order hold, or — for stateless controllers on time-only tasks —
+at every integrator stage (``control_mode = "per_stage"``, what a continuous Simulink block does).
+Deterministic: no wall clock enters the results, every random draw comes from the uncertainty's seed.
+
+Examples
+--------
+>>> from fsmc_lab.robots import load_robot
+>>> from fsmc_lab.tasks import make_task
+>>> from fsmc_lab.uncertainty import make_uncertainty
+>>> from fsmc_lab.controllers import make_controller
+>>> robot, task, unc = load_robot("puma560_3link"), make_task("plane", duration=0.05), make_uncertainty("mass30")
+>>> ctrl = make_controller("smc", robot, unc)
+>>> result = simulate(robot, task, ctrl, unc, SimConfig())
+>>> result.status
+'ok'
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+import pandas as pd
+import pinocchio as pin
+
+from fsmc_lab.metrics import compute_metrics
+
+
+@dataclass
+class SimConfig:
+    """Integrator and run settings.
+
+    dt : float
+        RK4 step, s (> 0). None = the task's default.
+    control_period : float
+        Controller period, s (a multiple of dt). None = the task's default.
+    duration : float
+        Simulated time, s. None = the task's duration.
+    control_mode : str
+        ``zoh`` (sampled, zero-order hold) or ``per_stage`` (law evaluated at every RK4 stage).
+    max_joint_speed : float
+        Divergence threshold on |q̇|, rad/s.
+    max_penetration : float
+        Divergence threshold on the penetration δ, m.
+    sse_sample_period : float
+        Sampling period of the force SSE, s (M99: 1 ms).
+    """
+
+    dt: float | None = None
+    control_period: float | None = None
+    duration: float | None = None
+    control_mode: str = "zoh"
+    max_joint_speed: float = 30.0
+    max_penetration: float = 0.05
+    sse_sample_period: float = 1e-3
+
+
+@dataclass
+class Result:
+    """Outcome of one run.
+
+    status : ``ok`` or ``diverged``.  diverged_at / reason : time (s) and cause when diverged.
+    timeseries : DataFrame, one row per control sample.  metrics : dict (see :mod:`fsmc_lab.metrics`).
+    warnings : human-readable warnings (e.g. sampling stability).  info : what was drawn and checked.
+    """
+
+    status: str
+    timeseries: pd.DataFrame
+    metrics: dict
+    diverged_at: float | None = None
+    reason: str | None = None
+    warnings: list = field(default_factory=list)
+    info: dict = field(default_factory=dict)
+
+
+class Plant:
+    """The true robot in contact: state derivative for RK4 (Pinocchio model and data of the plant)."""
+
+    def __init__(self, robot, contact, uncertainty) -> None:
+        self.robot = robot
+        self.model, self.data = robot.model, robot.data
+        self.frame = robot.tool_frame
+        self.contact = contact
+        self.uncertainty = uncertainty
+
+    def contact_state(self, q: np.ndarray, qd: np.ndarray):
+        """(p, J_p, F_env or None, f_n, δ, n1) at (q, q̇)."""
+        model, data = self.model, self.data
+        pin.computeJointJacobians(model, data, q)
+        pin.updateFramePlacement(model, data, self.frame)
+        jac_p = pin.getFrameJacobian(model, data, self.frame, pin.LOCAL_WORLD_ALIGNED)[:3]
+        p = data.oMf[self.frame].translation
+        force, f_n, depth, n1 = self.contact.force(p, jac_p @ qd)
+        return p, jac_p, force, f_n, depth, n1
+
+    def acceleration(self, t: float, q: np.ndarray, qd: np.ndarray, tau: np.ndarray) -> np.ndarray:
+        _, jac_p, force, _, _, _ = self.contact_state(q, qd)
+        total = tau + self.robot.friction_torque(qd)
+        if force is not None:
+            total = total + jac_p.T @ force
+        disturbance = self.uncertainty.torque_disturbance(t, self.robot.n)
+        if disturbance is not None:
+            total = total + disturbance
+        return pin.aba(self.model, self.data, q, qd, total).copy()
+
+
+def _check_sampling(controller, period: float, mode: str) -> tuple[list, dict]:
+    if not hasattr(controller, "sampling_figure"):
+        return [], {}
+    figure = controller.sampling_figure(period)
+    limit = 2.0 if mode == "zoh" else 2.785
+    info = {"sampling_kd_t": figure.tolist(), "sampling_limit": limit}
+    warnings = []
+    worst = float(np.max(figure))
+    if worst >= limit:
+        warnings.append(f"sampling: K_d*T = {worst:.2f} is above the stability limit {limit} of {mode} "
+                        f"control: expect chattering at the Nyquist frequency; raise the controller rate "
+                        f"or widen controller.phi")
+    elif worst >= 0.8 * limit:
+        warnings.append(f"sampling: K_d*T = {worst:.2f} is near the stability limit {limit} of {mode} control")
+    return warnings, info
+
+
+def simulate(robot, task, controller, uncertainty, sim: SimConfig | None = None) -> Result:
+    """Run one closed-loop simulation.
+
+    Parameters
+    ----------
+    robot : Robot
+        The plant (true parameters, friction modelled).
+    task : task object (see :mod:`fsmc_lab.tasks`)
+        Environment, reference, initial state and defaults.
+    controller : Controller
+        Built on the controller's nominal model.
+    uncertainty : Uncertainty
+        Sensor and disturbance (the model mismatch is already in the controller's model).
+    sim : SimConfig
+        Integrator settings (defaults from the task where None).
+    """
+    sim = sim or SimConfig()
+    dt = sim.dt if sim.dt is not None else getattr(task, "dt", 0.5e-3)
+    control_period = sim.control_period if sim.control_period is not None else getattr(
+        task, "control_period", dt)
+    duration = sim.duration if sim.duration is not None else task.duration
+    if not dt > 0 or not control_period > 0 or not duration > 0:
+        raise ValueError("sim.dt, sim.control_period and sim.duration must be > 0")
+    ratio = int(round(control_period / dt))
+    if ratio < 1 or abs(ratio * dt - control_period) > 1e-9 * control_period:
+        raise ValueError(f"sim.control_period ({control_period}) must be a multiple of sim.dt ({dt})")
+    if sim.control_mode not in ("zoh", "per_stage"):
+        raise ValueError(f"sim.control_mode must be 'zoh' or 'per_stage', got {sim.control_mode!r}")
+    per_stage = sim.control_mode == "per_stage"
+    if per_stage and (controller.stateful or not getattr(task, "time_only", False)):
+        raise ValueError("sim.control_mode=per_stage needs a stateless controller and a time-only task")
+    warnings, info = _check_sampling(controller, control_period if not per_stage else dt / 2, sim.control_mode)
+    info["uncertainty"] = uncertainty.record()
+
+    plant = Plant(robot, task.contact_model(), uncertainty)
+    sensor = uncertainty.force_sensor()
+    ref = task.new_reference(uncertainty)
+    q, qd = task.initial_state(robot)
+    controller.reset()
+    sensor.reset()
+    if hasattr(task, "reset"):
+        task.reset()
+
+    n, m = robot.n, robot.task_dim
+    n_steps = int(round(duration / dt))
+    n_samples = n_steps // ratio + 1
+    log_t = np.zeros(n_samples)
+    log_q, log_qd, log_tau = (np.zeros((n_samples, n)) for _ in range(3))
+    log_p, log_xd, log_fmeas = (np.zeros((n_samples, 3)) for _ in range(3))
+    log_e = np.zeros((n_samples, m))
+    log_fn, log_fd, log_depth = (np.zeros(n_samples) for _ in range(3))
+    n_signals = len(controller.signal_names)
+    log_signals = np.zeros((n_samples, n_signals))
+    has_e = hasattr(controller, "task")
+
+    def control(t_now, q_now, qd_now):
+        task.update_reference(ref, t_now)
+        return controller.step(t_now, q_now, qd_now, exerted_force(q_now, qd_now), ref)
+
+    def exerted_force(q_now, qd_now):
+        _, _, force, _, _, _ = plant.contact_state(q_now, qd_now)
+        return sensor.measure(-force if force is not None else np.zeros(3), control_period)
+
+    status, reason, diverged_at = "ok", None, None
+    sample = 0
+    half = 0.5 * dt
+    tau = np.zeros(n)
+    wall_start = time.perf_counter()
+    for k in range(n_steps + 1):
+        t = k * dt
+        if k % ratio == 0:
+            p, _, force, f_n, depth, _ = plant.contact_state(q, qd)
+            p = p.copy()
+            measured = sensor.measure(-force if force is not None else np.zeros(3), control_period)
+            task.update_reference(ref, t, p, measured)
+            tau = controller.step(t, q, qd, measured, ref)
+            log_t[sample] = t
+            log_q[sample], log_qd[sample], log_tau[sample] = q, qd, tau
+            log_p[sample], log_xd[sample], log_fmeas[sample] = p, ref.position, measured
+            log_fn[sample], log_fd[sample], log_depth[sample] = f_n, ref.force, depth
+            if has_e:
+                log_e[sample] = controller.task.e
+            else:
+                log_e[sample, :3] = ref.frame.T @ (p - ref.position)
+            log_signals[sample] = controller.signals
+            sample += 1
+            if not (np.isfinite(tau).all() and math.isfinite(f_n)):
+                status, reason, diverged_at = "diverged", "non-finite torque or force", t
+                break
+            if depth > sim.max_penetration:
+                status, reason, diverged_at = "diverged", f"penetration {depth:.3g} m > {sim.max_penetration}", t
+                break
+        if k == n_steps:
+            break
+        # RK4 on (q, q̇), torque held (or re-evaluated per stage).
+        acc = plant.acceleration
+        tau1 = control(t, q, qd) if per_stage else tau
+        a1 = acc(t, q, qd, tau1)
+        q2, qd2 = q + half * qd, qd + half * a1
+        tau2 = control(t + half, q2, qd2) if per_stage else tau
+        a2 = acc(t + half, q2, qd2, tau2)
+        q3, qd3 = q + half * qd2, qd + half * a2
+        tau3 = control(t + half, q3, qd3) if per_stage else tau
+        a3 = acc(t + half, q3, qd3, tau3)
+        q4, qd4 = q + dt * qd3, qd + dt * a3
+        tau4 = control(t + dt, q4, qd4) if per_stage else tau
+        a4 = acc(t + dt, q4, qd4, tau4)
+        q = q + (dt / 6.0) * (qd + 2.0 * qd2 + 2.0 * qd3 + qd4)
+        qd = qd + (dt / 6.0) * (a1 + 2.0 * a2 + 2.0 * a3 + a4)
+        speed = float(np.max(np.abs(qd)))
+        if not (math.isfinite(speed) and np.isfinite(q).all()):
+            status, reason, diverged_at = "diverged", "non-finite state", t + dt
+            break
+        if speed > sim.max_joint_speed:
+            status, reason, diverged_at = "diverged", f"joint speed {speed:.3g} rad/s > {sim.max_joint_speed}", t + dt
+            break
+    wall = time.perf_counter() - wall_start
+    steps_done = k
+
+    rows = slice(0, sample)
+    series = {"t": log_t[rows], "f_n": log_fn[rows], "f_d": log_fd[rows], "tau": log_tau[rows],
+              "e_task": log_e[rows], "depth": log_depth[rows]}
+    metrics = compute_metrics(series, sim.sse_sample_period)
+    if hasattr(task, "metrics"):
+        metrics.update(task.metrics(series))
+    simulated = steps_done * dt
+    metrics.update({
+        "status": status,
+        "diverged_at": diverged_at,
+        "simulated_time": simulated,
+        "wall_time_s": wall,
+        "steps_per_second": steps_done / wall if wall > 0 else float("nan"),
+        "real_time_factor": simulated / wall if wall > 0 else float("nan"),
+    })
+    columns = {"t": log_t[rows]}
+    for name, block, labels in (
+        ("q", log_q, range(n)), ("qd", log_qd, range(n)), ("tau", log_tau, range(n)),
+        ("x", log_p, "xyz"), ("x_d", log_xd, "xyz"), ("e", log_e, range(m)),
+        ("f_meas", log_fmeas, "xyz"),
+    ):
+        for j, label in enumerate(labels):
+            columns[f"{name}_{label}"] = block[rows, j]
+    columns["f_n"], columns["f_d"] = log_fn[rows], log_fd[rows]
+    columns["f_err"] = log_fn[rows] - log_fd[rows]
+    columns["depth"] = log_depth[rows]
+    for j, name in enumerate(controller.signal_names):
+        columns[f"ctrl_{name}"] = log_signals[rows, j]
+    timeseries = pd.DataFrame(columns)
+    info.update({"dt": dt, "control_period": control_period, "duration": duration,
+                 "control_mode": sim.control_mode})
+    return Result(status, timeseries, metrics, diverged_at, reason, warnings, info)
