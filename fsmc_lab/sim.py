@@ -248,10 +248,13 @@ def simulate(robot, task, controller, uncertainty, sim: SimConfig | None = None)
 
     rows = slice(0, sample)
     series = {"t": log_t[rows], "f_n": log_fn[rows], "f_d": log_fd[rows], "tau": log_tau[rows],
-              "e_task": log_e[rows], "depth": log_depth[rows]}
+              "e_task": log_e[rows], "depth": log_depth[rows], "x": log_p[rows], "x_d": log_xd[rows],
+              "ctrl": {name: log_signals[rows, j] for j, name in enumerate(controller.signal_names)}}
     metrics = compute_metrics(series, sim.sse_sample_period)
-    if hasattr(task, "metrics"):
-        metrics.update(task.metrics(series))
+    # Task- and controller-specific metrics (per-lap contour errors, adaptive estimates, ...).
+    for owner in (task, controller):
+        if hasattr(owner, "metrics"):
+            metrics.update(owner.metrics(series))
     simulated = steps_done * dt
     metrics.update({
         "status": status,
