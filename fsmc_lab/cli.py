@@ -1,14 +1,395 @@
-"""Command-line interface (placeholder until the experiment layer lands)."""
+"""``fsmc-lab``: the command line (typer), forwarding runs and sweeps to a ``@hydra.main`` entry point.
 
+``fsmc-lab run [-m] OVERRIDES...`` sets ``sys.argv`` and calls :func:`hydra_entry`, so every Hydra
+feature works (launchers, ``--cfg job``, ``hydra.run.dir=...``). Before anything runs, every job of the
+run or sweep is composed and validated: bad input is a one-line error with exit code 2.
+"""
+
+from __future__ import annotations
+
+import itertools
+import json
+import os
+import re
+import sys
+import threading
+from pathlib import Path
+
+import hydra
 import typer
+from hydra.core.hydra_config import HydraConfig
+from hydra.experimental.callback import Callback
+from omegaconf import DictConfig, OmegaConf
 
-app = typer.Typer(help="fsmc-lab: fuzzy sliding mode force/position control experiments.")
+from fsmc_lab.config import ConfigError, build, register_schemas
+from fsmc_lab.runs import PROJECT_ROOT
+
+CONF_DIR = PROJECT_ROOT / "conf"
+EXPERIMENTS_DIR = PROJECT_ROOT / "experiments"
+GROUPS = ("robot", "task", "controller", "uncertainty", "sim", "experiment")
+#: Hydra flags that take a value (not overrides).
+HYDRA_VALUE_FLAGS = {"--cfg", "-c", "--package", "-p", "--config-path", "-cp", "--config-name", "-cn",
+                     "--config-dir", "-cd", "--experimental-rerun", "--info", "-i"}
+MAX_VALIDATED_COMBINATIONS = 64
+
+app = typer.Typer(add_completion=False, no_args_is_help=True, pretty_exceptions_enable=False,
+                  help="fsmc-lab: force/position control of robot manipulators with fuzzy sliding mode "
+                       "and adaptive fuzzy control — runs, sweeps, recordings and reports.")
+
+register_schemas()
+_LAST_RUN: dict = {}
 
 
-@app.callback()
-def _root() -> None:
-    """fsmc-lab."""
+def fail(message: str, code: int = 2) -> None:
+    """One-line error on stderr, no traceback."""
+    typer.echo(f"error: {message}", err=True)
+    raise typer.Exit(code)
+
+
+# --------------------------------------------------------------------------- validation
+def group_options(group: str) -> list[str]:
+    folder = CONF_DIR / group
+    return sorted(p.stem for p in folder.glob("*.yaml")) if folder.is_dir() else []
+
+
+def explain(err: Exception, override: str | None = None) -> str:
+    """A one-line description of a Hydra/OmegaConf composition error, naming the key and allowed values."""
+    from hydra.errors import OverrideParseException
+
+    from fsmc_lab.config import schema_fields
+
+    text = str(err)
+    cause = str(err.__cause__) if err.__cause__ is not None else ""
+    missing = re.search(r"Could not find '([\w/]+)/([^']+)'", text)
+    if missing:
+        group, option = missing.groups()
+        group = group.split("/")[-1]
+        return f"{group}={option}: unknown option; allowed: {', '.join(group_options(group))}"
+    if isinstance(err, OverrideParseException):
+        return f"bad override syntax: {text.splitlines()[0]} (see Hydra's override grammar)"
+    key = re.search(r"full_key: ([\w.\[\]]+)", cause or text)
+    unknown = re.search(r"Key '([^']+)' not in '(\w+)'", cause or text)
+    if unknown:
+        name = key.group(1) if key else unknown.group(1)
+        allowed = schema_fields(unknown.group(2))
+        return f"{name}: unknown key" + (f"; allowed: {', '.join(allowed)}" if allowed else "")
+    if key:
+        return f"{key.group(1)}: {(cause or text).strip().splitlines()[0]}"
+    return text.strip().splitlines()[0] if text.strip() else type(err).__name__
+
+
+def split_arguments(args: list[str]) -> tuple[list[str], list[str]]:
+    """(overrides, hydra flags) from the raw arguments after ``run``."""
+    overrides, flags = [], []
+    it = iter(args)
+    for arg in it:
+        if arg.startswith("-"):
+            flags.append(arg)
+            if arg in HYDRA_VALUE_FLAGS and "=" not in arg:
+                value = next(it, None)
+                if value is not None:
+                    flags.append(value)
+        else:
+            overrides.append(arg)
+    return overrides, flags
+
+
+def expand_jobs(overrides: list[str], sweep_params: dict) -> list[list[str]]:
+    """The override list of every job of a basic sweep (cartesian product), as Hydra's sweeper builds it."""
+    from hydra.core.override_parser.overrides_parser import OverridesParser
+
+    parser = OverridesParser.create()
+    parsed = parser.parse_overrides(overrides)
+    given = {o.key_or_group for o in parsed}
+    extra = [f"{k}={v}" for k, v in sweep_params.items() if k not in given]
+    axes = []
+    for override in parser.parse_overrides(list(overrides) + extra):
+        if override.is_sweep_override():
+            values = list(override.sweep_string_iterator())
+            axes.append([f"{override.get_key_element()}={v}" for v in values])
+        else:
+            axes.append([override.input_line])
+    return [list(combo) for combo in itertools.product(*axes)]
+
+
+def check_jobs(overrides: list[str], multirun: bool) -> int:
+    """Compose and validate every job; return the number of jobs. Exits 2 on bad input."""
+    from hydra import compose, initialize_config_dir
+    from hydra.errors import HydraException
+    from omegaconf.errors import OmegaConfBaseException
+
+    try:
+        with initialize_config_dir(str(CONF_DIR), version_base="1.3"):
+            base_overrides = overrides
+            if multirun:
+                from hydra.core.override_parser.overrides_parser import OverridesParser
+
+                parsed = OverridesParser.create().parse_overrides(overrides)
+                base_overrides = [o.input_line for o in parsed if not o.is_sweep_override()]
+            base = compose("config", overrides=base_overrides, return_hydra_config=True)
+            sweep_params = dict(base.hydra.sweeper.get("params") or {}) if multirun else {}
+            jobs = expand_jobs(overrides, sweep_params) if multirun else [overrides]
+            if len(jobs) > MAX_VALIDATED_COMBINATIONS:
+                # Check each swept value once against the base instead of the whole product.
+                singles = {tuple(base_overrides + [item]) for job in jobs for item in job}
+                to_check = [list(s) for s in singles]
+            else:
+                to_check = jobs
+            for job in to_check:
+                cfg = compose("config", overrides=job)
+                build(cfg)
+    except ConfigError as err:
+        fail(str(err))
+    except (HydraException, OmegaConfBaseException, ValueError) as err:
+        fail(explain(err))
+    return len(jobs)
+
+
+# --------------------------------------------------------------------------- the Hydra job
+def describe_overrides(overrides) -> str:
+    return " ".join(overrides) if overrides else "(defaults)"
+
+
+def run_job(cfg: DictConfig) -> dict:
+    """Build, simulate, write the run directory. A diverged or failed run is a result, never a crash."""
+    from fsmc_lab import runs
+    from fsmc_lab.sim import simulate
+
+    hc = HydraConfig.get()
+    run_dir = Path(hc.runtime.output_dir)
+    overrides = list(hc.overrides.task)
+    multirun = hc.mode.name == "MULTIRUN"
+    experiment = build(cfg)
+    runs.write_run_start(run_dir, runs.provenance(
+        cfg.uncertainty.seed, overrides,
+        {"experiment": cfg.experiment,
+         "job": {"num": OmegaConf.select(hc, "job.num", default=None), "name": hc.job.name},
+         "uncertainty_draw": experiment.uncertainty.record(),
+         "config": OmegaConf.to_container(cfg, resolve=True)}))
+    progress = None if multirun else _progress_bar(cfg.sim.duration)
+    try:
+        result = simulate(experiment.robot, experiment.task, experiment.controller, experiment.uncertainty,
+                          experiment.sim, progress=progress.update if progress else None)
+    finally:
+        if progress:
+            progress.close()
+    recording = None
+    if cfg.record:
+        recording = _recording_writer(experiment, result, overrides)
+    metrics = runs.write_results(run_dir, result, recording=recording)
+    _LAST_RUN.update({"run_dir": str(run_dir), "metrics": metrics})
+    if not multirun:
+        for warning in result.warnings:
+            typer.echo(f"warning: {warning}", err=True)
+        print_summary([(run_dir, overrides, metrics)])
+        typer.echo(f"run directory: {run_dir}")
+    return metrics
+
+
+def _recording_writer(experiment, result, overrides):
+    from fsmc_lab.recording import write_recording
+
+    recording_id = describe_overrides(overrides)
+
+    def write(path: Path) -> None:
+        write_recording(path, result.timeseries, recording_id=recording_id, robot=experiment.robot,
+                        surface=getattr(experiment.task, "surface", None),
+                        extra_paths=getattr(experiment.task, "recording_paths", lambda: None)())
+    return write
+
+
+@hydra.main(config_path=str(CONF_DIR), config_name="config", version_base="1.3")
+def hydra_entry(cfg: DictConfig) -> None:
+    """One job. Errors become ``status: failed`` in metrics.json so a sweep goes on."""
+    from fsmc_lab import runs
+
+    try:
+        run_job(cfg)
+    except Exception as err:  # noqa: BLE001 — a failed job is recorded, never a crash of the sweep
+        run_dir = Path(HydraConfig.get().runtime.output_dir)
+        message = str(err).splitlines()[0] if str(err) else type(err).__name__
+        if not isinstance(err, ConfigError):
+            message = f"{type(err).__name__}: {message}"
+        runs.write_json_atomic(run_dir / runs.METRICS_FILE, {"status": "failed", "reason": message})
+        _LAST_RUN.update({"run_dir": str(run_dir), "failed": message})
+        typer.echo(f"error: {message} (run directory {run_dir})", err=True)
+
+
+# --------------------------------------------------------------------------- progress and summaries
+class _progress_bar:
+    """A rich progress bar over simulated time."""
+
+    def __init__(self, duration: float) -> None:
+        from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
+
+        self.progress = Progress(TextColumn("simulating"), BarColumn(), TextColumn("{task.completed:.2f}/"
+                                 "{task.total:.2f} s"), TimeElapsedColumn(), transient=True)
+        self.task = self.progress.add_task("sim", total=float(duration))
+        self.progress.start()
+
+    def update(self, t: float, duration: float) -> None:
+        self.progress.update(self.task, completed=t)
+
+    def close(self) -> None:
+        self.progress.stop()
+
+
+SUMMARY_METRICS = (("force_sse", "force SSE [N²]"), ("force_error_rms", "force RMS [N]"),
+                   ("tangential_error_rms", "tangential RMS [mm]"), ("chattering_index", "chattering [N·m/s]"),
+                   ("wall_time_s", "wall [s]"))
+
+
+def print_summary(rows) -> None:
+    """A table of the key metrics: rows of (run_dir, overrides, metrics or None)."""
+    from rich.console import Console
+    from rich.table import Table
+
+    table = Table(title="fsmc-lab results")
+    table.add_column("run")
+    table.add_column("overrides")
+    table.add_column("status")
+    for _, label in SUMMARY_METRICS:
+        table.add_column(label, justify="right")
+    for run_dir, overrides, metrics in rows:
+        if metrics is None:
+            table.add_row(Path(run_dir).name, describe_overrides(overrides), "incomplete",
+                          *[""] * len(SUMMARY_METRICS))
+            continue
+        cells = []
+        for key, _ in SUMMARY_METRICS:
+            value = metrics.get(key)
+            if value is None:
+                cells.append("")
+            elif key == "tangential_error_rms":
+                cells.append(f"{value * 1e3:.4g}")
+            else:
+                cells.append(f"{value:.4g}")
+        status = metrics.get("status", "?")
+        if metrics.get("reason"):
+            status += f" ({metrics['reason']} at {metrics.get('diverged_at')})"
+        table.add_row(Path(run_dir).name, describe_overrides(overrides), status, *cells)
+    console = Console()
+    if not console.is_terminal:
+        console = Console(width=160)
+    console.print(table)
+
+
+class SweepProgress(Callback):
+    """Hydra callback (main process): a progress bar over finished jobs, then the summary table."""
+
+    def on_multirun_start(self, config: DictConfig, **kwargs) -> None:
+        self.sweep_dir = Path(config.hydra.sweep.dir)
+        self.total = int(os.environ.get("FSMC_LAB_SWEEP_JOBS", "0")) or None
+        self._stop = threading.Event()
+        self._thread = threading.Thread(target=self._poll, daemon=True)
+        self._thread.start()
+
+    def _poll(self) -> None:
+        from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
+
+        with Progress(TextColumn("sweep"), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn(),
+                      transient=True) as bar:
+            task = bar.add_task("jobs", total=self.total)
+            while not self._stop.wait(0.5):
+                bar.update(task, completed=len(list(self.sweep_dir.glob("*/metrics.json"))))
+
+    def on_multirun_end(self, config: DictConfig, **kwargs) -> None:
+        self._stop.set()
+        self._thread.join(timeout=2)
+        rows = []
+        for run_dir in sorted((p for p in self.sweep_dir.iterdir() if p.is_dir() and p.name.isdigit()),
+                              key=lambda p: int(p.name)):
+            overrides_file = run_dir / ".hydra" / "overrides.yaml"
+            overrides = OmegaConf.to_container(OmegaConf.load(overrides_file)) if overrides_file.exists() else []
+            metrics_file = run_dir / "metrics.json"
+            metrics = json.loads(metrics_file.read_text()) if metrics_file.exists() else None
+            rows.append((run_dir, overrides, metrics))
+        print_summary(rows)
+        typer.echo(f"sweep directory: {self.sweep_dir}")
+
+
+# --------------------------------------------------------------------------- commands
+@app.command(context_settings={"allow_extra_args": True, "ignore_unknown_options": True})
+def run(ctx: typer.Context,
+        multirun: bool = typer.Option(False, "--multirun", "-m", help="Sweep: run every combination "
+                                      "of comma-separated override values through Hydra's launcher.")) -> None:
+    """Run one experiment (or a sweep with -m). OVERRIDES are Hydra overrides, e.g. controller=fsmc2.
+
+    Examples: `fsmc-lab run controller=fsmc2`; `fsmc-lab run -m controller=smc,fsmc1,fsmc2
+    hydra/launcher=joblib`; `fsmc-lab run -m +experiment=marques1999`; `fsmc-lab run --cfg job`.
+    """
+    overrides, flags = split_arguments(list(ctx.args))
+    if "--config-name" not in flags and "-cn" not in flags:
+        n_jobs = check_jobs(overrides, multirun)
+        os.environ["FSMC_LAB_SWEEP_JOBS"] = str(n_jobs)
+    os.environ["FSMC_LAB_COMMAND"] = json.dumps(["fsmc-lab", *sys.argv[1:]])
+    extra = ["hydra.callbacks.fsmc_progress._target_=fsmc_lab.cli.SweepProgress"] if multirun else []
+    sys.argv = ["fsmc-lab", *(["--multirun"] if multirun else []), *flags, *overrides, *extra]
+    _LAST_RUN.clear()
+    hydra_entry()
+    if not multirun and _LAST_RUN.get("failed"):
+        raise typer.Exit(1)
+
+
+def _describe(path: Path) -> str:
+    for line in path.read_text().splitlines():
+        line = line.strip()
+        if line.startswith("#") and "@package" not in line:
+            return line.lstrip("# ").strip()
+    return ""
+
+
+@app.command("list")
+def list_options() -> None:
+    """The robots, tasks, controllers, uncertainties and experiments available."""
+    for group in GROUPS:
+        folder = EXPERIMENTS_DIR if group == "experiment" else CONF_DIR / group
+        typer.echo(f"{group}:")
+        for path in sorted(folder.glob("*.yaml")):
+            typer.echo(f"  {path.stem:<16} {_describe(path)}")
+
+
+@app.command()
+def report(paths: list[Path] = typer.Argument(..., help="Run or sweep directories."),
+           out: Path | None = typer.Option(None, "--out", "-o", help="Markdown file to write "
+                                           "(default: report.md in the first directory)."),
+           experiment: str | None = typer.Option(None, help="Published figures to compare with "
+                                                 "(default: from the runs' +experiment)."),
+           title: str | None = typer.Option(None, help="Report title.")) -> None:
+    """Tabulate force SSE and the other metrics of runs into a Markdown report with plots."""
+    from fsmc_lab.report import write_report
+
+    for path in paths:
+        if not path.exists():
+            fail(f"path {path} does not exist")
+    target = out or (paths[0] / "report.md")
+    try:
+        written = write_report(paths, target, title=title, experiment=experiment)
+    except (FileNotFoundError, ValueError) as err:
+        fail(str(err).splitlines()[0])
+    typer.echo(f"report: {written}")
+
+
+@app.command()
+def view(paths: list[Path] = typer.Argument(..., help="Run or sweep directories, or .rrd files."),
+         web: bool = typer.Option(None, "--web/--native", help="Force the web or the native viewer."),
+         port: int = typer.Option(9876, help="Web viewer port (127.0.0.1).")) -> None:
+    """Open the recordings of runs or whole sweeps in the rerun viewer (offline)."""
+    from fsmc_lab.viewer import view as open_viewer
+
+    for path in paths:
+        if not path.exists():
+            fail(f"path {path} does not exist")
+    try:
+        code = open_viewer(list(paths), web=web, web_port=port)
+    except FileNotFoundError as err:
+        fail(str(err).splitlines()[0])
+    raise typer.Exit(code or 0)
 
 
 def main() -> None:
     app()
+
+
+if __name__ == "__main__":
+    main()

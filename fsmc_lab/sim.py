@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import math
 import time
+from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -127,7 +128,8 @@ def _check_sampling(controller, period: float, mode: str) -> tuple[list, dict]:
     return warnings, info
 
 
-def simulate(robot, task, controller, uncertainty, sim: SimConfig | None = None) -> Result:
+def simulate(robot, task, controller, uncertainty, sim: SimConfig | None = None,
+             progress: Callable[[float, float], None] | None = None) -> Result:
     """Run one closed-loop simulation.
 
     Parameters
@@ -142,6 +144,8 @@ def simulate(robot, task, controller, uncertainty, sim: SimConfig | None = None)
         Sensor and disturbance (the model mismatch is already in the controller's model).
     sim : SimConfig
         Integrator settings (defaults from the task where None).
+    progress : callable, optional
+        ``progress(t, duration)`` called about 200 times per run (for progress bars).
     """
     sim = sim or SimConfig()
     dt = sim.dt if sim.dt is not None else getattr(task, "dt", 0.5e-3)
@@ -194,9 +198,12 @@ def simulate(robot, task, controller, uncertainty, sim: SimConfig | None = None)
     sample = 0
     half = 0.5 * dt
     tau = np.zeros(n)
+    progress_stride = max(1, n_steps // 200) if progress is not None else n_steps + 1
     wall_start = time.perf_counter()
     for k in range(n_steps + 1):
         t = k * dt
+        if k % progress_stride == 0 and progress is not None:
+            progress(t, duration)
         if k % ratio == 0:
             p, _, force, f_n, depth, _ = plant.contact_state(q, qd)
             p = p.copy()

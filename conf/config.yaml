@@ -1,0 +1,23 @@
+# fsmc-lab: one run = robot + task + controller + uncertainty + sim settings.
+# `fsmc-lab run` composes this; override any key on the command line (`controller=fsmc2 sim.dt=0.00025`).
+defaults:
+  - config_schema
+  - task: plane
+  - robot: task_default      # the robot the task was written for (task.robot); pick another to override
+  - controller: smc
+  - uncertainty: mass30
+  - sim: default
+  - _self_
+
+record: true                 # write recording.rrd (rerun) next to the metrics
+experiment: null             # set by experiment files (+experiment=NAME)
+
+hydra:
+  run:
+    dir: outputs/${now:%Y-%m-%d}/${now:%H-%M-%S-%f}
+  sweep:
+    dir: multirun/${now:%Y-%m-%d}/${now:%H-%M-%S-%f}
+    subdir: ${hydra.job.num}
+  job:
+    name: fsmc-lab
+    chdir: false

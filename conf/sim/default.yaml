@@ -1,0 +1,11 @@
+# RK4 integrator; dt, control period and duration default to the task's.
+defaults:
+  - sim_schema
+  - _self_
+dt: ${task.dt}               # s
+control_period: ${task.control_period}   # s, multiple of dt
+duration: ${task.duration}   # s
+control_mode: zoh            # zoh: sampled + zero-order hold | per_stage: law at every RK4 stage
+max_joint_speed: 30.0        # rad/s, divergence threshold
+max_penetration: 0.05        # m, divergence threshold
+sse_sample_period: 0.001     # s, force SSE sampling (M99: 1 ms)

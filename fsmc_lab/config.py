@@ -1,0 +1,251 @@
+"""Structured configs (the schema of ``conf/``) and their translation into core objects.
+
+Each config group option declares its schema in its defaults list (``- plane_schema``), so a wrong type
+or an unknown key is refused by OmegaConf when Hydra composes; :func:`validate` then checks ranges and
+choices, and :func:`build` turns the config into the robot, task, controller, uncertainty and sim
+settings :func:`fsmc_lab.sim.simulate` takes. Hydra, typer and rerun stay out of the core.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass, field
+from typing import Any
+
+from hydra.core.config_store import ConfigStore
+from omegaconf import MISSING, DictConfig, OmegaConf
+
+from fsmc_lab.controllers import BUILDERS, make_controller
+from fsmc_lab.robots import ROBOTS, load_robot
+from fsmc_lab.sim import SimConfig
+from fsmc_lab.tasks import TASKS, make_task
+from fsmc_lab.uncertainty import Uncertainty
+
+
+class ConfigError(ValueError):
+    """A config value that is out of range or not one of the allowed choices (one-line message)."""
+
+
+@dataclass
+class RobotConf:
+    name: str = MISSING                  # puma560_3link | arm5dof | puma560
+    lump_wrist: bool = False             # 3-link: wrist links as a point mass at the wrist centre
+    tool_length: float | None = None  # m (5/6 DOF)
+    coulomb_smoothing: float = 0.01      # rad/s, omega_eps of tanh(qd/omega_eps); 0 = exact sign
+
+
+@dataclass
+class TaskConf:
+    name: str = MISSING
+    robot: str = MISSING                 # default robot of the task
+    dt: float = 0.0005                   # s
+    control_period: float = 0.0005       # s
+    duration: float = 3.0                # s
+    ke: float = 10_000.0                 # N/m, true environment stiffness
+    be: float = 0.0                      # N s/m
+    ke_nominal: float | None = None   # N/m, the controller's k_e (None = truth)
+
+
+@dataclass
+class PlaneTaskConf(TaskConf):
+    surface_x: float = 0.30
+    force_peak: float = 10.0
+    force_rise: float = 0.25
+    force_release_start: float = 2.75
+    force_release: float = 0.25
+    center: list = field(default_factory=lambda: [0.30, 0.972])
+    radius: float = 0.05
+
+
+@dataclass
+class RotationGainsConf:
+    lam: float = 50.0
+    phi: float = 0.05
+    k: float = 50.0
+    g: float = 0.5
+
+
+@dataclass
+class SlidingModeConf:
+    name: str = MISSING                  # smc | fsmc1 | fsmc2
+    gains: str = "paper"                 # paper | design
+    lam: list = field(default_factory=lambda: [50.0, 50.0, 50.0])
+    phi: list = field(default_factory=lambda: [0.005, 0.005, 0.005])
+    k: list = field(default_factory=lambda: [22.67, 25.21, 28.32])
+    g: list = field(default_factory=lambda: [0.485, 0.439, 0.389])
+    eta: float = 0.1
+    rotation: RotationGainsConf = field(default_factory=RotationGainsConf)
+    # fsmc1
+    cores: list | None = None
+    outputs: list | None = None
+    # fsmc2
+    d_gain: float | None = None
+    cores_sp: list | None = None
+    cores_d: list | None = None
+    output_sets: dict | None = None
+    table: list | None = None
+
+
+@dataclass
+class UncertaintyConf:
+    name: str = MISSING
+    scale: float = 0.0
+    pattern: str = "random"
+    fixed_pattern: list = field(default_factory=lambda: [1.0] * 6)
+    seed: int = 0
+    friction_modelled: bool = False
+    ke_scale: float = 1.0
+    surface_offset: float = 0.0
+    sensor_noise: float = 0.0
+    sensor_bias: list = field(default_factory=lambda: [0.0, 0.0, 0.0])
+    sensor_delay: int = 0
+    sensor_filter: float = 0.0
+    disturbance_amplitude: float = 0.0
+    disturbance_frequency: float = 1.0
+
+
+@dataclass
+class SimConf:
+    dt: float = MISSING
+    control_period: float = MISSING
+    duration: float = MISSING
+    control_mode: str = "zoh"
+    max_joint_speed: float = 30.0
+    max_penetration: float = 0.05
+    sse_sample_period: float = 0.001
+
+
+@dataclass
+class Config:
+    robot: RobotConf = MISSING
+    task: Any = MISSING
+    controller: Any = MISSING
+    uncertainty: UncertaintyConf = MISSING
+    sim: SimConf = MISSING
+    record: bool = True
+    experiment: str | None = None
+
+
+#: schema name → (group, dataclass). Task and controller schemas are per family.
+SCHEMAS = {
+    "config_schema": (None, Config),
+    "robot_schema": ("robot", RobotConf),
+    "plane_schema": ("task", PlaneTaskConf),
+    "sliding_mode_schema": ("controller", SlidingModeConf),
+    "uncertainty_schema": ("uncertainty", UncertaintyConf),
+    "sim_schema": ("sim", SimConf),
+}
+
+
+def schema_fields(class_name: str) -> list[str]:
+    """Field names of the schema dataclass called ``class_name`` (for error messages)."""
+    for _, node in SCHEMAS.values():
+        if node.__name__ == class_name:
+            return [f.name for f in dataclasses.fields(node)]
+    return []
+
+
+def register_schemas() -> None:
+    """Store the schemas in Hydra's ConfigStore (idempotent)."""
+    store = ConfigStore.instance()
+    for name, (group, node) in SCHEMAS.items():
+        store.store(name=name, group=group, node=node)
+
+
+def _positive(value, key: str) -> None:
+    values = value if isinstance(value, (list, tuple)) else [value]
+    for v in values:
+        if v is None or not v > 0:
+            raise ConfigError(f"{key} must be > 0, got {value}")
+
+
+def validate(cfg: DictConfig) -> None:
+    """Range and choice checks that a schema cannot express. Raises :class:`ConfigError`."""
+    for section, schema in (("", Config), ("robot", RobotConf), ("sim", SimConf),
+                            ("uncertainty", UncertaintyConf)):
+        node = cfg if not section else cfg[section]
+        allowed = {f.name for f in dataclasses.fields(schema)}
+        extra = sorted(set(node.keys()) - allowed - {"hydra"})
+        if extra:
+            where = f"{section}.{extra[0]}" if section else extra[0]
+            raise ConfigError(f"{where}: unknown key; allowed: {', '.join(sorted(allowed))}")
+    if cfg.robot.name not in ROBOTS:
+        raise ConfigError(f"robot.name: unknown robot {cfg.robot.name!r}; allowed: {', '.join(ROBOTS)}")
+    if cfg.task.name not in TASKS:
+        raise ConfigError(f"task.name: unknown task {cfg.task.name!r}; allowed: {', '.join(TASKS)}")
+    if cfg.controller.name not in BUILDERS:
+        raise ConfigError(f"controller.name: unknown controller {cfg.controller.name!r}; "
+                          f"allowed: {', '.join(BUILDERS)}")
+    for key in ("sim.dt", "sim.control_period", "sim.duration", "sim.sse_sample_period",
+                "sim.max_joint_speed", "sim.max_penetration", "task.ke"):
+        _positive(OmegaConf.select(cfg, key), key)
+    if cfg.task.be < 0:
+        raise ConfigError(f"task.be must be >= 0, got {cfg.task.be}")
+    if cfg.sim.control_mode not in ("zoh", "per_stage"):
+        raise ConfigError(f"sim.control_mode must be one of zoh, per_stage; got {cfg.sim.control_mode!r}")
+    ratio = cfg.sim.control_period / cfg.sim.dt
+    if abs(ratio - round(ratio)) > 1e-9 * ratio or round(ratio) < 1:
+        raise ConfigError(f"sim.control_period ({cfg.sim.control_period}) must be a multiple of "
+                          f"sim.dt ({cfg.sim.dt})")
+    if cfg.robot.coulomb_smoothing < 0:
+        raise ConfigError("robot.coulomb_smoothing must be >= 0")
+    ctrl = cfg.controller
+    if "phi" in ctrl:
+        _positive(list(ctrl.phi), "controller.phi")
+        _positive(list(ctrl.lam), "controller.lam")
+        _positive(list(ctrl.g), "controller.g")
+        if ctrl.gains not in ("paper", "design"):
+            raise ConfigError(f"controller.gains must be one of paper, design; got {ctrl.gains!r}")
+        for key in ("lam", "phi", "k", "g"):
+            if len(ctrl[key]) != 3:
+                raise ConfigError(f"controller.{key} needs 3 values (normal, tangential y, tangential z)")
+    unc = cfg.uncertainty
+    if not 0 <= unc.scale < 1:
+        raise ConfigError(f"uncertainty.scale must be in [0, 1), got {unc.scale}")
+    if unc.pattern not in ("random", "fixed"):
+        raise ConfigError(f"uncertainty.pattern must be one of random, fixed; got {unc.pattern!r}")
+    if unc.sensor_noise < 0 or unc.sensor_delay < 0 or unc.sensor_filter < 0:
+        raise ConfigError("uncertainty.sensor_noise, sensor_delay and sensor_filter must be >= 0")
+    _positive(unc.ke_scale, "uncertainty.ke_scale")
+
+
+@dataclass
+class Experiment:
+    """The core objects one config describes."""
+
+    robot: Any
+    task: Any
+    controller: Any
+    uncertainty: Uncertainty
+    sim: SimConfig
+
+
+def _plain(node) -> dict:
+    return OmegaConf.to_container(node, resolve=True)
+
+
+def build(cfg: DictConfig) -> Experiment:
+    """Validate ``cfg`` and build the core objects. Raises :class:`ConfigError` with a one-line message."""
+    validate(cfg)
+    robot_params = {k: v for k, v in _plain(cfg.robot).items() if k != "name" and v is not None}
+    if cfg.robot.name == "puma560_3link":
+        robot_params.pop("tool_length", None)
+    else:
+        robot_params.pop("lump_wrist", None)
+    task_params = {k: v for k, v in _plain(cfg.task).items()
+                   if k not in ("name", "robot", "dt", "control_period")}
+    uncertainty_params = _plain(cfg.uncertainty)
+    controller_params = {k: v for k, v in _plain(cfg.controller).items() if k != "name" and v is not None}
+    sim = SimConfig(**_plain(cfg.sim))
+    try:
+        robot = load_robot(cfg.robot.name, **robot_params)
+        task = make_task(cfg.task.name, **task_params)
+        task.dt, task.control_period = cfg.sim.dt, cfg.sim.control_period
+        uncertainty = Uncertainty(**uncertainty_params)
+        controller = make_controller(cfg.controller.name, robot, uncertainty, task=task,
+                                     control_period=cfg.sim.control_period, **controller_params)
+    except ValueError as err:
+        raise ConfigError(str(err).splitlines()[0]) from err
+    if robot.task_dim < 3:
+        raise ConfigError(f"robot {robot.name} cannot run task {task.name}")
+    return Experiment(robot, task, controller, uncertainty, sim)
