@@ -49,8 +49,11 @@ def per_window_rms(t: np.ndarray, x: np.ndarray, window: float) -> list[float]:
     return [_rms(x[idx == k]) for k in range(max(n, 1))]
 
 
-def compute_metrics(series: dict, sse_sample_period: float = 1e-3) -> dict:
+def compute_metrics(series: dict, sse_sample_period: float = 1e-3, demanded_force: float = 0.5) -> dict:
     """Core metrics from logged arrays.
+
+    ``time_out_of_contact`` counts the samples with f_n = 0 while f_d > ``demanded_force`` (N), so the
+    start from an undeformed surface at f_d ≈ 0 is not counted as a loss of contact.
 
     ``series`` needs ``t`` (N,), ``f_n`` and ``f_d`` (N,), ``tau`` (N, n), ``e_task`` (N, m) (task-frame
     error, axis 0 normal), ``depth`` (N,).
@@ -61,7 +64,7 @@ def compute_metrics(series: dict, sse_sample_period: float = 1e-3) -> dict:
     sse, n_sse = force_sse(t, f_n, f_d, sse_sample_period)
     tangential = np.linalg.norm(e_task[:, 1:3], axis=1) if len(t) else np.zeros(0)
     dt_log = float(t[1] - t[0]) if len(t) > 1 else 0.0
-    lost = (f_n <= 0.0) & (f_d > 0.0)
+    lost = (f_n <= 0.0) & (f_d > demanded_force)
     return {
         "force_sse": sse,
         "force_sse_samples": n_sse,

@@ -81,34 +81,44 @@ class Result:
 
 
 class Plant:
-    """The true robot in contact: state derivative for RK4 (Pinocchio model and data of the plant)."""
+    """The true robot in contact: the state derivative RK4 needs (plant model and data).
+
+    :meth:`contact` evaluates the tool point, its Jacobian and the contact force at (q, q̇) and keeps
+    them; :meth:`acceleration_after_contact` then solves aba with them. :meth:`acceleration` does both.
+    Splitting them lets a control sample reuse the contact evaluation for the first RK4 stage.
+    """
 
     def __init__(self, robot, contact, uncertainty) -> None:
         self.robot = robot
         self.model, self.data = robot.model, robot.data
         self.frame = robot.tool_frame
-        self.contact = contact
+        self.contact_model = contact
         self.uncertainty = uncertainty
+        self.has_disturbance = uncertainty.disturbance_amplitude != 0.0
+        self.n = robot.n
+        # Results of the last contact evaluation.
+        self.position = np.zeros(3)
+        self.jac_p = np.zeros((3, robot.n))
+        self.force = None
+        self.normal_force, self.depth = 0.0, -1.0
 
-    def contact_state(self, q: np.ndarray, qd: np.ndarray):
-        """(p, J_p, F_env or None, f_n, δ, n1) at (q, q̇)."""
-        model, data = self.model, self.data
-        pin.computeJointJacobians(model, data, q)
-        pin.updateFramePlacement(model, data, self.frame)
-        jac_p = pin.getFrameJacobian(model, data, self.frame, pin.LOCAL_WORLD_ALIGNED)[:3]
-        p = data.oMf[self.frame].translation
-        force, f_n, depth, n1 = self.contact.force(p, jac_p @ qd)
-        return p, jac_p, force, f_n, depth, n1
+    def contact(self, q: np.ndarray, qd: np.ndarray) -> None:
+        jac = pin.computeFrameJacobian(self.model, self.data, q, self.frame, pin.LOCAL_WORLD_ALIGNED)
+        self.position = self.data.oMf[self.frame].translation
+        self.jac_p = jac[:3]
+        self.force, self.normal_force, self.depth, _ = self.contact_model.force(self.position, self.jac_p @ qd)
+
+    def acceleration_after_contact(self, t: float, q: np.ndarray, qd: np.ndarray, tau: np.ndarray) -> np.ndarray:
+        total = tau + self.robot.friction_torque(qd)
+        if self.force is not None:
+            total += self.jac_p.T @ self.force
+        if self.has_disturbance:
+            total += self.uncertainty.torque_disturbance(t, self.n)
+        return pin.aba(self.model, self.data, q, qd, total).copy()
 
     def acceleration(self, t: float, q: np.ndarray, qd: np.ndarray, tau: np.ndarray) -> np.ndarray:
-        _, jac_p, force, _, _, _ = self.contact_state(q, qd)
-        total = tau + self.robot.friction_torque(qd)
-        if force is not None:
-            total = total + jac_p.T @ force
-        disturbance = self.uncertainty.torque_disturbance(t, self.robot.n)
-        if disturbance is not None:
-            total = total + disturbance
-        return pin.aba(self.model, self.data, q, qd, total).copy()
+        self.contact(q, qd)
+        return self.acceleration_after_contact(t, q, qd, tau)
 
 
 def _check_sampling(controller, period: float, mode: str) -> tuple[list, dict]:
@@ -187,16 +197,14 @@ def simulate(robot, task, controller, uncertainty, sim: SimConfig | None = None,
     has_e = hasattr(controller, "task")
 
     def control(t_now, q_now, qd_now):
+        """Per-stage control: the law sees the state of this RK4 stage (plant.contact() was just called)."""
         task.update_reference(ref, t_now)
-        return controller.step(t_now, q_now, qd_now, exerted_force(q_now, qd_now), ref)
-
-    def exerted_force(q_now, qd_now):
-        _, _, force, _, _, _ = plant.contact_state(q_now, qd_now)
-        return sensor.measure(-force if force is not None else np.zeros(3), control_period)
+        exerted = -plant.force if plant.force is not None else np.zeros(3)
+        return controller.step(t_now, q_now, qd_now, sensor.measure(exerted, control_period), ref)
 
     status, reason, diverged_at = "ok", None, None
     sample = 0
-    half = 0.5 * dt
+    half, sixth = 0.5 * dt, dt / 6.0
     tau = np.zeros(n)
     progress_stride = max(1, n_steps // 200) if progress is not None else n_steps + 1
     wall_start = time.perf_counter()
@@ -204,9 +212,9 @@ def simulate(robot, task, controller, uncertainty, sim: SimConfig | None = None,
         t = k * dt
         if k % progress_stride == 0 and progress is not None:
             progress(t, duration)
+        plant.contact(q, qd)
         if k % ratio == 0:
-            p, _, force, f_n, depth, _ = plant.contact_state(q, qd)
-            p = p.copy()
+            p, force, f_n, depth = plant.position, plant.force, plant.normal_force, plant.depth
             measured = sensor.measure(-force if force is not None else np.zeros(3), control_period)
             task.update_reference(ref, t, p, measured)
             tau = controller.step(t, q, qd, measured, ref)
@@ -228,22 +236,30 @@ def simulate(robot, task, controller, uncertainty, sim: SimConfig | None = None,
                 break
         if k == n_steps:
             break
-        # RK4 on (q, q̇), torque held (or re-evaluated per stage).
+        # RK4 on (q, q̇); the torque is held (or re-evaluated per stage). Contact at every stage.
         acc = plant.acceleration
-        tau1 = control(t, q, qd) if per_stage else tau
-        a1 = acc(t, q, qd, tau1)
+        a1 = plant.acceleration_after_contact(t, q, qd, control(t, q, qd) if per_stage else tau)
         q2, qd2 = q + half * qd, qd + half * a1
-        tau2 = control(t + half, q2, qd2) if per_stage else tau
-        a2 = acc(t + half, q2, qd2, tau2)
+        if per_stage:
+            plant.contact(q2, qd2)
+            a2 = plant.acceleration_after_contact(t + half, q2, qd2, control(t + half, q2, qd2))
+        else:
+            a2 = acc(t + half, q2, qd2, tau)
         q3, qd3 = q + half * qd2, qd + half * a2
-        tau3 = control(t + half, q3, qd3) if per_stage else tau
-        a3 = acc(t + half, q3, qd3, tau3)
+        if per_stage:
+            plant.contact(q3, qd3)
+            a3 = plant.acceleration_after_contact(t + half, q3, qd3, control(t + half, q3, qd3))
+        else:
+            a3 = acc(t + half, q3, qd3, tau)
         q4, qd4 = q + dt * qd3, qd + dt * a3
-        tau4 = control(t + dt, q4, qd4) if per_stage else tau
-        a4 = acc(t + dt, q4, qd4, tau4)
-        q = q + (dt / 6.0) * (qd + 2.0 * qd2 + 2.0 * qd3 + qd4)
-        qd = qd + (dt / 6.0) * (a1 + 2.0 * a2 + 2.0 * a3 + a4)
-        speed = float(np.max(np.abs(qd)))
+        if per_stage:
+            plant.contact(q4, qd4)
+            a4 = plant.acceleration_after_contact(t + dt, q4, qd4, control(t + dt, q4, qd4))
+        else:
+            a4 = acc(t + dt, q4, qd4, tau)
+        q = q + sixth * (qd + 2.0 * qd2 + 2.0 * qd3 + qd4)
+        qd = qd + sixth * (a1 + 2.0 * a2 + 2.0 * a3 + a4)
+        speed = float(np.abs(qd).max())
         if not (math.isfinite(speed) and np.isfinite(q).all()):
             status, reason, diverged_at = "diverged", "non-finite state", t + dt
             break

@@ -14,6 +14,11 @@ from typing import Protocol
 import numpy as np
 import pinocchio as pin
 
+try:  # numpy's own gufunc behind linalg.solve, without its per-call Python checks (~4x faster at n ≤ 6)
+    from numpy.linalg._umath_linalg import solve1 as _solve
+except ImportError:  # pragma: no cover - other numpy layouts
+    _solve = np.linalg.solve
+
 
 class Controller(Protocol):
     name: str
@@ -75,19 +80,18 @@ class TaskSpaceModel:
 
     def to_task_vector(self, a: np.ndarray) -> np.ndarray:
         """Task coordinates (task frame) → the robot's task vector (world axes)."""
+        if self.m == 3:
+            return self._frame @ a
         out = np.empty(self.m)
         out[:3] = self._frame @ a[:3]
-        if self.m == 5:
-            out[3:] = a[3:]
-        elif self.m == 6:
-            out[3:] = self._frame @ a[3:]
+        out[3:] = a[3:] if self.m == 5 else self._frame @ a[3:]
         return out
 
     def torque(self, accel_task: np.ndarray, force: np.ndarray) -> np.ndarray:
         """τ for the task acceleration command ``accel_task`` (task coordinates) and measured force."""
         model, q, qd = self.model, self.q, self.qd
         a = self.to_task_vector(accel_task) - self.bias
-        joint_acc = np.linalg.solve(self.jac, a)
+        joint_acc = _solve(self.jac, a)
         tau = pin.rnea(model.model, model.data, q, qd, joint_acc)
         if model.friction_modelled:
             tau = tau - model.friction_torque(qd)

@@ -87,8 +87,11 @@ class Robot:
         links = spec.links[: self.n]
         self._gear_abs = np.array([abs(link.gear_ratio) for link in links])
         self._viscous_link = np.array([link.viscous for link in links]) * self._gear_abs**2
-        self._coulomb_pos_link = np.array([link.coulomb_pos for link in links]) * self._gear_abs
-        self._coulomb_neg_link = np.array([link.coulomb_neg for link in links]) * self._gear_abs
+        coulomb_pos = np.array([link.coulomb_pos for link in links]) * self._gear_abs
+        coulomb_neg = np.array([link.coulomb_neg for link in links]) * self._gear_abs
+        # Tc(σ) = Tc+ σ for σ > 0 and −Tc− σ for σ < 0 equals a σ + b |σ| (one branch-free expression).
+        self._coulomb_odd = 0.5 * (coulomb_pos - coulomb_neg)
+        self._coulomb_even = 0.5 * (coulomb_pos + coulomb_neg)
         self.coulomb_smoothing = float(spec.coulomb_smoothing)
         self.q_lower = self.model.lowerPositionLimit.copy()
         self.q_upper = self.model.upperPositionLimit.copy()
@@ -121,11 +124,10 @@ class Robot:
         if not self.friction_modelled:
             return self._zeros.copy()
         if self.coulomb_smoothing > 0.0:
-            sgn = np.tanh(qd / self.coulomb_smoothing)
+            sgn = np.tanh(qd * (1.0 / self.coulomb_smoothing))
         else:
             sgn = np.sign(qd)
-        coulomb = np.where(sgn > 0.0, self._coulomb_pos_link * sgn, -self._coulomb_neg_link * sgn)
-        return -(self._viscous_link * qd + coulomb)
+        return -(self._viscous_link * qd + self._coulomb_odd * sgn + self._coulomb_even * np.abs(sgn))
 
     def mass_matrix(self, q: np.ndarray) -> np.ndarray:
         """M(q) including rotor inertia (armature), symmetrized (crba fills the upper triangle)."""
@@ -188,23 +190,20 @@ class Robot:
         p : (3,) tool position; R : (3, 3) tool rotation;
         J : (m, n) task Jacobian; Jdot_qd : (m,) task acceleration at q̈ = 0; xdot : (m,) task velocity.
         """
-        self.update_kinematics(q, qd)
-        placement = self.data.oMf[self.tool_frame]
-        p = placement.translation.copy()
-        rotation = placement.rotation.copy()
-        jac6 = self.frame_jacobian_cached(q)
-        acc = pin.getFrameClassicalAcceleration(self.model, self.data, self.tool_frame,
-                                                pin.LOCAL_WORLD_ALIGNED)
-        bias6 = np.concatenate([acc.linear, acc.angular])
+        model, data, frame = self.model, self.data, self.tool_frame
+        pin.forwardKinematics(model, data, q, qd, self._zeros)
+        jac6 = pin.computeFrameJacobian(model, data, q, frame, pin.LOCAL_WORLD_ALIGNED)
+        placement = data.oMf[frame]
+        p, rotation = placement.translation, placement.rotation
+        acc = pin.getFrameClassicalAcceleration(model, data, frame, pin.LOCAL_WORLD_ALIGNED)
         if self.task_dim == 3:
-            jac, bias = jac6[:3], bias6[:3]
+            jac, bias = jac6[:3], acc.linear
         elif self.task_dim == 5:
-            project = np.zeros((5, 6))
-            project[:3, :3] = np.eye(3)
-            project[3:, 3:] = rotation[:, :2].T
-            jac, bias = project @ jac6, project @ bias6
+            tilt = rotation[:, :2].T
+            jac = np.vstack([jac6[:3], tilt @ jac6[3:]])
+            bias = np.concatenate([acc.linear, tilt @ acc.angular])
         else:
-            jac, bias = jac6, bias6
+            jac, bias = jac6, np.concatenate([acc.linear, acc.angular])
         return p, rotation, jac, bias, jac @ qd
 
     def task_dynamics(self, q: np.ndarray, qd: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

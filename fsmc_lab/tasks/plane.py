@@ -80,31 +80,28 @@ class PlaneTask:
         ref.rotation[:] = np.array([[0.0, 0.0, 1.0], [0.0, 1.0, 0.0], [-1.0, 0.0, 0.0]])
         return ref
 
-    def path(self, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Tangential path point, velocity and acceleration in (y, z)."""
+    def path(self, t: float) -> tuple[tuple, tuple, tuple]:
+        """Tangential path point, velocity and acceleration in (y, z), m, m/s, m/s²."""
         s, ds, dds = cycloid(t / self.duration)
         theta = 2 * math.pi * s
         dtheta = 2 * math.pi * ds / self.duration
         ddtheta = 2 * math.pi * dds / self.duration**2
         c, sn = math.cos(theta), math.sin(theta)
         r = self.radius
-        pos = np.array([self.center[0] + r * c, self.center[1] + r * sn])
-        vel = np.array([-r * sn * dtheta, r * c * dtheta])
-        acc = np.array([-r * c * dtheta**2 - r * sn * ddtheta, -r * sn * dtheta**2 + r * c * ddtheta])
-        return pos, vel, acc
+        return ((self.center[0] + r * c, self.center[1] + r * sn),
+                (-r * sn * dtheta, r * c * dtheta),
+                (-r * c * dtheta**2 - r * sn * ddtheta, -r * sn * dtheta**2 + r * c * ddtheta))
 
     def update_reference(self, ref: Reference, t: float, tool_position=None, measured_force=None) -> None:
         f_d, df_d, ddf_d = force_ramp_hold_release(t, self.force_peak, self.force_rise,
-                                            self.force_release_start, self.force_release)
-        pos, vel, acc = self.path(t)
+                                                   self.force_release_start, self.force_release)
+        (y, z), (vy, vz), (ay, az) = self.path(t)
         ref.force, ref.force_rate = f_d, df_d
+        inv_ke = 1.0 / ref.ke_nominal
         # Implicit force control: x_d1 = x_c1 + f_d / k̂_e (M99 §2).
-        ref.position[0] = ref.surface_point[0] + f_d / ref.ke_nominal
-        ref.velocity[0] = df_d / ref.ke_nominal
-        ref.acceleration[0] = ddf_d / ref.ke_nominal
-        ref.position[1:] = pos
-        ref.velocity[1:] = vel
-        ref.acceleration[1:] = acc
+        ref.position[:] = (ref.surface_point[0] + f_d * inv_ke, y, z)
+        ref.velocity[:] = (df_d * inv_ke, vy, vz)
+        ref.acceleration[:] = (ddf_d * inv_ke, ay, az)
         ref.phase = min(t / self.duration, 1.0)
 
     def initial_state(self, robot) -> tuple[np.ndarray, np.ndarray]:

@@ -1,0 +1,79 @@
+"""Closed-loop simulation cost against a bare plant RK4 loop, per robot (same process, side by side).
+
+    python benchmarks/bench_sim.py [--repeat 3] [--duration 3.0]
+
+For each robot it prints microseconds per simulation step of
+- the bare plant loop: fixed-step RK4 with four ``pinocchio.aba`` calls per step and nothing else;
+- the closed loop: ``fsmc_lab.simulate`` on the plane task with ``smc`` (contact at every stage,
+  friction, controller at 2 kHz, logging);
+their ratio (target ≤ 3) and the real-time factor of the closed loop, plus the cost of each
+controller family on the 3-link arm. Best of ``--repeat`` runs (least disturbed by other load).
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+
+import numpy as np
+import pinocchio as pin
+
+from fsmc_lab.controllers import make_controller
+from fsmc_lab.robots import load_robot
+from fsmc_lab.sim import SimConfig, simulate
+from fsmc_lab.tasks import make_task
+from fsmc_lab.uncertainty import make_uncertainty
+
+
+def bare_plant_us_per_step(robot, q0: np.ndarray, n_steps: int, dt: float) -> float:
+    model, data = robot.model, robot.data
+    q, qd, tau = q0.copy(), np.zeros(robot.n), np.zeros(robot.n)
+    half, sixth = 0.5 * dt, dt / 6.0
+    start = time.perf_counter()
+    for _ in range(n_steps):
+        a1 = pin.aba(model, data, q, qd, tau).copy()
+        q2, qd2 = q + half * qd, qd + half * a1
+        a2 = pin.aba(model, data, q2, qd2, tau).copy()
+        q3, qd3 = q + half * qd2, qd + half * a2
+        a3 = pin.aba(model, data, q3, qd3, tau).copy()
+        q4, qd4 = q + dt * qd3, qd + dt * a3
+        a4 = pin.aba(model, data, q4, qd4, tau).copy()
+        q = q + sixth * (qd + 2.0 * qd2 + 2.0 * qd3 + qd4)
+        qd = qd + sixth * (a1 + 2.0 * a2 + 2.0 * a3 + a4)
+    return (time.perf_counter() - start) / n_steps * 1e6
+
+
+def closed_loop(robot_name: str, controller: str, duration: float):
+    robot = load_robot(robot_name)
+    task = make_task("plane", duration=duration)
+    uncertainty = make_uncertainty("mass30")
+    ctrl = make_controller(controller, robot, uncertainty, task=task)
+    result = simulate(robot, task, ctrl, uncertainty, SimConfig())
+    steps = result.metrics["simulated_time"] / 0.5e-3
+    return result.metrics["wall_time_s"] / steps * 1e6, result.metrics["real_time_factor"], \
+        result.metrics["wall_time_s"], robot, task
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--repeat", type=int, default=3)
+    parser.add_argument("--duration", type=float, default=3.0)
+    args = parser.parse_args()
+    print(f"plane task, {args.duration} s at dt = 0.5 ms, controller 2 kHz, best of {args.repeat}")
+    print(f"{'robot':<15} {'bare plant µs/step':>19} {'closed loop µs/step':>20} {'ratio':>6} "
+          f"{'wall s':>7} {'real-time factor':>17}")
+    for robot_name in ("puma560_3link", "arm5dof", "puma560"):
+        runs = [closed_loop(robot_name, "smc", args.duration) for _ in range(args.repeat)]
+        us, rtf, wall, robot, task = min(runs, key=lambda r: r[0])
+        q0, _ = task.initial_state(robot)
+        n_steps = int(round(args.duration / 0.5e-3))
+        bare = min(bare_plant_us_per_step(robot, q0, n_steps, 0.5e-3) for _ in range(args.repeat))
+        print(f"{robot_name:<15} {bare:>19.1f} {us:>20.1f} {us / bare:>6.2f} {wall:>7.3f} {rtf:>17.1f}")
+    print("\ncontroller cost on puma560_3link (closed loop µs/step):")
+    for controller in ("smc", "fsmc1", "fsmc2"):
+        us = min(closed_loop("puma560_3link", controller, args.duration)[0] for _ in range(args.repeat))
+        print(f"  {controller:<8} {us:8.1f}")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,71 @@
+"""M99 reproduction: the published ordering SMC > FSMC1 > FSMC2 of the force SSE (plane task, 30 % mass
+and inertia error), FSMC1/SMC near the published 0.81, and FSMC2/SMC falling with the d gain G_d."""
+
+from __future__ import annotations
+
+import pytest
+
+from fsmc_lab.controllers import make_controller
+from fsmc_lab.robots import load_robot
+from fsmc_lab.sim import SimConfig, simulate
+from fsmc_lab.tasks import make_task
+from fsmc_lab.uncertainty import make_uncertainty
+
+PUBLISHED = {"smc": 143.8, "fsmc1": 116.5, "fsmc2": 61.32}
+
+
+def force_sse(controller: str, seed: int = 0, sim: SimConfig | None = None, **params) -> dict:
+    robot = load_robot("puma560_3link")
+    task = make_task("plane")
+    uncertainty = make_uncertainty("mass30", seed=seed)
+    ctrl = make_controller(controller, robot, uncertainty, task=task, **params)
+    result = simulate(robot, task, ctrl, uncertainty, sim or SimConfig())
+    assert result.status == "ok"
+    assert result.metrics["time_out_of_contact"] == 0.0
+    return result.metrics
+
+
+@pytest.fixture(scope="module")
+def defaults() -> dict:
+    return {name: force_sse(name) for name in PUBLISHED}
+
+
+def test_published_ordering_smc_fsmc1_fsmc2_on_defaults(defaults):
+    sse = {name: m["force_sse"] for name, m in defaults.items()}
+    print("force SSE (ours vs M99):", {n: (round(v, 2), PUBLISHED[n]) for n, v in sse.items()})
+    assert sse["smc"] > sse["fsmc1"] > sse["fsmc2"]
+    assert sse["smc"] > 0 and defaults["smc"]["force_sse_samples"] == 3001
+
+
+def test_fsmc1_over_smc_is_near_the_published_081(defaults):
+    ratio = defaults["fsmc1"]["force_sse"] / defaults["smc"]["force_sse"]
+    # 0.81 = 0.9²: F1's slope at the origin is 1/0.9 (SPEC §6.3); the error is quasi-static.
+    assert ratio == pytest.approx(0.81, abs=0.03)
+
+
+def test_fsmc2_moves_the_torque_more_than_smc(defaults):
+    # The paper's "chattering free" claim does not hold for the reconstructed table (SPEC §6.3).
+    assert defaults["fsmc2"]["chattering_index"] > 5 * defaults["smc"]["chattering_index"]
+
+
+@pytest.mark.parametrize("seed", [1, 2, 3])
+def test_published_ordering_holds_across_perturbation_draws(seed):
+    sse = {name: force_sse(name, seed=seed)["force_sse"] for name in PUBLISHED}
+    assert sse["smc"] > sse["fsmc1"] > sse["fsmc2"]
+
+
+def test_fsmc2_ratio_falls_with_the_d_gain_and_reaches_the_published_043_near_gd_2(defaults):
+    smc = defaults["smc"]["force_sse"]
+    ratios = [force_sse("fsmc2", d_gain=gd)["force_sse"] / smc for gd in (1.0, 2.0, 3.0)]
+    assert ratios[0] > ratios[1] > ratios[2]
+    assert ratios[1] == pytest.approx(0.43, abs=0.06)
+
+
+def test_zoh_at_1khz_breaks_the_ordering_and_per_stage_restores_it():
+    # SPEC §4: K_d T ≈ 2.2 at 1 kHz is past the ZOH stability limit of 2.
+    zoh = SimConfig(dt=0.5e-3, control_period=1e-3)
+    sse = {name: force_sse(name, sim=zoh)["force_sse"] for name in ("smc", "fsmc2")}
+    assert sse["fsmc2"] > sse["smc"]
+    per_stage = SimConfig(dt=1e-3, control_period=1e-3, control_mode="per_stage")
+    sse = {name: force_sse(name, sim=per_stage)["force_sse"] for name in ("smc", "fsmc2")}
+    assert sse["smc"] > sse["fsmc2"]
