@@ -1,0 +1,912 @@
+"""Run directories → a pandas table → a Markdown report with PNG plots (SPEC §8–9).
+
+A run directory is what ``fsmc_lab.runs`` writes: ``.hydra/config.yaml`` and ``.hydra/overrides.yaml``
+(Hydra), ``run.json`` (provenance), ``timeseries.parquet`` and, written last, ``metrics.json``. A run
+without ``metrics.json`` is *incomplete* (still running, killed or crashed): it is listed, never fatal.
+A sweep directory (Hydra multirun) holds numbered run directories.
+
+:func:`load_runs` gives one row per run: the overrides as columns (Hydra's own override grammar, so
+``uncertainty.scale=0.3`` is the float 0.3 and ``sim.dt=1e-4`` the float 1e-4, as Hydra composed them),
+the config-group names, the status and every metric. :func:`write_report` turns that table into Markdown:
+a summary grouped by what varies (median and range over perturbation draws), the published figures of
+:data:`PUBLISHED` beside ours with the paper's ordering checked (SPEC §9), the diverged and incomplete
+runs, and matplotlib plots (M99 Figs. 4–6 style force traces, force error, SSE ratio against a swept
+gain, chattering against SSE). The plots use :class:`matplotlib.figure.Figure` directly, so writing a
+report from a notebook does not change its plotting backend.
+
+Example (from a notebook or a script)::
+
+    from fsmc_lab.report import load_runs, write_report
+    df = load_runs(["multirun/2025-01-01/12-00-00-000000"])
+    df[df.attrs["varying"] + ["status", "force_sse", "chattering_index"]]
+    write_report(df, Path("reports/m99.md"), experiment="marques1999")
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import re
+from collections.abc import Iterable, Mapping
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import yaml
+
+#: Published figures the report prints beside ours (SPEC §9). ``by`` names the column that selects the
+#: rows (the controller), ``reference`` the row the ratios are taken to; the published ordering is the
+#: descending order of ``values``.
+PUBLISHED: dict[str, dict] = {
+    "marques1999": {
+        "title": "Marques & Sá da Costa 1999 (IFAC), PUMA 560 3-link, plane, 30 % mass/inertia error",
+        "metric": "force_sse",
+        "unit": "N²",
+        "by": "controller",
+        "values": {"smc": 143.8, "fsmc1": 116.5, "fsmc2": 61.32},
+        "reference": "smc",
+    },
+}
+
+#: Config groups whose selected option (``<group>.name`` in the composed config) becomes a column when no
+#: override names the group.
+GROUP_KEYS = ("controller", "task", "robot", "uncertainty")
+
+#: Summary columns: metric, unit, factor from the metrics.json unit to the displayed one.
+SUMMARY_METRICS = (
+    ("force_sse", "N²", 1.0),
+    ("force_error_rms", "N", 1.0),
+    ("force_error_max", "N", 1.0),
+    ("tangential_error_rms", "mm", 1e3),  # metrics.json holds metres
+    ("chattering_index", "N·m/s", 1.0),
+    ("peak_torque", "N·m", 1.0),
+    ("time_out_of_contact", "s", 1.0),
+)
+
+#: Keys that name a perturbation draw: runs differing only in these are repeats of one setting.
+SEED_KEY = re.compile(r"(^|[._])seed$")
+
+#: Columns that are bookkeeping, not configuration or metrics.
+_BOOKKEEPING = ("run_dir", "status", "reason")
+_STATUSES = ("ok", "diverged", "incomplete")
+_MAX_LINES_PER_AXIS = 20
+_DASH = "—"
+
+
+# --------------------------------------------------------------------------------------------------
+# Finding and loading runs
+
+
+def _natural_key(path: Path) -> list:
+    """Sort key under which ``run/2`` comes before ``run/10``."""
+    parts = re.split(r"(\d+)", str(path))
+    return [int(p) if i % 2 else p for i, p in enumerate(parts)]
+
+
+def _is_run_dir(path: Path) -> bool:
+    return (path / ".hydra").is_dir() or (path / "metrics.json").is_file() or (path / "run.json").is_file()
+
+
+def _as_path_list(paths) -> list[Path]:
+    if isinstance(paths, (str, os.PathLike)):
+        return [Path(paths)]
+    return [Path(p) for p in paths]
+
+
+def find_run_dirs(paths) -> list[Path]:
+    """The run directories at or beneath ``paths``, sorted naturally (``2`` before ``10``).
+
+    paths : str, Path or iterable of them
+        Run directories, sweep directories or any parent of them.
+
+    A run directory is one holding ``.hydra/``, ``metrics.json`` or ``run.json``; the search does not
+    descend into run directories. Raises ``FileNotFoundError`` for a path that does not exist.
+    """
+    found: set[Path] = set()
+    for root in _as_path_list(paths):
+        if not root.exists():
+            raise FileNotFoundError(f"no such run or sweep directory: {root}")
+        if not root.is_dir():
+            raise FileNotFoundError(f"not a directory (expected a run or sweep directory): {root}")
+        if _is_run_dir(root):
+            found.add(root)
+            continue
+        for here, dirs, _files in os.walk(root):
+            here_path = Path(here)
+            keep = []
+            for name in dirs:
+                sub = here_path / name
+                if name.startswith("."):
+                    continue
+                if _is_run_dir(sub):
+                    found.add(sub)
+                else:
+                    keep.append(name)
+            dirs[:] = keep
+    return sorted(found, key=_natural_key)
+
+
+def _read_json(path: Path):
+    with open(path, encoding="utf-8") as fh:
+        return json.load(fh)
+
+
+def _read_yaml(path: Path):
+    with open(path, encoding="utf-8") as fh:
+        return yaml.safe_load(fh)
+
+
+def _plain(value):
+    """Hydra override values as plain Python (lists and dicts of scalars)."""
+    if value is None or isinstance(value, (bool, int, float, str)):
+        return value
+    if isinstance(value, Mapping):
+        return {str(k): _plain(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_plain(v) for v in value]
+    return str(value)
+
+
+def _parse_overrides(overrides: list) -> dict:
+    """``["+experiment=m", "uncertainty.scale=0.3"]`` → ``{"experiment": "m", "uncertainty.scale": 0.3}``.
+
+    Hydra's override parser gives the values Hydra composed (``1e-4`` is a float, which plain YAML 1.1
+    would leave a string); YAML is the fallback for anything it refuses. Deletions (``~key``) and
+    ``hydra.*`` settings are not configuration of the run and are skipped.
+    """
+    from hydra.core.override_parser.overrides_parser import OverridesParser
+
+    parser = OverridesParser.create()
+    out: dict = {}
+    for text in overrides or []:
+        text = str(text)
+        try:
+            (override,) = parser.parse_overrides([text])
+        except Exception:  # noqa: BLE001 - a malformed override must not hide the run
+            key, _, raw = text.partition("=")
+            key = key.lstrip("+~")
+            try:
+                out[key] = yaml.safe_load(raw) if raw else None
+            except yaml.YAMLError:
+                out[key] = raw
+            continue
+        if override.is_delete():
+            continue
+        key = override.key_or_group + (f"@{override.package}" if override.package else "")
+        if key.startswith("hydra.") or key == "hydra":
+            continue
+        out[key] = _plain(override.value())
+    return out
+
+
+def _load_one(run_dir: Path) -> tuple[dict, list, list, Mapping]:
+    """(row, override keys, metric keys, composed config) of one run directory."""
+    problems: list[str] = []
+
+    def attempt(path: Path, reader):
+        if not path.is_file():
+            return None
+        try:
+            return reader(path)
+        except (OSError, ValueError, yaml.YAMLError) as err:
+            problems.append(f"{path.name} unreadable ({type(err).__name__})")
+            return None
+
+    config = attempt(run_dir / ".hydra" / "config.yaml", _read_yaml)
+    config = config if isinstance(config, Mapping) else {}
+    overrides = attempt(run_dir / ".hydra" / "overrides.yaml", _read_yaml)
+    overrides = _parse_overrides(overrides if isinstance(overrides, list) else [])
+    provenance = attempt(run_dir / "run.json", _read_json)
+    provenance = provenance if isinstance(provenance, Mapping) else {}
+    metrics = attempt(run_dir / "metrics.json", _read_json)
+
+    row: dict = {"run_dir": str(run_dir)}
+    if isinstance(metrics, Mapping):
+        row["status"] = str(metrics.get("status") or "ok")
+        row["reason"] = metrics.get("reason")
+    else:
+        row["status"] = "incomplete"
+        row["reason"] = "; ".join(problems) if problems else "no metrics.json"
+    row.update(overrides)
+    for group in GROUP_KEYS:
+        section = config.get(group)
+        if group not in row and isinstance(section, Mapping) and section.get("name") is not None:
+            row[group] = section["name"]
+    if "experiment" not in row:
+        experiment = config.get("experiment") or provenance.get("experiment")
+        if experiment is not None:
+            row["experiment"] = experiment
+    metric_keys = []
+    if isinstance(metrics, Mapping):
+        for key, value in metrics.items():
+            if key in ("status", "reason"):
+                continue
+            row[key] = value
+            metric_keys.append(key)
+    return row, list(overrides), metric_keys, config
+
+
+def _config_value(config: Mapping, key: str):
+    """``uncertainty.scale`` looked up in the composed config; a group (``controller``) gives its name."""
+    node = config
+    for part in key.split("."):
+        if not isinstance(node, Mapping) or part not in node:
+            return None
+        node = node[part]
+    if isinstance(node, Mapping):
+        return node.get("name")
+    return node
+
+
+def _ordered_union(lists: Iterable[Iterable]) -> list:
+    seen: dict = {}
+    for items in lists:
+        for item in items:
+            seen.setdefault(item, None)
+    return list(seen)
+
+
+def _is_missing(value) -> bool:
+    if value is None or value is pd.NA:
+        return True
+    return isinstance(value, float) and math.isnan(value)
+
+
+def _norm(value):
+    """A hashable, comparable form of a cell (missing → None, lists → tuples)."""
+    if _is_missing(value):
+        return None
+    if isinstance(value, (list, tuple)):
+        return tuple(_norm(v) for v in value)
+    if isinstance(value, Mapping):
+        return repr(sorted(value.items()))
+    if isinstance(value, np.generic):
+        return value.item()
+    return value
+
+
+def _normed(column: pd.Series) -> list:
+    """The cells of ``column`` through :func:`_norm`, as a list (a Series would turn None back into NaN)."""
+    return [_norm(v) for v in column]
+
+
+def _varying(df: pd.DataFrame, keys: Iterable[str]) -> list[str]:
+    """Keys with more than one value among the runs that have one (a run without a config says nothing)."""
+    return [k for k in keys if k in df.columns and len(set(_normed(df[k])) - {None}) > 1]
+
+
+def load_runs(paths) -> pd.DataFrame:
+    """One row per run beneath ``paths`` (see :func:`find_run_dirs`).
+
+    Columns: ``run_dir``, ``status`` (``ok``, ``diverged`` or ``incomplete`` when there is no
+    ``metrics.json``), ``reason``; one column per override key (leading ``+``/``++`` stripped, values typed
+    as Hydra parsed them); ``controller``, ``task``, ``robot``, ``uncertainty`` from the composed config
+    when no override names them, and ``experiment``; a key that only some runs override is filled from the
+    others' composed config; then every metric (list-valued metrics stay lists).
+
+    ``df.attrs``: ``varying`` — the override keys (and config-group names) with more than one value
+    among the runs; ``override_keys`` — every configuration column; ``metric_keys`` — every metric column.
+    """
+    run_dirs = find_run_dirs(paths)
+    rows, override_lists, metric_lists, configs = [], [], [], []
+    for run_dir in run_dirs:
+        row, override_keys, metric_keys, config = _load_one(run_dir)
+        rows.append(row)
+        override_lists.append(override_keys)
+        metric_lists.append(metric_keys)
+        configs.append(config)
+    config_keys = _ordered_union(override_lists + [[g for g in (*GROUP_KEYS, "experiment")
+                                                    if any(g in r for r in rows)]])
+    for row, config in zip(rows, configs, strict=True):
+        for key in config_keys:  # a key another run overrides: this run's value is in its composed config
+            if key not in row:
+                value = _config_value(config, key)
+                if value is not None:
+                    row[key] = _plain(value)
+    metric_keys = _ordered_union(metric_lists)
+    columns = [*_BOOKKEEPING, *config_keys, *[m for m in metric_keys if m not in config_keys]]
+    df = pd.DataFrame.from_records(rows, columns=columns) if rows else pd.DataFrame(columns=columns)
+    df.attrs["override_keys"] = config_keys
+    df.attrs["metric_keys"] = metric_keys
+    df.attrs["varying"] = _varying(df, config_keys)
+    return df
+
+
+# --------------------------------------------------------------------------------------------------
+# Formatting
+
+
+def format_number(value, sig: int = 4) -> str:
+    """A number with ``sig`` significant figures, trailing zeros dropped; missing → ``—``.
+
+    143.8 → ``143.8``, 0.81015 (sig=3) → ``0.81``, 34677.04 → ``34677``, 2.5e-05 → ``2.5e-05``.
+    """
+    if _is_missing(value):
+        return _DASH
+    if isinstance(value, (bool, np.bool_)):
+        return str(bool(value))
+    if isinstance(value, (int, np.integer)):
+        return str(int(value))
+    try:
+        x = float(value)
+    except (TypeError, ValueError):
+        return str(value)
+    if math.isinf(x):
+        return "inf" if x > 0 else "−inf"
+    if x == 0:
+        return "0"
+    magnitude = math.floor(math.log10(abs(x)))
+    if magnitude >= 6 or magnitude < -3:
+        mantissa, _, exponent = f"{x:.{sig - 1}e}".partition("e")
+        mantissa = mantissa.rstrip("0").rstrip(".") if "." in mantissa else mantissa
+        return f"{mantissa}e{exponent}"
+    decimals = max(0, sig - 1 - magnitude)
+    text = f"{x:.{decimals}f}"
+    if "." in text:
+        text = text.rstrip("0").rstrip(".")
+    return text
+
+
+def _format_value(value) -> str:
+    """A configuration value as the user would have typed it."""
+    if _is_missing(value):
+        return _DASH
+    if isinstance(value, float):
+        return f"{value:.6g}"
+    if isinstance(value, (list, tuple)):
+        return "[" + ", ".join(_format_value(v) for v in value) + "]"
+    return str(value)
+
+
+def _md_table(header: list[str], rows: list[list[str]], right: Iterable[int] = ()) -> str:
+    """A GitHub Markdown table; columns in ``right`` are right-aligned."""
+    right = set(right)
+
+    def cell(text) -> str:
+        return str(text).replace("|", "\\|").replace("\n", " ")
+
+    lines = ["| " + " | ".join(cell(h) for h in header) + " |",
+             "|" + "|".join("---:" if i in right else "---" for i in range(len(header))) + "|"]
+    lines += ["| " + " | ".join(cell(c) for c in row) + " |" for row in rows]
+    return "\n".join(lines)
+
+
+def _finite(values) -> np.ndarray:
+    out = []
+    for v in values:
+        if _is_missing(v) or isinstance(v, (list, tuple, dict, str)):
+            continue
+        try:
+            out.append(float(v))
+        except (TypeError, ValueError):
+            continue
+    arr = np.asarray(out, dtype=float)
+    return arr[np.isfinite(arr)] if arr.size else arr
+
+
+def _aggregate_cell(values, factor: float = 1.0) -> str:
+    """One value as is; several as ``median (min–max)``."""
+    arr = _finite(values) * factor
+    if arr.size == 0:
+        return _DASH
+    if arr.size == 1:
+        return format_number(arr[0])
+    low, high = format_number(arr.min()), format_number(arr.max())
+    return format_number(np.median(arr)) if low == high else f"{format_number(np.median(arr))} ({low}–{high})"
+
+
+def _status_cell(statuses) -> str:
+    counts = pd.Series(list(statuses)).value_counts()
+    if len(counts) == 1:
+        return str(counts.index[0])
+    order = [s for s in _STATUSES if s in counts.index] + [s for s in counts.index if s not in _STATUSES]
+    return ", ".join(f"{counts[s]} {s}" for s in order)
+
+
+# --------------------------------------------------------------------------------------------------
+# Grouping
+
+
+def _config_keys(df: pd.DataFrame) -> list[str]:
+    keys = df.attrs.get("override_keys")
+    if keys is None:  # a table built by hand: configuration columns are the group names and dotted keys
+        metrics = set(df.attrs.get("metric_keys", ()))
+        keys = [c for c in df.columns if c not in _BOOKKEEPING and c not in metrics
+                and (c in GROUP_KEYS or c == "experiment" or "." in c)]
+    return [k for k in keys if k in df.columns]
+
+
+def _is_seed_key(key: str) -> bool:
+    return bool(SEED_KEY.search(key))
+
+
+def _groups(df: pd.DataFrame, keys: list[str]) -> list[tuple[tuple, list]]:
+    """(values, row labels) per distinct combination of ``keys``, in order of first appearance."""
+    groups: dict[tuple, list] = {}
+    for label in df.index:
+        groups.setdefault(tuple(_norm(df.at[label, k]) for k in keys), []).append(label)
+    return list(groups.items())
+
+
+def _context_combos(df: pd.DataFrame, keys: list[str]) -> list[tuple]:
+    """Distinct settings of ``keys``; a run lacking a key (e.g. ``d_gain`` for smc) fits every setting of it.
+
+    Settings with missing entries that a more specific setting covers are dropped.
+    """
+    if not keys:
+        return [()]
+    combos = [values for values, _ in _groups(df, keys)]
+
+    def covers(general, specific) -> bool:
+        return general != specific and all(g is None or g == s for g, s in zip(general, specific, strict=True))
+
+    return [c for c in combos if not any(covers(c, other) for other in combos)]
+
+
+def _match(df: pd.DataFrame, keys: list[str], combo: tuple) -> pd.Series:
+    mask = pd.Series(True, index=df.index)
+    for key, value in zip(keys, combo, strict=True):
+        fits = [v is None or v == value if value is not None else v is None for v in _normed(df[key])]
+        mask &= pd.Series(fits, index=df.index, dtype=bool)
+    return mask
+
+
+def _combo_label(keys: list[str], combo: tuple) -> str:
+    return ", ".join(f"{k} = {_format_value(v)}" for k, v in zip(keys, combo, strict=True) if v is not None)
+
+
+def _ok(df: pd.DataFrame) -> pd.DataFrame:
+    return df[df["status"] == "ok"] if "status" in df.columns else df
+
+
+# --------------------------------------------------------------------------------------------------
+# Published vs ours
+
+
+def _median(values) -> float:
+    arr = _finite(values)
+    return float(np.median(arr)) if arr.size else float("nan")
+
+
+def _ordering_holds(values: Mapping[str, float], order: list[str]) -> bool | None:
+    """Whether ``values`` are strictly descending along ``order``; None when a value is missing."""
+    numbers = [values.get(name, float("nan")) for name in order]
+    if any(not math.isfinite(v) for v in numbers):
+        return None
+    return all(a > b for a, b in zip(numbers[:-1], numbers[1:], strict=True))
+
+
+def compare_published(df: pd.DataFrame, experiment: str) -> list[dict]:
+    """The published figures of ``experiment`` beside ours, one block per setting of the other varying keys.
+
+    Each block: ``setting`` (label), ``rows`` (``name``, ``published``, ``ours`` = median over the ok runs,
+    ``n_ok``, ``n_runs``, ``published_ratio``, ``ours_ratio``), ``order`` (published descending order),
+    ``ours_order``, ``holds`` (True/False/None) and ``per_draw`` ((holds, checked, seed keys) or None).
+    """
+    entry = PUBLISHED[experiment]
+    by, metric, reference = entry["by"], entry["metric"], entry["reference"]
+    if by not in df.columns or metric not in df.columns:
+        return []
+    if "experiment" in df.columns:
+        df = df[df["experiment"].map(lambda v: _norm(v) in (experiment, None))]
+    varying = _varying(df, _config_keys(df))
+    seed_keys = [k for k in varying if _is_seed_key(k)]
+    context = [k for k in varying if k != by and not _is_seed_key(k)]
+    published = entry["values"]
+    order = sorted(published, key=lambda name: -published[name])
+    ours_names = [n for n in dict.fromkeys(_normed(df[by])) if n is not None and n not in published]
+    blocks = []
+    for combo in _context_combos(df, context):
+        sub = df[_match(df, context, combo)]
+        ok = _ok(sub)
+        ours = {name: _median(ok.loc[ok[by] == name, metric]) for name in [*order, *ours_names]}
+        ref_pub, ref_ours = published.get(reference, float("nan")), ours.get(reference, float("nan"))
+        rows = []
+        for name in [*order, *ours_names]:
+            pub = published.get(name, float("nan"))
+            rows.append({
+                "name": name, "published": pub, "ours": ours[name],
+                "n_ok": int((ok[by] == name).sum()), "n_runs": int((sub[by] == name).sum()),
+                "published_ratio": pub / ref_pub if ref_pub else float("nan"),
+                "ours_ratio": ours[name] / ref_ours if ref_ours else float("nan"),
+            })
+        per_draw = None
+        if seed_keys:
+            checked = held = 0
+            for _values, labels in _groups(ok, seed_keys):
+                draw = ok.loc[labels]
+                verdict = _ordering_holds({n: _median(draw.loc[draw[by] == n, metric]) for n in order}, order)
+                if verdict is not None:
+                    checked += 1
+                    held += verdict
+            per_draw = (held, checked, seed_keys)
+        ours_known = [n for n in order if math.isfinite(ours[n])]
+        blocks.append({
+            "setting": _combo_label(context, combo), "rows": rows, "order": order,
+            "ours_order": sorted(ours_known, key=lambda n: -ours[n]),
+            "holds": _ordering_holds(ours, order), "per_draw": per_draw,
+        })
+    return blocks
+
+
+def _published_section(df: pd.DataFrame, experiment: str) -> str:
+    entry = PUBLISHED[experiment]
+    by, metric, unit, reference = entry["by"], entry["metric"], entry["unit"], entry["reference"]
+    lines = [f"## Published vs ours: {entry['title']}", ""]
+    blocks = compare_published(df, experiment)
+    if not blocks:
+        lines.append(f"No `{by}` / `{metric}` columns in these runs: nothing to compare.")
+        return "\n".join(lines)
+    lines.append(f"{metric} [{unit}]; ours = median over the ok runs of each {by} (n ok / n runs).")
+    for block in blocks:
+        lines.append("")
+        if block["setting"]:
+            lines += [f"**{block['setting']}**", ""]
+        rows = [[r["name"], format_number(r["published"]), format_number(r["ours"]), f"{r['n_ok']}/{r['n_runs']}",
+                 format_number(r["published_ratio"], 3), format_number(r["ours_ratio"], 3)]
+                for r in block["rows"]]
+        header = [by, f"published {metric}", f"ours {metric}", "n",
+                  f"published/{reference}", f"ours/{reference}"]
+        lines += [_md_table(header, rows, right=range(1, 6)), ""]
+        published_order = " > ".join(block["order"])
+        if block["holds"] is None:
+            missing = [r["name"] for r in block["rows"] if r["name"] in block["order"] and
+                       not math.isfinite(r["ours"])]
+            lines.append(f"- Published ordering {published_order}: cannot be checked "
+                         f"(no ok runs of {', '.join(missing)}).")
+        elif block["holds"]:
+            lines.append(f"- Published ordering {published_order}: **holds** in ours.")
+        else:
+            lines.append(f"- Published ordering {published_order}: **does not hold** in ours "
+                         f"(ours: {' > '.join(block['ours_order'])}).")
+        if block["per_draw"] is not None:
+            held, checked, seed_keys = block["per_draw"]
+            lines.append(f"- Per perturbation draw ({', '.join(seed_keys)}): holds in {held} of {checked}.")
+    return "\n".join(lines)
+
+
+# --------------------------------------------------------------------------------------------------
+# Sections
+
+
+def _summary_section(df: pd.DataFrame, group_keys: list[str]) -> str:
+    ok = _ok(df)
+    metrics = [(m, unit, factor) for m, unit, factor in SUMMARY_METRICS
+               if m in df.columns and _finite(df[m]).size]
+    sse_note, sse_column = "", False
+    if "force_sse" in df.columns and "force_sse_samples" in df.columns:
+        periods = ok["force_sse_sample_period"] if "force_sse_sample_period" in ok.columns else [None] * len(ok)
+        pairs = {(_norm(a), _norm(b)) for a, b in zip(ok["force_sse_samples"], periods, strict=True)}
+        pairs.discard((None, None))
+        if len(pairs) == 1:
+            samples, period = next(iter(pairs))
+            sse_note = f" ({format_number(samples)} samples" + (
+                f", {format_number(period * 1e3)} ms)" if period is not None else ")")
+        elif pairs:
+            sse_column = True
+    header = [*group_keys, "n", "status"]
+    for metric, unit, _ in metrics:
+        header.append(f"{metric} [{unit}]" + (sse_note if metric == "force_sse" else ""))
+        if metric == "force_sse" and sse_column:
+            header.append("SSE samples")
+    rows = []
+    for values, labels in _groups(df, group_keys):
+        group = df.loc[labels]
+        group_ok = _ok(group)
+        row = [_format_value(v) for v in values] + [str(len(labels)), _status_cell(group["status"])]
+        for metric, _, factor in metrics:
+            row.append(_aggregate_cell(group_ok[metric], factor))
+            if metric == "force_sse" and sse_column:
+                row.append(_aggregate_cell(group_ok["force_sse_samples"]))
+        rows.append(row)
+    text = ["## Summary", "",
+            _md_table(header, rows, right=[len(group_keys), *range(len(group_keys) + 2, len(header))]), "",
+            "Metrics over each row's ok runs; several runs → median (min–max)."
+            + (" Chattering index = total variation of τ per second (SPEC §8)."
+               if any(m == "chattering_index" for m, _, _ in metrics) else "")]
+    return "\n".join(text)
+
+
+def _list_metrics_section(df: pd.DataFrame, group_keys: list[str]) -> str:
+    metric_keys = df.attrs.get("metric_keys") or [c for c in df.columns if c not in _BOOKKEEPING]
+    list_metrics = [m for m in metric_keys if m in df.columns
+                    and any(isinstance(v, (list, tuple)) for v in df[m])]
+    if not list_metrics:
+        return ""
+    rows = []
+    for values, labels in _groups(df, group_keys):
+        group_ok = _ok(df.loc[labels])
+        row = [_format_value(v) for v in values]
+        for metric in list_metrics:
+            series = [v for v in group_ok[metric] if isinstance(v, (list, tuple))]
+            lengths = {len(v) for v in series}
+            if not series or len(lengths) != 1:
+                row.append(_DASH)
+                continue
+            medians = np.nanmedian(np.asarray(series, dtype=float), axis=0)
+            row.append("[" + ", ".join(format_number(x) for x in medians) + "]")
+        rows.append(row)
+    return "\n".join(["## Per-period and per-lap metrics", "",
+                      _md_table([*group_keys, *list_metrics], rows), "",
+                      "Element-wise median over each row's ok runs."])
+
+
+def _display_dir(run_dir: str, root: Path | None) -> str:
+    if root is None:
+        return run_dir
+    try:
+        return Path(run_dir).relative_to(root).as_posix()
+    except ValueError:
+        return run_dir
+
+
+def _failures_section(df: pd.DataFrame, label_keys: list[str], root: Path | None) -> str:
+    lines = []
+    diverged = df[df["status"] == "diverged"]
+    if len(diverged):
+        rows = [[_display_dir(r["run_dir"], root), *[_format_value(r.get(k)) for k in label_keys],
+                 format_number(r.get("diverged_at")), _format_value(r.get("reason"))]
+                for _, r in diverged.iterrows()]
+        lines += ["## Diverged runs", "",
+                  _md_table(["run", *label_keys, "diverged at [s]", "reason"], rows,
+                            right=[len(label_keys) + 1]), ""]
+    incomplete = df[df["status"] == "incomplete"]
+    if len(incomplete):
+        rows = []
+        for _, r in incomplete.iterrows():
+            run_dir = Path(r["run_dir"])
+            present = [n for n in ("run.json", "timeseries.parquet", "recording.rrd") if (run_dir / n).exists()]
+            rows.append([_display_dir(r["run_dir"], root), *[_format_value(r.get(k)) for k in label_keys],
+                         _format_value(r.get("reason")), ", ".join(present) or _DASH])
+        lines += ["## Incomplete runs", "",
+                  _md_table(["run", *label_keys, "why", "files present"], rows), "",
+                  "No metrics.json: the run is still going, was killed, or crashed before writing it.", ""]
+    return "\n".join(lines).rstrip()
+
+
+# --------------------------------------------------------------------------------------------------
+# Plots
+
+
+def _read_timeseries(run_dir: str, columns: list[str]) -> pd.DataFrame | None:
+    path = Path(run_dir) / "timeseries.parquet"
+    if not path.is_file():
+        return None
+    try:
+        import pyarrow.parquet as pq
+
+        available = set(pq.read_schema(path).names)
+        wanted = [c for c in columns if c in available]
+        if "t" not in wanted:
+            return None
+        return pd.read_parquet(path, columns=wanted)
+    except Exception:  # noqa: BLE001 - a damaged time series loses its plot line, not the report
+        return None
+
+
+def _new_figure(n_axes: int, height_per_axis: float = 2.3):
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=(8.0, 1.0 + height_per_axis * n_axes), layout="constrained")
+    axes = fig.subplots(n_axes, 1, sharex=True, squeeze=False)[:, 0]
+    return fig, list(axes)
+
+
+def _save(fig, path: Path) -> None:
+    fig.savefig(path, dpi=110, metadata={"Software": None})  # no version stamp: reruns give equal files
+
+
+def _line_label(row: pd.Series, keys: list[str]) -> str:
+    label = ", ".join(f"{k.rsplit('.', 1)[-1]}={_format_value(row.get(k))}" for k in keys
+                      if not _is_missing(row.get(k))) or Path(row["run_dir"]).name
+    return label + (" (diverged)" if row.get("status") == "diverged" else "")
+
+
+def _trace_plots(df: pd.DataFrame, by: str | None, label_keys: list[str], plots_dir: Path) -> list[tuple]:
+    """(a) f_n and f_d vs t, (b) f_n − f_d vs t: one subplot per value of ``by``, one line per run."""
+    runs = df[df["status"] != "incomplete"]
+    series = {}
+    for label, row in runs.iterrows():
+        ts = _read_timeseries(row["run_dir"], ["t", "f_n", "f_d", "f_err"])
+        if ts is not None and "f_n" in ts.columns:
+            series[label] = ts
+    if not series:
+        return []
+    runs = runs.loc[list(series)]
+    panels = _groups(runs, [by]) if by else [((None,), list(runs.index))]
+    overlay = len(panels) <= 3 and all(len(labels) == 1 for _, labels in panels)
+    made = []
+    for name, what in (("force", "normal force"), ("force_error", "force error")):
+        fig, axes = _new_figure(1 if overlay else len(panels))
+        for i, ((value,), labels) in enumerate(panels):
+            ax = axes[0] if overlay else axes[i]
+            for j, label in enumerate(labels[:_MAX_LINES_PER_AXIS]):
+                ts, row = series[label], runs.loc[label]
+                line_label = str(value) if overlay else _line_label(row, label_keys)
+                if name == "force":
+                    ax.plot(ts["t"], ts["f_n"], lw=0.9, label=line_label)
+                    if "f_d" in ts.columns and (j == 0 and (not overlay or i == 0)):
+                        ax.plot(ts["t"], ts["f_d"], "k--", lw=0.9, label="f_d")
+                else:
+                    err = ts["f_err"] if "f_err" in ts.columns else ts["f_n"] - ts.get("f_d", 0.0)
+                    ax.plot(ts["t"], err, lw=0.9, label=line_label)
+            ax.set_ylabel("f_n [N]" if name == "force" else "f_n − f_d [N]")
+            if not overlay and value is not None:
+                ax.set_title(f"{by} = {value}" + (f" (first {_MAX_LINES_PER_AXIS} of {len(labels)} runs)"
+                                                  if len(labels) > _MAX_LINES_PER_AXIS else ""), fontsize=9)
+            if name == "force_error":
+                ax.axhline(0.0, color="k", lw=0.5)
+            if len(ax.get_lines()) <= 10:
+                ax.legend(fontsize=7, loc="best")
+            ax.grid(alpha=0.3)
+        axes[-1].set_xlabel("t [s]")
+        path = plots_dir / f"{name}.png"
+        _save(fig, path)
+        made.append((what + (f" per {by}" if by and not overlay else ""), path))
+    return made
+
+
+def _ratio_plots(df: pd.DataFrame, by: str, reference: str, metric: str, entry: dict | None,
+                 context: list[str], plots_dir: Path) -> list[tuple]:
+    """(c) ours metric ratio to ``reference`` against each numeric swept key (e.g. ``controller.d_gain``)."""
+    ok = _ok(df)
+    made = []
+    for key in context:
+        values = sorted({v for v in _normed(ok[key]) if isinstance(v, (int, float)) and not isinstance(v, bool)})
+        if len(values) < 2:
+            continue
+        names = [n for n in dict.fromkeys(_normed(ok[by])) if n is not None and n != reference
+                 and any(v is not None for v in _normed(ok.loc[ok[by] == n, key]))]
+        if not names:
+            continue
+        fig, (ax,) = _new_figure(1, 3.2)
+        for name in names:
+            ratios = []
+            for x in values:
+                here = ok[_match(ok, [key], (x,))]
+                ref = _median(here.loc[here[by] == reference, metric])
+                ratios.append(_median(here.loc[here[by] == name, metric]) / ref if ref else float("nan"))
+            (line,) = ax.plot(values, ratios, "o-", label=f"ours {name}/{reference}")
+            if entry and name in entry["values"] and reference in entry["values"]:
+                ax.axhline(entry["values"][name] / entry["values"][reference], color=line.get_color(), ls="--",
+                           lw=0.9, label=f"published {name}/{reference}")
+        ax.set_xlabel(key)
+        ax.set_ylabel(f"{metric} / {metric}({reference})")
+        ax.set_title(f"{metric} ratio to {reference} against {key} (median over the other settings)", fontsize=9)
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7)
+        path = plots_dir / f"ratio_vs_{re.sub(r'[^A-Za-z0-9_.-]', '_', key)}.png"
+        _save(fig, path)
+        made.append((f"{metric} ratio to {reference} against {key}", path))
+    return made
+
+
+def _scatter_plot(df: pd.DataFrame, by: str | None, entry: dict | None, plots_dir: Path) -> list[tuple]:
+    """(d) chattering index against force SSE, one colour per ``by`` value, published SSE as verticals."""
+    if "chattering_index" not in df.columns or "force_sse" not in df.columns:
+        return []
+    ok = _ok(df)
+    ok = ok[ok["chattering_index"].map(lambda v: _finite([v]).size > 0)
+            & ok["force_sse"].map(lambda v: _finite([v]).size > 0)]
+    if ok.empty:
+        return []
+    fig, (ax,) = _new_figure(1, 3.6)
+    panels = _groups(ok, [by]) if by else [((None,), list(ok.index))]
+    for (value,), labels in panels:
+        group = ok.loc[labels]
+        points = ax.scatter(group["force_sse"].astype(float), group["chattering_index"].astype(float),
+                            label=str(value) if value is not None else "runs", s=22)
+        if entry and value in entry["values"]:
+            ax.axvline(entry["values"][value], color=points.get_facecolor()[0], ls=":", lw=1.0)
+    for column, setter in (("force_sse", ax.set_xscale), ("chattering_index", ax.set_yscale)):
+        arr = ok[column].astype(float).to_numpy()
+        if (arr > 0).all() and arr.max() > 10 * arr.min():
+            setter("log")
+    ax.set_xlabel("force_sse [N²]" + ("  (dotted: published)" if entry else ""))
+    ax.set_ylabel("chattering_index [N·m/s]")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7)
+    path = plots_dir / "chattering_vs_sse.png"
+    _save(fig, path)
+    return [("chattering index against force SSE", path)]
+
+
+# --------------------------------------------------------------------------------------------------
+# The report
+
+
+def _experiments(df: pd.DataFrame, experiment: str | None) -> list[str]:
+    if experiment is not None:
+        return [experiment] if experiment in PUBLISHED else []
+    if "experiment" not in df.columns:
+        return []
+    return [e for e in dict.fromkeys(_normed(df["experiment"])) if isinstance(e, str) and e in PUBLISHED]
+
+
+def _common_root(run_dirs: list[str]) -> Path | None:
+    if not run_dirs:
+        return None
+    try:
+        root = Path(os.path.commonpath([os.path.abspath(d) for d in run_dirs]))
+    except ValueError:
+        return None
+    if str(root) in {os.path.abspath(d) for d in run_dirs}:
+        root = root.parent
+    return root
+
+
+def write_report(df_or_paths, out: Path, *, title: str | None = None, experiment: str | None = None,
+                 notes: str | None = None) -> Path:
+    """Write a Markdown report of runs to ``out`` and its PNG plots to ``<out stem>_plots/`` beside it.
+
+    df_or_paths : DataFrame or paths
+        A table from :func:`load_runs`, or the paths to give it.
+    out : Path
+        The Markdown file; its directory is created. Plot links are relative to it.
+    title : str, optional
+        Heading; default the published experiment's title, else ``fsmc-lab report``.
+    experiment : str, optional
+        Key of :data:`PUBLISHED` to compare with; default the ``experiment`` the runs name.
+    notes : str, optional
+        Markdown appended under ``## Notes``.
+
+    Returns ``out``. The text has no timestamps, so the same runs give the same report.
+    """
+    df = df_or_paths if isinstance(df_or_paths, pd.DataFrame) else load_runs(df_or_paths)
+    out = Path(out)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    plots_dir = out.parent / f"{out.stem}_plots"
+
+    config_keys = _config_keys(df)
+    varying = _varying(df, config_keys)
+    experiments = _experiments(df, experiment)
+    entry = PUBLISHED[experiments[0]] if experiments else None
+    by = entry["by"] if entry else ("controller" if "controller" in df.columns else None)
+    group_keys = ([by] if by else []) + [k for k in varying if k != by and not _is_seed_key(k)]
+    label_keys = [k for k in varying if k != by]
+    context = [k for k in varying if k != by and not _is_seed_key(k)]
+    root = _common_root(list(df["run_dir"])) if "run_dir" in df.columns else None
+
+    counts = df["status"].value_counts() if "status" in df.columns else pd.Series(dtype=int)
+    count_text = ", ".join(f"{int(counts.get(s, 0))} {s}" for s in _STATUSES)
+    others = [s for s in counts.index if s not in _STATUSES]
+    count_text += "".join(f", {int(counts[s])} {s}" for s in others)
+    heading = title or (entry["title"] if entry else "fsmc-lab report")
+    parts = [f"# {heading}", "",
+             f"{len(df)} run{'' if len(df) == 1 else 's'}: {count_text}."
+             + (f" Varying: {', '.join(f'`{k}`' for k in varying)}." if varying else "")]
+    if root is not None:
+        shown = os.path.relpath(root) if not os.path.relpath(root).startswith("..") else str(root)
+        parts.append(f"Runs under `{shown}`.")
+    if len(df):
+        parts += ["", _summary_section(df, group_keys)]
+        listed = _list_metrics_section(df, group_keys)
+        if listed:
+            parts += ["", listed]
+    for name in experiments:
+        parts += ["", _published_section(df, name)]
+    if experiment is not None and experiment not in PUBLISHED:
+        parts += ["", f"No published figures registered for experiment `{experiment}`."]
+    if len(df):
+        failures = _failures_section(df, [*([by] if by else []), *label_keys], root)
+        if failures:
+            parts += ["", failures]
+
+    plots: list[tuple] = []
+    if len(df):
+        plots_dir.mkdir(parents=True, exist_ok=True)
+        plots += _trace_plots(df, by, label_keys, plots_dir)
+        reference = entry["reference"] if entry else "smc"
+        if by and (df[by] == reference).any():
+            plots += _ratio_plots(df, by, reference, entry["metric"] if entry else "force_sse", entry,
+                                  context, plots_dir)
+        plots += _scatter_plot(df, by, entry, plots_dir)
+    if plots:
+        parts += ["", "## Plots"]
+        for caption, path in plots:
+            parts += ["", f"![{caption}]({plots_dir.name}/{path.name})"]
+    if notes:
+        parts += ["", "## Notes", "", notes.strip()]
+    out.write_text("\n".join(parts).rstrip() + "\n", encoding="utf-8")
+    return out
