@@ -13,6 +13,9 @@ record: true                 # write recording.rrd (rerun) next to the metrics
 experiment: null             # set by experiment files (+experiment=NAME)
 
 hydra:
+  callbacks:
+    fsmc_progress:             # sweep progress bar and summary table (main process)
+      _target_: fsmc_lab.cli.SweepProgress
   run:
     dir: outputs/${now:%Y-%m-%d}/${now:%H-%M-%S-%f}
   sweep:

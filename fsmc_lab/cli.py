@@ -277,6 +277,10 @@ def print_summary(rows) -> None:
 class SweepProgress(Callback):
     """Hydra callback (main process): a progress bar over finished jobs, then the summary table."""
 
+    def __getstate__(self) -> dict:
+        # Launchers pickle the callbacks with each job; the polling thread stays in the main process.
+        return {}
+
     def on_multirun_start(self, config: DictConfig, **kwargs) -> None:
         self.sweep_dir = Path(config.hydra.sweep.dir)
         self.total = int(os.environ.get("FSMC_LAB_SWEEP_JOBS", "0")) or None
@@ -323,8 +327,7 @@ def run(ctx: typer.Context,
         n_jobs = check_jobs(overrides, multirun)
         os.environ["FSMC_LAB_SWEEP_JOBS"] = str(n_jobs)
     os.environ["FSMC_LAB_COMMAND"] = json.dumps(["fsmc-lab", *sys.argv[1:]])
-    extra = ["hydra.callbacks.fsmc_progress._target_=fsmc_lab.cli.SweepProgress"] if multirun else []
-    sys.argv = ["fsmc-lab", *(["--multirun"] if multirun else []), *flags, *overrides, *extra]
+    sys.argv = ["fsmc-lab", *(["--multirun"] if multirun else []), *flags, *overrides]
     _LAST_RUN.clear()
     hydra_entry()
     if not multirun and _LAST_RUN.get("failed"):

@@ -52,9 +52,9 @@ class EllipticCylinder:
     """Elliptic cylinder with vertical axis: centre (c_x, c_y), semi-axes a (along x, rotated by
     ``angle_rad`` about z) and b, spanning z in ``z_range``. The tool is outside and pushes in.
 
-    Penetration is the exact closest-point distance to the ellipse in the horizontal plane (Newton on
-    the angle parameter), positive inside; n1 is the inward normal at the closest point. Outside the
-    height range there is no contact.
+    Penetration is the exact closest-point distance to the ellipse in the horizontal plane (global
+    closest point, inside and outside), positive inside; n1 is the inward normal at the closest point.
+    Outside the height range there is no contact.
     """
 
     def __init__(self, center, semi_axes, z_range, angle_rad: float = 0.0) -> None:
@@ -71,21 +71,67 @@ class EllipticCylinder:
         return self._cos * dx + self._sin * dy, -self._sin * dx + self._cos * dy
 
     def closest_parameter(self, u: float, v: float) -> float:
-        """Angle t of the ellipse point (a cos t, b sin t) closest to local (u, v)."""
-        a, b = self.a, self.b
-        t = math.atan2(a * v, b * u)
-        for _ in range(8):
-            ct, st = math.cos(t), math.sin(t)
-            # f(t) = d/dt ½|P(t) − X|², Newton on f.
-            f = (a * a - b * b) * st * ct - u * a * st + v * b * ct
-            df = (a * a - b * b) * (ct * ct - st * st) - u * a * ct - v * b * st
-            if df == 0.0:
-                break
-            step = f / df
-            t -= step
-            if abs(step) < 1e-14:
-                break
-        return t
+        """Angle t of the ellipse point (a cos t, b sin t) closest to local (u, v) (global minimum)."""
+        px, py = self._closest_point_local(u, v)
+        return math.atan2(py / self.b, px / self.a)
+
+    def _closest_point_local(self, u: float, v: float) -> tuple[float, float]:
+        """Closest ellipse point to local (u, v), inside or outside (Eberly, "Distance from a point to
+        an ellipse", 2013): reflect into the first quadrant with the major axis first, where the closest
+        point is x = (r0 y0/(s + r0), y1/(s + 1)) and s is the unique root in (−1, ∞) of the decreasing
+        convex function F(s) = (r0 z0/(s + r0))² + (z1/(s + 1))² − 1, z = y/e, r0 = (e0/e1)². A Newton
+        iteration on the angle from a radial guess converges to the wrong stationary point for many
+        points inside the ellipse (up to the whole semi-major axis of error).
+        """
+        swap = self.a < self.b
+        e0, e1 = (self.b, self.a) if swap else (self.a, self.b)
+        y0, y1 = (abs(v), abs(u)) if swap else (abs(u), abs(v))
+        if y1 > 0.0:
+            if y0 > 0.0:
+                z0, z1 = y0 / e0, y1 / e1
+                g = z0 * z0 + z1 * z1 - 1.0
+                if g != 0.0:
+                    r0 = (e0 / e1) ** 2
+                    s = self._root(r0, z0, z1, g)
+                    x0, x1 = r0 * y0 / (s + r0), y1 / (s + 1.0)
+                else:
+                    x0, x1 = y0, y1
+            else:
+                x0, x1 = 0.0, e1
+        else:
+            numer, denom = e0 * y0, e0 * e0 - e1 * e1
+            if numer < denom:
+                ratio = numer / denom
+                x0, x1 = e0 * ratio, e1 * math.sqrt(max(1.0 - ratio * ratio, 0.0))
+            else:
+                x0, x1 = e0, 0.0
+        x0, x1 = (x1, x0) if swap else (x0, x1)
+        return math.copysign(x0, u), math.copysign(x1, v)
+
+    @staticmethod
+    def _root(r0: float, z0: float, z1: float, g: float) -> float:
+        """Root of F(s) (see :meth:`_closest_point_local`): bracketed Newton, bisection fallback."""
+        n0 = r0 * z0
+        lo = z1 - 1.0  # F(lo) >= 0
+        hi = 0.0 if g < 0.0 else math.hypot(n0, z1) - 1.0  # F(hi) <= 0
+        s = min(max(0.0, lo), hi)  # the root is 0 on the ellipse: start there
+        for _ in range(200):
+            t0, t1 = n0 / (s + r0), z1 / (s + 1.0)
+            f = t0 * t0 + t1 * t1 - 1.0
+            if f > 0.0:
+                lo = s
+            elif f < 0.0:
+                hi = s
+            else:
+                return s
+            df = -2.0 * (t0 * t0 / (s + r0) + t1 * t1 / (s + 1.0))
+            step = s - f / df
+            if not lo < step < hi:
+                step = 0.5 * (lo + hi)
+            if abs(step - s) <= 1e-15 * (1.0 + abs(s)):
+                return step
+            s = step
+        return s
 
     def penetration(self, p: np.ndarray) -> tuple[float, np.ndarray]:
         u, v = self._local(p)

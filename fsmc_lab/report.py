@@ -611,7 +611,8 @@ def _summary_section(df: pd.DataFrame, group_keys: list[str]) -> str:
 def _list_metrics_section(df: pd.DataFrame, group_keys: list[str]) -> str:
     metric_keys = df.attrs.get("metric_keys") or [c for c in df.columns if c not in _BOOKKEEPING]
     list_metrics = [m for m in metric_keys if m in df.columns
-                    and any(isinstance(v, (list, tuple)) for v in df[m])]
+                    and any(isinstance(v, (list, tuple)) and v and all(isinstance(x, (int, float)) for x in v)
+                            for v in df[m])]
     if not list_metrics:
         return ""
     rows = []
