@@ -14,3 +14,4 @@ hydra:
   sweeper:
     params:
       controller: smc,fsmc1,fsmc2
+      uncertainty.seed: range(0,5)   # five perturbation draws (the paper reports one)

@@ -329,7 +329,10 @@ def run(ctx: typer.Context,
     os.environ["FSMC_LAB_COMMAND"] = json.dumps(["fsmc-lab", *sys.argv[1:]])
     sys.argv = ["fsmc-lab", *(["--multirun"] if multirun else []), *flags, *overrides]
     _LAST_RUN.clear()
-    hydra_entry()
+    try:
+        hydra_entry()
+    except ValueError as err:  # Hydra's own argument checks (e.g. --cfg with -m)
+        fail(str(err).splitlines()[0])
     if not multirun and _LAST_RUN.get("failed"):
         raise typer.Exit(1)
 
@@ -358,16 +361,18 @@ def report(paths: list[Path] = typer.Argument(..., help="Run or sweep directorie
                                            "(default: report.md in the first directory)."),
            experiment: str | None = typer.Option(None, help="Published figures to compare with "
                                                  "(default: from the runs' +experiment)."),
-           title: str | None = typer.Option(None, help="Report title.")) -> None:
+           title: str | None = typer.Option(None, help="Report title."),
+           notes: Path | None = typer.Option(None, help="Markdown file appended under 'Notes'.")) -> None:
     """Tabulate force SSE and the other metrics of runs into a Markdown report with plots."""
     from fsmc_lab.report import write_report
 
-    for path in paths:
+    for path in [*paths, *([notes] if notes else [])]:
         if not path.exists():
             fail(f"path {path} does not exist")
     target = out or (paths[0] / "report.md")
     try:
-        written = write_report(paths, target, title=title, experiment=experiment)
+        written = write_report(paths, target, title=title, experiment=experiment,
+                               notes=notes.read_text() if notes else None)
     except (FileNotFoundError, ValueError) as err:
         fail(str(err).splitlines()[0])
     typer.echo(f"report: {written}")
