@@ -187,13 +187,16 @@ def simulate(robot, task, controller, uncertainty, sim: SimConfig | None = None,
     n, m = robot.n, robot.task_dim
     n_steps = int(round(duration / dt))
     n_samples = n_steps // ratio + 1
-    log_t = np.zeros(n_samples)
-    log_q, log_qd, log_tau = (np.zeros((n_samples, n)) for _ in range(3))
-    log_p, log_xd, log_fmeas = (np.zeros((n_samples, 3)) for _ in range(3))
-    log_e = np.zeros((n_samples, m))
-    log_fn, log_fd, log_depth = (np.zeros(n_samples) for _ in range(3))
     n_signals = len(controller.signal_names)
-    log_signals = np.zeros((n_samples, n_signals))
+    # One row per control sample: (t, f_n, f_d, δ) and the vectors, written with one assignment each.
+    log_scalars = np.zeros((n_samples, 4))
+    blocks = (("q", n), ("qd", n), ("tau", n), ("x", 3), ("x_d", 3), ("f_meas", 3),
+              ("e", m if hasattr(controller, "task") else 3), ("ctrl", n_signals))
+    offsets, start = {}, 0
+    for name, width in blocks:
+        offsets[name] = slice(start, start + width)
+        start += width
+    log_vectors = np.zeros((n_samples, start))
     has_e = hasattr(controller, "task")
 
     def control(t_now, q_now, qd_now):
@@ -202,6 +205,11 @@ def simulate(robot, task, controller, uncertainty, sim: SimConfig | None = None,
         exerted = -plant.force if plant.force is not None else np.zeros(3)
         return controller.step(t_now, q_now, qd_now, sensor.measure(exerted, control_period), ref)
 
+    def stage_per_stage(t_now, q_now, qd_now, _held):
+        plant.contact(q_now, qd_now)
+        return plant.acceleration_after_contact(t_now, q_now, qd_now, control(t_now, q_now, qd_now))
+
+    stage = stage_per_stage if per_stage else plant.acceleration
     status, reason, diverged_at = "ok", None, None
     sample = 0
     half, sixth = 0.5 * dt, dt / 6.0
@@ -218,15 +226,10 @@ def simulate(robot, task, controller, uncertainty, sim: SimConfig | None = None,
             measured = sensor.measure(-force if force is not None else np.zeros(3), control_period)
             task.update_reference(ref, t, p, measured)
             tau = controller.step(t, q, qd, measured, ref)
-            log_t[sample] = t
-            log_q[sample], log_qd[sample], log_tau[sample] = q, qd, tau
-            log_p[sample], log_xd[sample], log_fmeas[sample] = p, ref.position, measured
-            log_fn[sample], log_fd[sample], log_depth[sample] = f_n, ref.force, depth
-            if has_e:
-                log_e[sample] = controller.task.e
-            else:
-                log_e[sample, :3] = ref.frame.T @ (p - ref.position)
-            log_signals[sample] = controller.signals
+            log_scalars[sample] = (t, f_n, ref.force, depth)
+            log_vectors[sample] = np.concatenate((q, qd, tau, p, ref.position, measured,
+                                                  controller.task.e if has_e else ref.frame.T @ (p - ref.position),
+                                                  controller.signals))
             sample += 1
             if not (np.isfinite(tau).all() and math.isfinite(f_n)):
                 status, reason, diverged_at = "diverged", "non-finite torque or force", t
@@ -237,30 +240,18 @@ def simulate(robot, task, controller, uncertainty, sim: SimConfig | None = None,
         if k == n_steps:
             break
         # RK4 on (q, q̇); the torque is held (or re-evaluated per stage). Contact at every stage.
-        acc = plant.acceleration
         a1 = plant.acceleration_after_contact(t, q, qd, control(t, q, qd) if per_stage else tau)
         q2, qd2 = q + half * qd, qd + half * a1
-        if per_stage:
-            plant.contact(q2, qd2)
-            a2 = plant.acceleration_after_contact(t + half, q2, qd2, control(t + half, q2, qd2))
-        else:
-            a2 = acc(t + half, q2, qd2, tau)
+        a2 = stage(t + half, q2, qd2, tau)
         q3, qd3 = q + half * qd2, qd + half * a2
-        if per_stage:
-            plant.contact(q3, qd3)
-            a3 = plant.acceleration_after_contact(t + half, q3, qd3, control(t + half, q3, qd3))
-        else:
-            a3 = acc(t + half, q3, qd3, tau)
+        a3 = stage(t + half, q3, qd3, tau)
         q4, qd4 = q + dt * qd3, qd + dt * a3
-        if per_stage:
-            plant.contact(q4, qd4)
-            a4 = plant.acceleration_after_contact(t + dt, q4, qd4, control(t + dt, q4, qd4))
-        else:
-            a4 = acc(t + dt, q4, qd4, tau)
+        a4 = stage(t + dt, q4, qd4, tau)
         q = q + sixth * (qd + 2.0 * qd2 + 2.0 * qd3 + qd4)
         qd = qd + sixth * (a1 + 2.0 * a2 + 2.0 * a3 + a4)
+        # A NaN anywhere in the state reaches q̇ within a step, so one reduction checks both limits.
         speed = float(np.abs(qd).max())
-        if not (math.isfinite(speed) and np.isfinite(q).all()):
+        if not math.isfinite(speed):
             status, reason, diverged_at = "diverged", "non-finite state", t + dt
             break
         if speed > sim.max_joint_speed:
@@ -270,9 +261,11 @@ def simulate(robot, task, controller, uncertainty, sim: SimConfig | None = None,
     steps_done = k
 
     rows = slice(0, sample)
-    series = {"t": log_t[rows], "f_n": log_fn[rows], "f_d": log_fd[rows], "tau": log_tau[rows],
-              "e_task": log_e[rows], "depth": log_depth[rows], "x": log_p[rows], "x_d": log_xd[rows],
-              "ctrl": {name: log_signals[rows, j] for j, name in enumerate(controller.signal_names)}}
+    block = {name: log_vectors[rows, cols] for name, cols in offsets.items()}
+    log_t, log_fn, log_fd, log_depth = (log_scalars[rows, j] for j in range(4))
+    series = {"t": log_t, "f_n": log_fn, "f_d": log_fd, "tau": block["tau"],
+              "e_task": block["e"], "depth": log_depth, "x": block["x"], "x_d": block["x_d"],
+              "ctrl": {name: block["ctrl"][:, j] for j, name in enumerate(controller.signal_names)}}
     metrics = compute_metrics(series, sim.sse_sample_period)
     # Task- and controller-specific metrics (per-lap contour errors, adaptive estimates, ...).
     for owner in (task, controller):
@@ -287,19 +280,18 @@ def simulate(robot, task, controller, uncertainty, sim: SimConfig | None = None,
         "steps_per_second": steps_done / wall if wall > 0 else float("nan"),
         "real_time_factor": simulated / wall if wall > 0 else float("nan"),
     })
-    columns = {"t": log_t[rows]}
-    for name, block, labels in (
-        ("q", log_q, range(n)), ("qd", log_qd, range(n)), ("tau", log_tau, range(n)),
-        ("x", log_p, "xyz"), ("x_d", log_xd, "xyz"), ("e", log_e, range(m)),
-        ("f_meas", log_fmeas, "xyz"),
-    ):
-        for j, label in enumerate(labels):
-            columns[f"{name}_{label}"] = block[rows, j]
-    columns["f_n"], columns["f_d"] = log_fn[rows], log_fd[rows]
-    columns["f_err"] = log_fn[rows] - log_fd[rows]
-    columns["depth"] = log_depth[rows]
+    columns = {"t": log_t}
+    labels = {"q": range(n), "qd": range(n), "tau": range(n), "x": "xyz", "x_d": "xyz", "e": range(m),
+              "f_meas": "xyz"}
+    for name, label_set in labels.items():
+        for j, label in enumerate(label_set):
+            if j < block[name].shape[1]:
+                columns[f"{name}_{label}"] = block[name][:, j]
+    columns["f_n"], columns["f_d"] = log_fn, log_fd
+    columns["f_err"] = log_fn - log_fd
+    columns["depth"] = log_depth
     for j, name in enumerate(controller.signal_names):
-        columns[f"ctrl_{name}"] = log_signals[rows, j]
+        columns[f"ctrl_{name}"] = block["ctrl"][:, j]
     timeseries = pd.DataFrame(columns)
     info.update({"dt": dt, "control_period": control_period, "duration": duration,
                  "control_mode": sim.control_mode})

@@ -64,9 +64,15 @@ class TaskSpaceModel:
         self.jac, self.bias, self.velocity, self.position, self.rotation = jac, bias, xdot, p, rotation
         frame = ref.frame
         self._frame = frame
-        self.e[:3] = frame.T @ (p - ref.position)
-        self.ed[:3] = frame.T @ (xdot[:3] - ref.velocity)
-        self.xdd_d[:3] = frame.T @ ref.acceleration
+        to_task = frame.T
+        if self.m == 3:
+            self.e = to_task @ (p - ref.position)
+            self.ed = to_task @ (xdot - ref.velocity)
+            self.xdd_d = to_task @ ref.acceleration
+            return
+        self.e[:3] = to_task @ (p - ref.position)
+        self.ed[:3] = to_task @ (xdot[:3] - ref.velocity)
+        self.xdd_d[:3] = to_task @ ref.acceleration
         if self.m == 5:
             tilt = rotation[:, :2].T
             axis, axis_d = rotation[:, 2], ref.rotation[:, 2]

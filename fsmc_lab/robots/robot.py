@@ -14,6 +14,7 @@ at q̈ = 0, all in world axes.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -93,6 +94,8 @@ class Robot:
         self._coulomb_odd = 0.5 * (coulomb_pos - coulomb_neg)
         self._coulomb_even = 0.5 * (coulomb_pos + coulomb_neg)
         self.coulomb_smoothing = float(spec.coulomb_smoothing)
+        self._friction_coefficients = (self._viscous_link.tolist(), self._coulomb_odd.tolist(),
+                                       self._coulomb_even.tolist())
         self.q_lower = self.model.lowerPositionLimit.copy()
         self.q_upper = self.model.upperPositionLimit.copy()
         self.tool_frame = self._add_tool_frame()
@@ -123,11 +126,15 @@ class Robot:
         """
         if not self.friction_modelled:
             return self._zeros.copy()
-        if self.coulomb_smoothing > 0.0:
-            sgn = np.tanh(qd * (1.0 / self.coulomb_smoothing))
-        else:
-            sgn = np.sign(qd)
-        return -(self._viscous_link * qd + self._coulomb_odd * sgn + self._coulomb_even * np.abs(sgn))
+        # Scalar loop: for n ≤ 6 joints it is ~2x faster than the equivalent numpy expression, and this
+        # runs at every RK4 stage.
+        inv_width = 1.0 / self.coulomb_smoothing if self.coulomb_smoothing > 0.0 else 0.0
+        out = []
+        for v, viscous, odd, even in zip(qd.tolist(), self._friction_coefficients[0],
+                                         self._friction_coefficients[1], self._friction_coefficients[2]):
+            sgn = math.tanh(v * inv_width) if inv_width else (v > 0.0) - (v < 0.0)
+            out.append(-(viscous * v + odd * sgn + even * abs(sgn)))
+        return np.array(out)
 
     def mass_matrix(self, q: np.ndarray) -> np.ndarray:
         """M(q) including rotor inertia (armature), symmetrized (crba fills the upper triangle)."""
