@@ -395,6 +395,38 @@ def view(paths: list[Path] = typer.Argument(..., help="Run or sweep directories,
     raise typer.Exit(code or 0)
 
 
+@app.command()
+def reproduce(paths: list[Path] = typer.Argument(..., help="Run directories (or sweeps) to rerun.")) -> None:
+    """Rerun runs from their saved config and seed; compare metrics.json and the time series bit for bit.
+
+    Exit 0 when every run is identical, 1 with a readable diff otherwise.
+    """
+    from fsmc_lab.report import find_run_dirs
+    from fsmc_lab.runs import reproduce_run
+
+    for path in paths:
+        if not path.exists():
+            fail(f"path {path} does not exist")
+    all_identical = True
+    for run_dir in find_run_dirs(paths):
+        try:
+            outcome = reproduce_run(run_dir)
+        except (FileNotFoundError, ConfigError) as err:
+            fail(str(err).splitlines()[0])
+        for note in outcome["provenance_notes"]:
+            typer.echo(f"  note: {note}")
+        if outcome["identical"]:
+            typer.echo(f"identical: {run_dir}")
+            continue
+        all_identical = False
+        typer.echo(f"DIFFERENT: {run_dir}")
+        for key, stored, now in outcome["metric_diffs"]:
+            typer.echo(f"  metric {key}: stored {stored!r}, now {now!r}")
+        if outcome["timeseries_diff"]:
+            typer.echo(f"  timeseries: {outcome['timeseries_diff']}")
+    raise typer.Exit(0 if all_identical else 1)
+
+
 def main() -> None:
     app()
 

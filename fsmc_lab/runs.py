@@ -128,3 +128,79 @@ def is_complete(run_dir: Path) -> bool:
 
 def read_metrics(run_dir: Path) -> dict:
     return json.loads((Path(run_dir) / METRICS_FILE).read_text())
+
+
+def comparable_metrics(metrics: dict) -> dict:
+    """Metrics without the wall-clock fields (the only ones allowed to differ between identical runs)."""
+    from fsmc_lab.metrics import WALL_CLOCK_FIELDS
+
+    return {k: v for k, v in metrics.items() if k not in WALL_CLOCK_FIELDS}
+
+
+def _differs(stored, now) -> bool:
+    if isinstance(stored, float) and isinstance(now, float):
+        return not (stored == now or (math.isnan(stored) and math.isnan(now)))
+    return stored != now
+
+
+def timeseries_difference(stored, now) -> str | None:
+    """None when the two DataFrames are bit-identical, else one line naming what differs."""
+    if list(stored.columns) != list(now.columns):
+        missing = sorted(set(stored.columns) ^ set(now.columns))
+        return f"columns differ: {', '.join(missing) or 'order'}"
+    if len(stored) != len(now):
+        return f"length differs: stored {len(stored)} rows, now {len(now)}"
+    differing = []
+    for column in stored.columns:
+        a, b = stored[column].to_numpy(), now[column].to_numpy()
+        same = (a == b) | ((a != a) & (b != b))
+        if not same.all():
+            delta = float(np.nanmax(np.abs(a.astype(float) - b.astype(float))))
+            differing.append(f"{column} ({int((~same).sum())} of {len(a)} samples, max |Δ| {delta:.3g})")
+    if not differing:
+        return None
+    return f"{len(differing)} columns differ: " + "; ".join(differing[:4]) + (" …" if len(differing) > 4 else "")
+
+
+def reproduce_run(run_dir: Path) -> dict:
+    """Rebuild a run from its saved config (and seed), rerun it and compare with what is stored.
+
+    Returns ``{"identical": bool, "metric_diffs": [(key, stored, now)], "timeseries_diff": str | None,
+    "provenance_notes": [str]}``. Raises ``FileNotFoundError`` for an incomplete run directory.
+    """
+    import pandas as pd
+    from omegaconf import OmegaConf
+
+    from fsmc_lab.config import build, register_schemas
+    from fsmc_lab.sim import simulate
+
+    run_dir = Path(run_dir)
+    for name in (".hydra/config.yaml", METRICS_FILE, TIMESERIES_FILE):
+        if not (run_dir / name).exists():
+            raise FileNotFoundError(f"{run_dir}: no {name} (incomplete run directory)")
+    register_schemas()
+    cfg = OmegaConf.load(run_dir / ".hydra" / "config.yaml")
+    experiment = build(cfg)
+    result = simulate(experiment.robot, experiment.task, experiment.controller, experiment.uncertainty,
+                      experiment.sim)
+    now = json.loads(json.dumps(_clean({**result.metrics, "status": result.status,
+                                         "diverged_at": result.diverged_at, "reason": result.reason,
+                                         "warnings": list(result.warnings)})))
+    stored = read_metrics(run_dir)
+    stored_cmp, now_cmp = comparable_metrics(stored), comparable_metrics(now)
+    diffs = [(key, stored_cmp.get(key), now_cmp.get(key)) for key in sorted(set(stored_cmp) | set(now_cmp))
+             if _differs(stored_cmp.get(key), now_cmp.get(key))]
+    timeseries_diff = timeseries_difference(pd.read_parquet(run_dir / TIMESERIES_FILE), result.timeseries)
+    notes = []
+    run_info = json.loads((run_dir / RUN_FILE).read_text()) if (run_dir / RUN_FILE).exists() else {}
+    then_git, now_git = run_info.get("git", {}), git_state()
+    if then_git.get("commit") != now_git.get("commit"):
+        notes.append(f"code commit differs: run {then_git.get('commit')}, now {now_git.get('commit')}")
+    if then_git.get("diff_sha256") != now_git.get("diff_sha256"):
+        notes.append(f"uncommitted changes: run diff {then_git.get('diff_sha256')}, now {now_git.get('diff_sha256')}")
+    then_pk, now_pk = run_info.get("packages", {}), package_versions()
+    for name in sorted(set(then_pk) | set(now_pk)):
+        if then_pk.get(name) != now_pk.get(name):
+            notes.append(f"package {name}: run {then_pk.get(name)}, now {now_pk.get(name)}")
+    return {"identical": not diffs and timeseries_diff is None, "metric_diffs": diffs,
+            "timeseries_diff": timeseries_diff, "provenance_notes": notes}
