@@ -396,6 +396,32 @@ def view(paths: list[Path] = typer.Argument(..., help="Run or sweep directories,
 
 
 @app.command()
+def resume(sweep_dir: Path = typer.Argument(..., help="A sweep directory (holds multirun.yaml)."),
+           launcher: str | None = typer.Option(None, help="Hydra launcher (default: the sweep's own).")) -> None:
+    """Re-launch only the jobs of a sweep without a complete metrics.json, with the sweep's overrides."""
+    from fsmc_lab.sweeps import RESUME_ENV, sweep_state
+
+    if not sweep_dir.exists():
+        fail(f"path {sweep_dir} does not exist")
+    try:
+        state = sweep_state(sweep_dir)
+    except FileNotFoundError as err:
+        fail(str(err))
+    todo = [(i, job) for i, (job, done) in enumerate(zip(state["jobs"], state["complete"])) if not done]
+    typer.echo(f"{sweep_dir}: {len(state['jobs']) - len(todo)} of {len(state['jobs'])} jobs complete; "
+               f"relaunching {len(todo)}")
+    if not todo:
+        raise typer.Exit(0)
+    os.environ[RESUME_ENV] = json.dumps(todo)
+    os.environ["FSMC_LAB_SWEEP_JOBS"] = str(len(todo))
+    os.environ["FSMC_LAB_COMMAND"] = json.dumps(["fsmc-lab", *sys.argv[1:]])
+    base = [a for a in state["arguments"] if not a.startswith(("hydra.sweep.dir=", "hydra/launcher="))]
+    sys.argv = ["fsmc-lab", "--multirun", *base, f"hydra.sweep.dir={sweep_dir}",
+                f"hydra/launcher={launcher or state['launcher']}", "hydra/sweeper=fsmc_resume"]
+    hydra_entry()
+
+
+@app.command()
 def reproduce(paths: list[Path] = typer.Argument(..., help="Run directories (or sweeps) to rerun.")) -> None:
     """Rerun runs from their saved config and seed; compare metrics.json and the time series bit for bit.
 

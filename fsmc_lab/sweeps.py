@@ -1,0 +1,52 @@
+"""Sweep bookkeeping: the jobs a Hydra basic sweep consists of, and which of them are incomplete.
+
+``fsmc-lab resume SWEEP_DIR`` re-launches only the jobs without a complete ``metrics.json``, with the
+sweep's own overrides, launcher and job numbers (through the ``fsmc_resume`` sweeper plugin in
+``hydra_plugins/fsmc_lab_sweeper``).
+"""
+
+from __future__ import annotations
+
+from collections import OrderedDict
+from itertools import product
+from pathlib import Path
+
+from omegaconf import OmegaConf
+
+from fsmc_lab.runs import METRICS_FILE
+
+RESUME_ENV = "FSMC_LAB_RESUME_JOBS"
+
+
+def basic_sweep_jobs(sweep_params: dict, arguments: list[str]) -> list[list[str]]:
+    """Job override lists in the order Hydra's BasicSweeper numbers them (hydra 1.3 ``split_arguments``):
+    config sweep params first, then command-line overrides; a repeated key keeps its first position."""
+    from hydra.core.override_parser.overrides_parser import OverridesParser
+
+    lines = [f"{k}={v}" for k, v in sweep_params.items()] + list(arguments)
+    final: OrderedDict[str, list[str]] = OrderedDict()
+    for override in OverridesParser.create().parse_overrides(lines):
+        key = override.get_key_element()
+        if override.is_sweep_override():
+            final[key] = [f"{key}={v}" for v in override.sweep_string_iterator()]
+        else:
+            final[key] = [f"{key}={override.get_value_element_as_str()}"]
+    return [list(combo) for combo in product(*final.values())]
+
+
+def sweep_state(sweep_dir: Path) -> dict:
+    """The sweep's jobs and their completeness, from ``multirun.yaml`` and the job directories."""
+    sweep_dir = Path(sweep_dir)
+    config_file = sweep_dir / "multirun.yaml"
+    if not config_file.is_file():
+        raise FileNotFoundError(f"{sweep_dir}: no multirun.yaml (not a Hydra sweep directory)")
+    config = OmegaConf.load(config_file)
+    hydra_cfg = config.hydra
+    arguments = list(hydra_cfg.overrides.task)
+    params_node = hydra_cfg.sweeper.get("params")
+    params = OmegaConf.to_container(params_node, resolve=False) if params_node else {}
+    jobs = basic_sweep_jobs(params, arguments)
+    complete = [(sweep_dir / str(i) / METRICS_FILE).is_file() for i in range(len(jobs))]
+    choices = OmegaConf.to_container(hydra_cfg.runtime.choices, resolve=False)
+    return {"jobs": jobs, "complete": complete, "arguments": arguments,
+            "launcher": choices.get("hydra/launcher", "basic")}
