@@ -407,7 +407,7 @@ def resume(sweep_dir: Path = typer.Argument(..., help="A sweep directory (holds 
         state = sweep_state(sweep_dir)
     except FileNotFoundError as err:
         fail(str(err))
-    todo = [(i, job) for i, (job, done) in enumerate(zip(state["jobs"], state["complete"])) if not done]
+    todo = [(i, job) for i, (job, done) in enumerate(zip(state["jobs"], state["complete"], strict=True)) if not done]
     typer.echo(f"{sweep_dir}: {len(state['jobs']) - len(todo)} of {len(state['jobs'])} jobs complete; "
                f"relaunching {len(todo)}")
     if not todo:

@@ -9,11 +9,12 @@ settings :func:`fsmc_lab.sim.simulate` takes. Hydra, typer and rerun stay out of
 from __future__ import annotations
 
 import dataclasses
+import math
 from dataclasses import dataclass, field
 from typing import Any
 
 from hydra.core.config_store import ConfigStore
-from omegaconf import MISSING, DictConfig, OmegaConf
+from omegaconf import MISSING, DictConfig, ListConfig, OmegaConf
 
 from fsmc_lab.controllers import BUILDERS, make_controller
 from fsmc_lab.robots import ROBOTS, load_robot
@@ -53,7 +54,7 @@ class PlaneTaskConf(TaskConf):
     force_rise: float = 0.25
     force_release_start: float = 2.75
     force_release: float = 0.25
-    center: list = field(default_factory=lambda: [0.30, 0.972])
+    center: list[float] = field(default_factory=lambda: [0.30, 0.972])
     radius: float = 0.05
 
 
@@ -69,20 +70,20 @@ class RotationGainsConf:
 class SlidingModeConf:
     name: str = MISSING                  # smc | fsmc1 | fsmc2
     gains: str = "paper"                 # paper | design
-    lam: list = field(default_factory=lambda: [50.0, 50.0, 50.0])
-    phi: list = field(default_factory=lambda: [0.005, 0.005, 0.005])
-    k: list = field(default_factory=lambda: [22.67, 25.21, 28.32])
-    g: list = field(default_factory=lambda: [0.485, 0.439, 0.389])
+    lam: list[float] = field(default_factory=lambda: [50.0, 50.0, 50.0])
+    phi: list[float] = field(default_factory=lambda: [0.005, 0.005, 0.005])
+    k: list[float] = field(default_factory=lambda: [22.67, 25.21, 28.32])
+    g: list[float] = field(default_factory=lambda: [0.485, 0.439, 0.389])
     eta: float = 0.1
     rotation: RotationGainsConf = field(default_factory=RotationGainsConf)
     # fsmc1
-    cores: list | None = None
-    outputs: list | None = None
+    cores: list[float] | None = None
+    outputs: list[float] | None = None
     # fsmc2
     d_gain: float | None = None
-    cores_sp: list | None = None
-    cores_d: list | None = None
-    output_sets: dict | None = None
+    cores_sp: list[float] | None = None
+    cores_d: list[float] | None = None
+    output_sets: dict[str, float] | None = None
     table: list | None = None
 
 
@@ -91,13 +92,13 @@ class UncertaintyConf:
     name: str = MISSING
     scale: float = 0.0
     pattern: str = "random"
-    fixed_pattern: list = field(default_factory=lambda: [1.0] * 6)
+    fixed_pattern: list[float] = field(default_factory=lambda: [1.0] * 6)
     seed: int = 0
     friction_modelled: bool = False
     ke_scale: float = 1.0
     surface_offset: float = 0.0
     sensor_noise: float = 0.0
-    sensor_bias: list = field(default_factory=lambda: [0.0, 0.0, 0.0])
+    sensor_bias: list[float] = field(default_factory=lambda: [0.0, 0.0, 0.0])
     sensor_delay: int = 0
     sensor_filter: float = 0.0
     disturbance_amplitude: float = 0.0
@@ -157,6 +158,8 @@ def _positive(value, key: str) -> None:
     for v in values:
         if v is None or not v > 0:
             raise ConfigError(f"{key} must be > 0, got {value}")
+        if not math.isfinite(v):
+            raise ConfigError(f"{key} must be finite, got {value}")
 
 
 def validate(cfg: DictConfig) -> None:
@@ -191,6 +194,9 @@ def validate(cfg: DictConfig) -> None:
         raise ConfigError("robot.coulomb_smoothing must be >= 0")
     ctrl = cfg.controller
     if "phi" in ctrl:
+        for key in ("lam", "phi", "k", "g"):
+            if not all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in ctrl[key]):
+                raise ConfigError(f"controller.{key} must be a list of numbers, got {ctrl[key]}")
         _positive(list(ctrl.phi), "controller.phi")
         _positive(list(ctrl.lam), "controller.lam")
         _positive(list(ctrl.g), "controller.g")
@@ -199,7 +205,15 @@ def validate(cfg: DictConfig) -> None:
         for key in ("lam", "phi", "k", "g"):
             if len(ctrl[key]) != 3:
                 raise ConfigError(f"controller.{key} needs 3 values (normal, tangential y, tangential z)")
+    if ctrl.get("table") is not None and ctrl.get("output_sets") is not None:
+        cells = [c for row in ctrl.table for c in (row if isinstance(row, ListConfig) else [row])]
+        unknown = [c for c in cells if isinstance(c, str) and c not in ctrl.output_sets]
+        if unknown:
+            raise ConfigError(f"controller.table: unknown output set {unknown[0]!r}; "
+                              f"allowed: {', '.join(ctrl.output_sets)}")
     unc = cfg.uncertainty
+    if unc.seed < 0:
+        raise ConfigError(f"uncertainty.seed must be >= 0, got {unc.seed}")
     if not 0 <= unc.scale < 1:
         raise ConfigError(f"uncertainty.scale must be in [0, 1), got {unc.scale}")
     if unc.pattern not in ("random", "fixed"):

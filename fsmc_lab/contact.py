@@ -76,12 +76,15 @@ class EllipticCylinder:
         return math.atan2(py / self.b, px / self.a)
 
     def _closest_point_local(self, u: float, v: float) -> tuple[float, float]:
-        """Closest ellipse point to local (u, v), inside or outside (Eberly, "Distance from a point to
-        an ellipse", 2013): reflect into the first quadrant with the major axis first, where the closest
-        point is x = (r0 y0/(s + r0), y1/(s + 1)) and s is the unique root in (−1, ∞) of the decreasing
-        convex function F(s) = (r0 z0/(s + r0))² + (z1/(s + 1))² − 1, z = y/e, r0 = (e0/e1)². A Newton
-        iteration on the angle from a radial guess converges to the wrong stationary point for many
-        points inside the ellipse (up to the whole semi-major axis of error).
+        """Closest ellipse point to local (u, v), inside or outside (after Eberly, "Distance from a point
+        to an ellipse, an ellipsoid, or a hyperellipsoid", 2013).
+
+        Reflected into the first quadrant with the major semi-axis e0 first, the closest point is
+        x = (r0 y0/(σ + d), y1/σ) with z = y/e, r0 = (e0/e1)², d = r0 − 1 and σ > 0 the unique root of
+        the decreasing convex F(σ) = (r0 z0/(σ + d))² + (z1/σ)² − 1 (σ = 1 on the ellipse). Solving for σ
+        rather than s = σ − 1 keeps x1 = y1/σ accurate near the major axis inside the ellipse, where
+        σ → 0. (A Newton iteration on the angle from a radial guess converges to the wrong stationary
+        point for many points inside the ellipse, by up to the whole semi-major axis.)
         """
         swap = self.a < self.b
         e0, e1 = (self.b, self.a) if swap else (self.a, self.b)
@@ -92,8 +95,9 @@ class EllipticCylinder:
                 g = z0 * z0 + z1 * z1 - 1.0
                 if g != 0.0:
                     r0 = (e0 / e1) ** 2
-                    s = self._root(r0, z0, z1, g)
-                    x0, x1 = r0 * y0 / (s + r0), y1 / (s + 1.0)
+                    d = (e0 - e1) * (e0 + e1) / (e1 * e1)
+                    sigma = self._root(r0 * z0, d, z1, g)
+                    x0, x1 = r0 * y0 / (sigma + d), y1 / sigma
                 else:
                     x0, x1 = y0, y1
             else:
@@ -109,29 +113,34 @@ class EllipticCylinder:
         return math.copysign(x0, u), math.copysign(x1, v)
 
     @staticmethod
-    def _root(r0: float, z0: float, z1: float, g: float) -> float:
-        """Root of F(s) (see :meth:`_closest_point_local`): bracketed Newton, bisection fallback."""
-        n0 = r0 * z0
-        lo = z1 - 1.0  # F(lo) >= 0
-        hi = 0.0 if g < 0.0 else math.hypot(n0, z1) - 1.0  # F(hi) <= 0
-        s = min(max(0.0, lo), hi)  # the root is 0 on the ellipse: start there
+    def _root(n0: float, d: float, z1: float, g: float) -> float:
+        """Root σ > 0 of F(σ) = (n0/(σ + d))² + (z1/σ)² − 1 (see :meth:`_closest_point_local`).
+
+        Safeguarded Newton (Numerical Recipes' rtsafe): Newton steps while they stay in the bracket and
+        at least halve the step, otherwise bisection, geometric while the bracket spans a factor > 4.
+        """
+        lo = z1  # F(lo) >= 0
+        hi = 1.0 if g < 0.0 else math.hypot(n0, z1)  # F(hi) <= 0; F(1) = g
+        sigma = min(max(1.0, lo), hi)  # the root is 1 on the ellipse: start there
+        step_old = hi - lo
         for _ in range(200):
-            t0, t1 = n0 / (s + r0), z1 / (s + 1.0)
+            t0, t1 = n0 / (sigma + d), z1 / sigma
             f = t0 * t0 + t1 * t1 - 1.0
             if f > 0.0:
-                lo = s
+                lo = sigma
             elif f < 0.0:
-                hi = s
+                hi = sigma
             else:
-                return s
-            df = -2.0 * (t0 * t0 / (s + r0) + t1 * t1 / (s + 1.0))
-            step = s - f / df
-            if not lo < step < hi:
-                step = 0.5 * (lo + hi)
-            if abs(step - s) <= 1e-15 * (1.0 + abs(s)):
-                return step
-            s = step
-        return s
+                return sigma
+            df = -2.0 * (t0 * t0 / (sigma + d) + t1 * t1 / sigma)
+            new = sigma - f / df
+            if not lo < new < hi or abs(new - sigma) > 0.5 * step_old:
+                new = math.sqrt(lo) * math.sqrt(hi) if hi > 4.0 * lo else 0.5 * (lo + hi)
+            step_old = abs(new - sigma)
+            sigma = new
+            if step_old <= 2e-16 * sigma or hi - lo <= 2e-16 * hi:
+                return sigma
+        return sigma
 
     def penetration(self, p: np.ndarray) -> tuple[float, np.ndarray]:
         u, v = self._local(p)

@@ -78,3 +78,52 @@ def compute_metrics(series: dict, sse_sample_period: float = 1e-3, demanded_forc
         "time_out_of_contact": float(np.count_nonzero(lost) * dt_log),
         "max_penetration": float(np.max(series["depth"])) if len(t) else float("nan"),
     }
+
+
+def impact_metrics(t: np.ndarray, f_n: np.ndarray, f_d: np.ndarray, e_task: np.ndarray, tau: np.ndarray | None = None,
+                   settle: float = 0.2, motion_start: float | None = None) -> dict:
+    """Free-space approach and impact (J, SPEC §8): when the tool hits, how hard, and how well it tracks after.
+
+    - ``impact_time``: first logged sample with f_n > 0, s (NaN when the tool never touches);
+    - ``impact_peak_force``: max f_n over [t_imp, t_imp + ``settle``], N;
+    - ``contact_lost_after_impact`` (s) and ``contact_losses_after_impact`` (count of contact → no-contact
+      transitions): bounces and lift-offs after the first touch;
+    - ``force_error_rms_after_impact`` / ``_max_``: f_n − f_d over t ≥ t_imp + ``settle``, N;
+    - ``position_error_rms_after_impact``: tangential error norm ‖e_task[1:3]‖ over the same window, m;
+    - ``path_error_rms`` / ``path_error_max``: the same error over t ≥ ``motion_start`` (the tangential
+      motion, e.g. the circle), m;
+    - ``chattering_index_after_impact``: total variation of τ per second after the transient, N m/s
+      (``tau`` given).
+    """
+    nan = float("nan")
+    out = {"impact_time": nan, "impact_peak_force": nan, "contact_lost_after_impact": nan,
+           "contact_losses_after_impact": nan, "force_error_rms_after_impact": nan,
+           "force_error_max_after_impact": nan, "position_error_rms_after_impact": nan,
+           "path_error_rms": nan, "path_error_max": nan}
+    if tau is not None:
+        out["chattering_index_after_impact"] = nan
+    touching = f_n > 0.0
+    if len(t) < 2 or not touching.any():
+        return out
+    dt_log = float(t[1] - t[0])
+    first = int(np.argmax(touching))
+    t_imp = float(t[first])
+    tangential = np.linalg.norm(e_task[:, 1:3], axis=1)
+    window = (t >= t_imp) & (t <= t_imp + settle)
+    after = t >= t_imp + settle
+    later = touching[first:]
+    out.update({
+        "impact_time": t_imp,
+        "impact_peak_force": float(np.max(f_n[window])),
+        "contact_lost_after_impact": float(np.count_nonzero(~later) * dt_log),
+        "contact_losses_after_impact": int(np.count_nonzero(later[:-1] & ~later[1:])),
+        "force_error_rms_after_impact": _rms((f_n - f_d)[after]),
+        "force_error_max_after_impact": _max_abs((f_n - f_d)[after]),
+        "position_error_rms_after_impact": _rms(tangential[after]),
+    })
+    if motion_start is not None:
+        moving = t >= motion_start
+        out["path_error_rms"], out["path_error_max"] = _rms(tangential[moving]), _max_abs(tangential[moving])
+    if tau is not None and np.count_nonzero(after) > 1:
+        out["chattering_index_after_impact"] = chattering_index(t[after], tau[after])
+    return out

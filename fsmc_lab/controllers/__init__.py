@@ -7,6 +7,7 @@ registry :data:`BUILDERS` (name → ``builder(name, plant, nominal, task, contro
 
 from __future__ import annotations
 
+from fsmc_lab.controllers.adaptive_fuzzy import build_adaptive_fuzzy
 from fsmc_lab.controllers.base import Controller, TaskSpaceModel
 from fsmc_lab.controllers.sliding_mode import SlidingModeController, SlidingModeGains, build_sliding_mode
 
@@ -14,6 +15,7 @@ BUILDERS = {
     "smc": build_sliding_mode,
     "fsmc1": build_sliding_mode,
     "fsmc2": build_sliding_mode,
+    "afhc": build_adaptive_fuzzy,
 }
 
 CONTROLLERS = tuple(BUILDERS)

@@ -103,14 +103,20 @@ def build_model(
         3, 5 or 6 (any 1..6 works).
     inertia_scale : array, optional
         Per-link factor on mass and inertia tensor (the controller's perturbed copy, SPEC §5);
-        rotor inertia is never scaled. Default: all ones.
+        rotor inertia is never scaled. One value per built link (``n_links``) or per table link; links
+        without a value (the lumped wrist when only ``n_links`` are given) keep factor 1. Default: all ones.
     lump_wrist : bool
         Add the mass of the links beyond ``n_links`` as a point mass at the wrist centre (only meaningful
         for ``n_links == 3``; SPEC §2 puma560_3link).
     links : tuple of DHLink
         Parameter table.
     """
-    scale = np.ones(len(links)) if inertia_scale is None else np.asarray(inertia_scale, dtype=float)
+    scale = np.ones(len(links))
+    if inertia_scale is not None:
+        given = np.asarray(inertia_scale, dtype=float).ravel()
+        if len(given) not in (n_links, len(links)):
+            raise ValueError(f"inertia_scale needs {n_links} or {len(links)} values, got {len(given)}")
+        scale[: len(given)] = given
     model = pin.Model()
     model.name = f"puma560_{n_links}link"
     parent, placement = 0, pin.SE3.Identity()

@@ -201,7 +201,8 @@ class Robot:
         pin.forwardKinematics(model, data, q, qd, self._zeros)
         jac6 = pin.computeFrameJacobian(model, data, q, frame, pin.LOCAL_WORLD_ALIGNED)
         placement = data.oMf[frame]
-        p, rotation = placement.translation, placement.rotation
+        # Copies: the views into data.oMf would change under the caller at the next kinematics call.
+        p, rotation = placement.translation.copy(), placement.rotation.copy()
         acc = pin.getFrameClassicalAcceleration(model, data, frame, pin.LOCAL_WORLD_ALIGNED)
         if self.task_dim == 3:
             jac, bias = jac6[:3], acc.linear

@@ -1,9 +1,12 @@
 """Contact tasks (SPEC §4): surface, desired signals, initial state and defaults."""
 
 from fsmc_lab.tasks.base import Reference
+from fsmc_lab.tasks.circle import CircleTask
 from fsmc_lab.tasks.plane import PlaneTask
+from fsmc_lab.tasks.tilted_plane import TiltedPlaneTask
 
-TASKS = {"plane": PlaneTask}
+TASKS = {"plane": PlaneTask, "circle": CircleTask}
+TASKS["tilted_plane"] = TiltedPlaneTask
 
 
 def make_task(name: str, **params):
@@ -13,4 +16,4 @@ def make_task(name: str, **params):
     return TASKS[name](**params)
 
 
-__all__ = ["TASKS", "PlaneTask", "Reference", "make_task"]
+__all__ = ["TASKS", "CircleTask", "PlaneTask", "Reference", "make_task"]
