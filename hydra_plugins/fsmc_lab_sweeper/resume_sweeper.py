@@ -9,7 +9,7 @@ it lands in its old directory, through the sweep's own launcher.
 import json
 import os
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, List, Optional
 
 from hydra.core.config_store import ConfigStore
 from hydra.core.plugins import Plugins
@@ -20,8 +20,8 @@ from omegaconf import DictConfig
 @dataclass
 class ResumeSweeperConf:
     _target_: str = "hydra_plugins.fsmc_lab_sweeper.resume_sweeper.ResumeSweeper"
-    max_batch_size: int | None = None
-    params: dict | None = None
+    max_batch_size: Optional[int] = None
+    params: Optional[dict] = None
 
 
 ConfigStore.instance().store(group="hydra/sweeper", name="fsmc_resume", node=ResumeSweeperConf,
@@ -29,9 +29,9 @@ ConfigStore.instance().store(group="hydra/sweeper", name="fsmc_resume", node=Res
 
 
 class ResumeSweeper(Sweeper):
-    def __init__(self, max_batch_size: int | None = None, params: dict | None = None) -> None:
+    def __init__(self, max_batch_size: Optional[int] = None, params: Optional[dict] = None) -> None:
         self.max_batch_size = max_batch_size
-        self.config: DictConfig | None = None
+        self.config: Optional[DictConfig] = None
         self.launcher = None
 
     def setup(self, *, hydra_context, task_function, config: DictConfig) -> None:
@@ -39,7 +39,7 @@ class ResumeSweeper(Sweeper):
         self.launcher = Plugins.instance().instantiate_launcher(
             hydra_context=hydra_context, task_function=task_function, config=config)
 
-    def sweep(self, arguments: list[str]) -> Any:
+    def sweep(self, arguments: List[str]) -> Any:
         jobs = json.loads(os.environ["FSMC_LAB_RESUME_JOBS"])
         batch = [[*overrides, f"hydra.sweep.subdir={index}"] for index, overrides in jobs]
         results = self.launcher.launch(batch, initial_job_idx=0)
