@@ -109,3 +109,15 @@ def test_killed_sweep_resumes_only_incomplete_jobs_identically(tmp_path):
         assert _metrics(sweep / str(i)) == _metrics(reference / str(i)), i
     again = fsmc_lab("resume", str(sweep))
     assert "relaunching 0" in again.stdout
+
+
+def test_submitit_local_launcher_runs_a_two_job_sweep_like_the_basic_launcher(tmp_path):
+    pytest.importorskip("hydra_plugins.hydra_submitit_launcher")
+    common = ["controller=smc,fsmc2", "sim.duration=0.1", "record=false"]
+    submitit = fsmc_lab("run", "-m", *common, "hydra/launcher=submitit_local", "hydra.launcher.timeout_min=5",
+                        f"hydra.sweep.dir={tmp_path / 'submitit'}")
+    assert submitit.returncode == 0, submitit.stderr
+    basic = fsmc_lab("run", "-m", *common, f"hydra.sweep.dir={tmp_path / 'basic'}")
+    assert basic.returncode == 0, basic.stderr
+    for i in range(2):
+        assert _metrics(tmp_path / "submitit" / str(i)) == _metrics(tmp_path / "basic" / str(i))
