@@ -837,6 +837,74 @@ def _common_root(run_dirs: list[str]) -> Path | None:
     return root
 
 
+ROBUSTNESS_MIN_DRAWS = 5
+
+
+def _seed_keys(df: pd.DataFrame, varying: list[str]) -> list[str]:
+    return [k for k in varying if _is_seed_key(k)]
+
+
+def robustness_table(df: pd.DataFrame, by: str, group_keys: list[str], seed_key: str,
+                     metric: str = "force_sse", reference: str = "smc") -> list[dict]:
+    """Distribution of ``metric`` over uncertainty draws, per group, with the paired comparison to
+    ``reference`` on the same draw (how often this row beats it). Groups with fewer than
+    :data:`ROBUSTNESS_MIN_DRAWS` ok draws are left out."""
+    ok = _ok(df)
+    rows = []
+    for values, labels in _groups(ok, group_keys):
+        group = ok.loc[labels]
+        draws = _finite(group[metric])
+        if len(draws) < ROBUSTNESS_MIN_DRAWS:
+            continue
+        row = dict(zip(group_keys, values, strict=True))
+        q25, q50, q75 = np.percentile(draws, [25, 50, 75])
+        row.update({"n": len(draws), "median": q50, "q25": q25, "q75": q75, "best": draws.min(),
+                    "worst": draws.max(), "values": draws})
+        context = {k: v for k, v in zip(group_keys, values, strict=True) if k != by}
+        ref = ok[(ok[by] == reference)]
+        for key, value in context.items():
+            ref = ref[[_norm(v) == _norm(value) for v in ref[key]]]
+        ref_by_seed = {_norm(s): m for s, m in zip(ref[seed_key], ref[metric], strict=True)}
+        pairs = [(m, ref_by_seed[_norm(s)]) for s, m in zip(group[seed_key], group[metric], strict=True)
+                 if _norm(s) in ref_by_seed]
+        if row.get(by) != reference and pairs:
+            row["beats_reference"] = (sum(m < r for m, r in pairs), len(pairs))
+        rows.append(row)
+    return rows
+
+
+def _robustness_section(df: pd.DataFrame, by: str | None, group_keys: list[str], varying: list[str],
+                        reference: str, plots_dir: Path) -> tuple[str, list[tuple]]:
+    seeds = _seed_keys(df, varying)
+    if not by or not seeds:
+        return "", []
+    rows = robustness_table(df, by, group_keys, seeds[0], reference=reference)
+    if not rows:
+        return "", []
+    header = [*group_keys, "draws", "median [N²]", "IQR [N²]", "best [N²]", "worst [N²]", f"beats {reference}"]
+    table = []
+    for row in rows:
+        beats = row.get("beats_reference")
+        table.append([*(_format_value(row[k]) for k in group_keys), str(row["n"]), format_number(row["median"]),
+                      f"{format_number(row['q25'])}–{format_number(row['q75'])}", format_number(row["best"]),
+                      format_number(row["worst"]), f"{beats[0]} of {beats[1]}" if beats else "—"])
+    fig, axes = _new_figure(1, 3.2)
+    ax = axes[0]
+    ax.boxplot([row["values"] for row in rows], showfliers=True)
+    ax.set_xticks(range(1, len(rows) + 1),
+                  [", ".join(_format_value(row[k]) for k in group_keys) for row in rows], rotation=20)
+    ax.set_ylabel("force SSE [N²]")
+    ax.set_title(f"force SSE over uncertainty draws ({seeds[0]})")
+    ax.grid(True, alpha=0.3)
+    path = plots_dir / "robustness_force_sse.png"
+    _save(fig, path)
+    text = "\n".join(["## Robustness across uncertainty draws", "",
+                       f"force_sse over the draws of `{seeds[0]}` (ok runs). \"beats {reference}\" pairs each draw "
+                       f"with {reference} on the same draw.", "",
+                       _md_table(header, table, right=range(len(group_keys), len(header) - 1))])
+    return text, [("force SSE over uncertainty draws", path)]
+
+
 def write_report(df_or_paths, out: Path, *, title: str | None = None, experiment: str | None = None,
                  notes: str | None = None) -> Path:
     """Write a Markdown report of runs to ``out`` and its PNG plots to ``<out stem>_plots/`` beside it.
@@ -903,6 +971,12 @@ def write_report(df_or_paths, out: Path, *, title: str | None = None, experiment
             plots += _ratio_plots(df, by, reference, entry["metric"] if entry else "force_sse", entry,
                                   context, plots_dir)
         plots += _scatter_plot(df, by, entry, plots_dir)
+    if len(df):
+        robustness, robustness_plots = _robustness_section(
+            df, by, group_keys, varying, entry["reference"] if entry else "smc", plots_dir)
+        if robustness:
+            parts += ["", robustness]
+            plots += robustness_plots
     if plots:
         parts += ["", "## Plots"]
         for caption, path in plots:

@@ -1,0 +1,18 @@
+# @package _global_
+# Monte Carlo robustness: the M99 plane task over 50 seeded draws of the 30 % mass/inertia error, so
+# "FSMC2 beats SMC" is shown across uncertainty, not for one draw. Recordings off (150 runs).
+#   fsmc-lab run -m +experiment=robustness hydra/launcher=joblib
+defaults:
+  - override /task: plane
+  - override /robot: puma560_3link
+  - override /uncertainty: mass30
+  - override /controller: smc
+
+experiment: marques1999
+record: false
+
+hydra:
+  sweeper:
+    params:
+      controller: smc,fsmc1,fsmc2
+      uncertainty.seed: range(0,50)
