@@ -7,7 +7,6 @@ run or sweep is composed and validated: bad input is a one-line error with exit 
 
 from __future__ import annotations
 
-import itertools
 import json
 import os
 import re
@@ -23,6 +22,7 @@ from omegaconf import DictConfig, OmegaConf
 
 from fsmc_lab.config import ConfigError, build, register_schemas
 from fsmc_lab.runs import PROJECT_ROOT
+from fsmc_lab.sweeps import basic_sweep_jobs
 
 CONF_DIR = PROJECT_ROOT / "conf"
 EXPERIMENTS_DIR = PROJECT_ROOT / "experiments"
@@ -94,24 +94,6 @@ def split_arguments(args: list[str]) -> tuple[list[str], list[str]]:
     return overrides, flags
 
 
-def expand_jobs(overrides: list[str], sweep_params: dict) -> list[list[str]]:
-    """The override list of every job of a basic sweep (cartesian product), as Hydra's sweeper builds it."""
-    from hydra.core.override_parser.overrides_parser import OverridesParser
-
-    parser = OverridesParser.create()
-    parsed = parser.parse_overrides(overrides)
-    given = {o.key_or_group for o in parsed}
-    extra = [f"{k}={v}" for k, v in sweep_params.items() if k not in given]
-    axes = []
-    for override in parser.parse_overrides(list(overrides) + extra):
-        if override.is_sweep_override():
-            values = list(override.sweep_string_iterator())
-            axes.append([f"{override.get_key_element()}={v}" for v in values])
-        else:
-            axes.append([override.input_line])
-    return [list(combo) for combo in itertools.product(*axes)]
-
-
 def check_jobs(overrides: list[str], multirun: bool) -> int:
     """Compose and validate every job; return the number of jobs. Exits 2 on bad input."""
     from hydra import compose, initialize_config_dir
@@ -128,11 +110,12 @@ def check_jobs(overrides: list[str], multirun: bool) -> int:
                 base_overrides = [o.input_line for o in parsed if not o.is_sweep_override()]
             base = compose("config", overrides=base_overrides, return_hydra_config=True)
             sweep_params = dict(base.hydra.sweeper.get("params") or {}) if multirun else {}
-            jobs = expand_jobs(overrides, sweep_params) if multirun else [overrides]
+            jobs = basic_sweep_jobs(sweep_params, overrides) if multirun else [overrides]
             if len(jobs) > MAX_VALIDATED_COMBINATIONS:
                 # Check each swept value once against the base instead of the whole product.
-                singles = {tuple(base_overrides + [item]) for job in jobs for item in job}
-                to_check = [list(s) for s in singles]
+                singles = {tuple(base_overrides + [item]) for job in jobs for item in job
+                           if item not in base_overrides}
+                to_check = [list(s) for s in sorted(singles)] or [base_overrides]
             else:
                 to_check = jobs
             for job in to_check:
@@ -451,6 +434,25 @@ def reproduce(paths: list[Path] = typer.Argument(..., help="Run directories (or 
         if outcome["timeseries_diff"]:
             typer.echo(f"  timeseries: {outcome['timeseries_diff']}")
     raise typer.Exit(0 if all_identical else 1)
+
+
+@app.command("reproduce-papers")
+def reproduce_papers_command(
+        only: list[str] | None = typer.Option(None, "--only", help="Paper key(s) of reports/papers.yaml."),
+        launcher: str = typer.Option("joblib", help="Hydra launcher for the sweeps."),
+        no_run: bool = typer.Option(False, "--no-run", help="Rewrite reports from existing sweeps only.")) -> None:
+    """Run every paper's experiments and regenerate every report in reports/ and the index reports/README.md."""
+    from fsmc_lab.papers import load_registry, reproduce_papers
+
+    try:
+        registry = load_registry()
+    except FileNotFoundError as err:
+        fail(str(err))
+    for name in only or []:
+        if name not in registry:
+            fail(f"--only {name}: unknown paper; allowed: {', '.join(registry)}")
+    index = reproduce_papers(only=only, launcher=launcher, run=not no_run)
+    typer.echo(f"index: {index}")
 
 
 def main() -> None:
