@@ -127,12 +127,86 @@ class Config:
     experiment: str | None = None
 
 
+@dataclass
+class TiltedPlaneTaskConf(TaskConf):
+    friction: float = 0.2                # mu, Coulomb friction of the surface
+    friction_smoothing: float = 0.001    # m/s
+    angle_deg: float = 30.0              # deg, tilt about world y
+    center: list[float] = field(default_factory=lambda: [0.45, 0.0, 0.60])   # m
+    radius: float = 0.05                 # m
+    force: float = 10.0                  # N, F_d
+    start_height: float = 0.019          # m, h0 above the circle's first point
+    circle_start: float = 1.0            # s
+    circle_ramp: float = 1.0             # s
+    circle_period: float = 4.0           # s
+    impact_settle: float = 0.2           # s
+    q_guess: list[float] = field(default_factory=lambda: [0.2749, 0.9198, -3.3387, 0.1443, -1.2332, 0.1915])
+    q_initial: list[float] | None = None  # rad, explicit start pose instead of IK
+    initial_offset: list[float] = field(default_factory=lambda: [0.0, 0.0, 0.0])   # m, task frame
+    max_condition: float = 30.0
+    joint_margin_deg: float = 5.0
+
+
+@dataclass
+class FsmhicConf:
+    name: str = MISSING                  # fsmhic
+    reaching: str = "fuzzy"              # fuzzy | sign
+    selection: list[float] = field(default_factory=lambda: [0.0, 1.0, 1.0, 1.0, 1.0, 1.0])
+    desired_inertia: list[float] = field(default_factory=lambda: [1.0] * 6)
+    desired_damping: list[float] = field(default_factory=lambda: [150.0, 126.5, 126.5, 60.0, 60.0, 60.0])
+    desired_stiffness: list[float] = field(default_factory=lambda: [0.0, 4000.0, 4000.0, 900.0, 900.0, 900.0])
+    compensator_a: float = -1.0
+    f1: float = 20.0
+    f2: float = 1.0
+    reaching_gain: list[float] = field(default_factory=lambda: [20.0, 20.0, 20.0, 2.0, 2.0, 2.0])
+    sliding_damping: list[float] | None = None
+    sliding_damping_scale: float = 100.0
+    s_normalization: list[float] = field(default_factory=lambda: [0.02, 0.02, 0.02, 0.05, 0.05, 0.05])
+    sdot_normalization_factor: float = 3.0
+    sdot_filter_time_constant: float = 0.005
+    z_initial: str = "sliding"           # sliding | zero
+    tangential_force_error: bool = True
+    robust_gain: float = 0.0
+    robust_inertia_error: float = 0.3
+    robust_gravity_error: float = 0.3
+    robust_bound: list[float] = field(default_factory=lambda: [0.0] * 6)
+    singular_condition: float = 100.0
+    cores: list[float] = field(default_factory=lambda: [-1.0, -2 / 3, -1 / 3, 0.0, 1 / 3, 2 / 3, 1.0])
+    output_sets: dict[str, float] = field(default_factory=lambda: {
+        "NB": -1.0, "NM": -2 / 3, "NS": -1 / 3, "ZE": 0.0, "PS": 1 / 3, "PM": 2 / 3, "PB": 1.0})
+    table: list = field(default_factory=list)
+
+
+@dataclass
+class HybridPiConf:
+    name: str = MISSING                  # hybrid_pi
+    selection: list[float] = field(default_factory=lambda: [0.0, 1.0, 1.0, 1.0, 1.0, 1.0])
+    stiffness: list[float] = field(default_factory=lambda: [0.0, 20000.0, 20000.0, 300.0, 300.0, 300.0])
+    damping: list[float] = field(default_factory=lambda: [0.0, 800.0, 800.0, 12.0, 12.0, 12.0])
+    force_proportional: float = 2.0
+    force_integral: float = 50.0
+    force_damping: float = 600.0
+    integral_limit: float = 50.0
+
+
+@dataclass
+class ImpedanceConf:
+    name: str = MISSING                  # impedance
+    stiffness: list[float] = field(default_factory=lambda: [1000.0, 20000.0, 20000.0, 300.0, 300.0, 300.0])
+    damping: list[float] = field(default_factory=lambda: [400.0, 800.0, 800.0, 12.0, 12.0, 12.0])
+    equilibrium: str = "series"          # series | literal
+
+
 #: schema name → (group, dataclass). Task and controller schemas are per family.
 SCHEMAS = {
     "config_schema": (None, Config),
     "robot_schema": ("robot", RobotConf),
     "plane_schema": ("task", PlaneTaskConf),
     "sliding_mode_schema": ("controller", SlidingModeConf),
+    "tilted_plane_schema": ("task", TiltedPlaneTaskConf),
+    "fsmhic_schema": ("controller", FsmhicConf),
+    "hybrid_pi_schema": ("controller", HybridPiConf),
+    "impedance_schema": ("controller", ImpedanceConf),
     "uncertainty_schema": ("uncertainty", UncertaintyConf),
     "sim_schema": ("sim", SimConf),
 }

@@ -8,8 +8,10 @@ registry :data:`BUILDERS` (name → ``builder(name, plant, nominal, task, contro
 from __future__ import annotations
 
 from fsmc_lab.controllers.adaptive_fuzzy import build_adaptive_fuzzy
+from fsmc_lab.controllers.baselines import build_baseline
 from fsmc_lab.controllers.base import Controller, TaskSpaceModel
 from fsmc_lab.controllers.sliding_mode import SlidingModeController, SlidingModeGains, build_sliding_mode
+from fsmc_lab.controllers.vsmrc import build_vsmrc
 
 BUILDERS = {
     "smc": build_sliding_mode,
@@ -17,6 +19,8 @@ BUILDERS = {
     "fsmc2": build_sliding_mode,
     "afhc": build_adaptive_fuzzy,
 }
+BUILDERS["fsmhic"] = build_vsmrc
+BUILDERS["hybrid_pi"] = BUILDERS["impedance"] = build_baseline
 
 CONTROLLERS = tuple(BUILDERS)
 
