@@ -197,6 +197,51 @@ class ImpedanceConf:
     equilibrium: str = "series"          # series | literal
 
 
+@dataclass
+class CircleTaskConf(TaskConf):
+    surface_offset: float = 0.005        # m, true surface displaced from the nominal one towards the tool
+    center: list[float] = field(default_factory=lambda: [0.50, 0.0, 0.50])   # m, on the true surface
+    radius: float = 0.05                 # m
+    period: float = 4.0                  # s per lap
+    speed_profile: str = "jump"          # jump | ramp
+    ramp_time: float = 1.0               # s (ramp)
+    force_final: float = 10.0            # N, f_d = F (1 - exp(-t/tau_f))
+    force_time_constant: float = 1.0     # s, tau_f
+    q_guess: list[float] = field(default_factory=lambda: [0.276, 0.871, -3.346, 0.0, -0.666])   # rad
+
+
+@dataclass
+class AdaptiveFuzzyRotationConf:
+    k: float = 20.0                      # N m/(rad/s)
+    lam: float = 30.0                    # 1/s
+    gamma: float = 200.0
+    deadzone: list[float] = field(default_factory=lambda: [-0.0005, 0.0005])   # rad/s
+    x_universe: list[float] = field(default_factory=lambda: [-0.05, 0.05])    # rad
+    s_universe: list[float] = field(default_factory=lambda: [-0.5, 0.5])      # rad/s
+
+
+@dataclass
+class AdaptiveFuzzyConf:
+    name: str = MISSING                  # afhc
+    k: list[float] = field(default_factory=lambda: [2000.0, 2000.0, 2000.0])   # N/(m/s)
+    lam: list[float] = field(default_factory=lambda: [30.0, 30.0, 30.0])       # 1/s
+    gamma: list[float] = field(default_factory=lambda: [2.0e4, 2.0e4, 2.0e4])
+    deadzone: list[float] = field(default_factory=lambda: [-0.0005, 0.0005])   # m/s
+    x_universe: list = field(default_factory=lambda: [[-0.020, 0.030], [-0.070, 0.070], [-0.070, 0.070]])
+    s_universe: list[float] = field(default_factory=lambda: [-0.1, 0.1])       # m/s
+    n_sets: int = 21
+    rotation: AdaptiveFuzzyRotationConf = field(default_factory=AdaptiveFuzzyRotationConf)
+    fuzzy: bool = True
+    gamma_ke: float = 2.0e7
+    gamma_xi: float = 20.0
+    ke_min: float = 1000.0               # N/m, sigma
+    ke_initial: float | None = None      # N/m (None = the task's nominal k_e)
+    xi_initial: float = 0.0              # N
+    xd_rate_includes_adaptation: bool = True
+    stiffness_damping: bool = True
+    gravity_compensation: bool = False
+
+
 #: schema name → (group, dataclass). Task and controller schemas are per family.
 SCHEMAS = {
     "config_schema": (None, Config),
@@ -207,6 +252,8 @@ SCHEMAS = {
     "fsmhic_schema": ("controller", FsmhicConf),
     "hybrid_pi_schema": ("controller", HybridPiConf),
     "impedance_schema": ("controller", ImpedanceConf),
+    "circle_schema": ("task", CircleTaskConf),
+    "adaptive_fuzzy_schema": ("controller", AdaptiveFuzzyConf),
     "uncertainty_schema": ("uncertainty", UncertaintyConf),
     "sim_schema": ("sim", SimConf),
 }
