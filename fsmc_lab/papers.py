@@ -111,15 +111,21 @@ def reproduce_papers(only: list[str] | None = None, launcher: str = "joblib", sw
         rows = []
         published_name = entry.get("published_experiment")
         if published_name:
-            blocks = compare_published(df, published_name)
+            # The first experiment is the paper's main case; the others are sensitivity sweeps.
+            main_runs = load_runs([sweep_dirs[0]])
+            main_runs["experiment"] = published_name
+            blocks = compare_published(main_runs, published_name)
             if blocks:
                 block = blocks[0]
                 published = " / ".join(format_number(r["published"]) for r in block["rows"]
                                        if math.isfinite(r["published"]))
                 ours = " / ".join(format_number(r["ours"]) for r in block["rows"] if math.isfinite(r["published"]))
                 names = " / ".join(r["name"] for r in block["rows"] if math.isfinite(r["published"]))
-                rows.append([f"{names} ({block['setting'] or 'defaults'})", published, ours,
-                             _verdict(block["holds"]) + " (ordering)"])
+                verdict = _verdict(block["holds"]) + " (ordering of the medians"
+                if block["per_draw"]:
+                    held, checked, _ = block["per_draw"]
+                    verdict += f"; holds on {held} of {checked} perturbation draws"
+                rows.append([f"{names} force SSE [N²]", published, ours, verdict + ")"])
         for check in entry.get("checks", []):
             result = evaluate_check(df, check)
             rows.append([result["claim"], result["published"],

@@ -863,7 +863,7 @@ def robustness_table(df: pd.DataFrame, by: str, group_keys: list[str], seed_key:
         context = {k: v for k, v in zip(group_keys, values, strict=True) if k != by}
         ref = ok[(ok[by] == reference)]
         for key, value in context.items():
-            ref = ref[[_norm(v) == _norm(value) for v in ref[key]]]
+            ref = ref.loc[np.array([_norm(v) == _norm(value) for v in ref[key]], dtype=bool)]
         ref_by_seed = {_norm(s): m for s, m in zip(ref[seed_key], ref[metric], strict=True)}
         pairs = [(m, ref_by_seed[_norm(s)]) for s, m in zip(group[seed_key], group[metric], strict=True)
                  if _norm(s) in ref_by_seed]
