@@ -149,7 +149,7 @@ def run_job(cfg: DictConfig) -> dict:
          "job": {"num": OmegaConf.select(hc, "job.num", default=None), "name": hc.job.name},
          "uncertainty_draw": experiment.uncertainty.record(),
          "config": OmegaConf.to_container(cfg, resolve=True)}))
-    progress = None if multirun else _progress_bar(cfg.sim.duration)
+    progress = None if multirun else ProgressBar(cfg.sim.duration)
     try:
         result = simulate(experiment.robot, experiment.task, experiment.controller, experiment.uncertainty,
                           experiment.sim, progress=progress.update if progress else None)
@@ -199,7 +199,7 @@ def hydra_entry(cfg: DictConfig) -> None:
 
 
 # --------------------------------------------------------------------------- progress and summaries
-class _progress_bar:
+class ProgressBar:
     """A rich progress bar over simulated time."""
 
     def __init__(self, duration: float) -> None:

@@ -67,9 +67,15 @@ def evaluate_check(df, check: dict) -> dict:
         ours = _metric_value(df, spec["metric"], spec["where"]) / _metric_value(df, spec["metric"], spec["over"])
     else:
         ours = _metric_value(df, check["metric"], check.get("where", {}))
-    holds = bool(OPS[check["op"]](ours, check["value"])) if math.isfinite(ours) else None
+    if check["op"] == "within":  # value: [centre, tolerance]
+        centre, tolerance = check["value"]
+        holds = abs(ours - centre) <= tolerance if math.isfinite(ours) else None
+        target = f"{centre} ± {tolerance}"
+    else:
+        holds = bool(OPS[check["op"]](ours, check["value"])) if math.isfinite(ours) else None
+        target = f"{check['op']} {check['value']}"
     return {"claim": check["claim"], "published": check.get("published", ""), "ours": ours,
-            "target": f"{check['op']} {check['value']}", "holds": holds}
+            "target": target, "holds": holds}
 
 
 def run_experiment(experiment: str, sweep_dir: Path, launcher: str = "joblib") -> int:

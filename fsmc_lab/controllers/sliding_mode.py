@@ -188,8 +188,6 @@ def design_gains(plant, nominal, task, lam, phi, eta, period: float, slope: floa
 
     Returns the gains and a dict of what was found (β ranges, Δf bounds, whether φ was raised).
     """
-    from fsmc_lab.tasks.base import Reference  # noqa: F401  (type of task.new_reference())
-
     m = plant.task_dim
     lam = np.broadcast_to(np.asarray(lam, dtype=float), (m,)).copy()
     phi = np.broadcast_to(np.asarray(phi, dtype=float), (m,)).copy()
