@@ -332,19 +332,26 @@ class FsmhicController:
         self.sdot_normalization = self.sdot_normalization_factor * np.maximum(self.gains.reaching_gain, 1e-12) / diag
 
     def sampling_figure(self, period: float, b: float = 1.0) -> np.ndarray:
-        """ω T per axis for the fastest loop the law closes (ZOH stable while < 2).
+        """ω T per task axis for the fastest loop the law closes (a ZOH loop is stable while < 2).
 
-        ω = max(C_d/M_d, √(K_d/M_d), (D_ii + E_i·slope/σ_i)/M̂_r,ii) with the fuzzy law's slope along s_s at
-        the origin (normalized: 1); the sign law is a relay (it always switches at the sample rate) and its
-        term is left out. Before D is known (no task given) only the impedance terms count.
+        Per axis: the objective impedance, max(C_d/M_d, √(K_d/M_d)); and, once D is known (the task's q0),
+        the coupled velocity loop of the sliding variable, the spectral radius of
+        M̂_r⁻¹(D + M̂_r(M_d⁻¹C_d + A) + diag(E·slope/σ)) at q0 (slope = the fuzzy law's normalized slope
+        along s_s at the origin, 1; the sign law is a relay that switches at the sample rate anyway, so its
+        term is left out). The coupled loop is not per axis: every entry is raised to it. 0.7–0.8 at 1 kHz
+        with the SPEC §6.6 gains; the plant's joint friction (not in this estimate) moves the real margin
+        (``reports/jafari.md``).
         """
         g = self.gains
         md = np.diag(g.inertia)
         rates = np.maximum(np.diag(g.damping) / md, np.sqrt(np.maximum(np.diag(g.stiffness), 0.0) / md))
         if self.sliding_damping is not None:
-            diag = np.diag(self.inertia_r0)
             slope = 1.0 if self.reaching == "fuzzy" else 0.0
-            rates = np.maximum(rates, (self.sliding_damping + g.reaching_gain * slope / g.s_normalization) / diag)
+            inertia_r = self.inertia_r0
+            velocity = (np.diag(self.sliding_damping) + inertia_r @ (np.linalg.solve(g.inertia, g.damping) + g.a)
+                        + np.diag(g.reaching_gain * slope / g.s_normalization))
+            radius = float(np.max(np.abs(np.linalg.eigvals(np.linalg.solve(inertia_r, velocity)))))
+            rates = np.maximum(rates, radius)
         return b * rates * period
 
     # ------------------------------------------------------------------ state

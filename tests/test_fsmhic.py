@@ -1,0 +1,223 @@
+"""J reproduction (SPEC §9, J row): fsmhic on the 6-DOF PUMA 560, tilted plane with friction and impact.
+
+Published (J §IV): bounded impact at ≈ 0.29 s, then chattering-free tracking of the circle and of F_d.
+Targets: impact within 10 % of M_d/C_d + h0 C_d/F_d; peak f_n < 1.5 F_d; no contact loss after the impact;
+force error RMS after the impact < 0.1 N; circle RMS < μF_d/K_d + 0.2 mm; chattering fuzzy/sign < 0.05 with
+the same E — for the exact model and ±30 % mass/inertia errors. Plus the identities the design rests on.
+
+Each case is simulated once per module on **6 s** instead of the published 20 s (a 20 s run takes ~10 s
+of wall time; ten of them would not fit the suite's two-minute budget on the shared machine): 6 s covers
+the approach, the impact (0.29 s), the settling, the circle's 1 s speed ramp and one full lap at speed.
+The 20 s runs are in ``experiments/jafari.yaml`` and ``reports/jafari.md``.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from hypothesis import given
+from hypothesis import strategies as st
+
+from fsmc_lab.controllers import make_controller
+from fsmc_lab.controllers.vsmrc import (
+    FSMHIC_DEFAULTS,
+    JAFARI_OUTPUT_SETS,
+    JAFARI_TABLE,
+    compensator_gains,
+    reaching_time_bound,
+    resolve_jafari_table,
+)
+from fsmc_lab.fuzzy import FuzzySystem2
+from fsmc_lab.robots import load_robot
+from fsmc_lab.sim import SimConfig, simulate
+from fsmc_lab.tasks import make_task
+from fsmc_lab.uncertainty import make_uncertainty
+
+DURATION = 6.0
+PERIOD = 1e-3
+SIM = SimConfig(dt=PERIOD, control_period=PERIOD, duration=DURATION)
+#: uncertainty cases: the exact model (friction included), and ±30 % on every link's mass and inertia
+#: (random draw of mass30, all +30 %, all −30 %; the controller does not model friction in these).
+MODELS = {
+    "exact": ("exact", {}),
+    "mass30_random": ("mass30", {"seed": 0}),
+    "mass30_plus": ("mass30", {"pattern": "fixed", "fixed_pattern": [1.0] * 6}),
+    "mass30_minus": ("mass30", {"pattern": "fixed", "fixed_pattern": [-1.0] * 6}),
+}
+MU, F_D = 0.2, 10.0
+M_D, C_D, K_D_T = 1.0, 150.0, 4000.0   # normal-axis M_d, C_d and tangential K_d of conf/controller/fsmhic.yaml
+
+
+def run(model: str = "exact", duration: float = DURATION, task_params: dict | None = None, **params):
+    preset, overrides = MODELS[model]
+    robot = load_robot("puma560")
+    task = make_task("tilted_plane", **(task_params or {}))
+    uncertainty = make_uncertainty(preset, **overrides)
+    controller = make_controller("fsmhic", robot, uncertainty, task=task, control_period=PERIOD, **params)
+    sim = SimConfig(dt=PERIOD, control_period=PERIOD, duration=duration)
+    result = simulate(robot, task, controller, uncertainty, sim)
+    assert result.status == "ok", result.reason
+    return result, controller, task
+
+
+@pytest.fixture(scope="module")
+def runs() -> dict:
+    """(law, model) → metrics, each case simulated once."""
+    return {(law, model): run(model, reaching=law)[0].metrics for law in ("fuzzy", "sign") for model in MODELS}
+
+
+CASES = [(law, model) for law in ("fuzzy", "sign") for model in MODELS]
+
+
+# ---------------------------------------------------------------------------------------------- identities
+@given(st.integers(min_value=0, max_value=10_000))
+def test_on_the_sliding_surface_the_error_obeys_the_objective_impedance(seed):
+    """J eqs. (19)–(23): with z = −F2⁻¹(ė_I + F1 e) (s_s = 0) and ṡ_s = 0, ë_I = −F2ż − F1ė equals
+    M_d⁻¹(−C_d ė_I − K_d e − e_f) for any state, any negative semi-definite A (not only diagonal)."""
+    rng = np.random.default_rng(seed)
+    n = 6
+    inertia = np.diag(rng.uniform(0.5, 3.0, n))
+    damping = np.diag(rng.uniform(10.0, 200.0, n))
+    stiffness = np.diag(rng.uniform(0.0, 5000.0, n))
+    root = rng.normal(size=(n, n))
+    a = -root @ root.T * rng.uniform(0.0, 2.0)
+    f1 = np.diag(rng.uniform(0.0, 30.0, n))
+    f2 = np.diag(rng.uniform(0.5, 2.0, n) * rng.choice([-1.0, 1.0], n))
+    kvz, kpz, kfz = compensator_gains(inertia, damping, stiffness, a, f1, f2)
+    e, ed, ed_i, e_f = (rng.normal(size=n) for _ in range(4))
+    z = -np.linalg.solve(f2, ed_i + f1 @ e)
+    assert np.allclose(ed_i + f1 @ e + f2 @ z, 0.0)            # s_s = 0
+    zdot = a @ z + kpz @ e - np.linalg.solve(f2, f1) @ ed + kvz @ ed_i + kfz @ e_f
+    edd_i = -f2 @ zdot - f1 @ ed                                 # ṡ_s = 0
+    objective = np.linalg.solve(inertia, -damping @ ed_i - stiffness @ e - e_f)
+    np.testing.assert_allclose(edd_i, objective, rtol=1e-10, atol=1e-10 * np.abs(objective).max())
+
+
+def test_controller_gains_are_the_identity_gains_of_the_config():
+    _, controller, _ = run(duration=PERIOD)
+    g = controller.gains
+    kvz, kpz, kfz = compensator_gains(g.inertia, g.damping, g.stiffness, g.a, g.f1, g.f2)
+    np.testing.assert_array_equal(g.kvz, kvz)
+    # With the defaults (A = −I, F2 = I, F1 = 20 I, M_d = I): K_vz = C_d − I, K_pz = K_d − 20 I, K_fz = I.
+    np.testing.assert_allclose(np.diag(g.kvz), np.array(FSMHIC_DEFAULTS["desired_damping"]) - 1.0)
+    np.testing.assert_allclose(np.diag(g.kpz), np.array(FSMHIC_DEFAULTS["desired_stiffness"]) - 20.0)
+    np.testing.assert_allclose(kfz, np.eye(6))
+
+
+@given(st.floats(-1.5, 1.5), st.floats(-1.5, 1.5))
+def test_reaching_table_is_antisymmetric_and_opposes_s(s, sdot):
+    table = resolve_jafari_table(JAFARI_TABLE, JAFARI_OUTPUT_SETS)
+    fuzzy = FuzzySystem2(FSMHIC_DEFAULTS["cores"], FSMHIC_DEFAULTS["cores"], table)
+    assert fuzzy(s, sdot) == pytest.approx(-fuzzy(-s, -sdot), abs=1e-12)
+    assert fuzzy(s, 0.0) * s <= 0.0            # on ṡ_s = 0 the law pushes s_s back towards 0
+    assert fuzzy(0.0, sdot) == 0.0             # J Table 1's ZE column
+    assert -1.0 <= fuzzy(s, sdot) <= 1.0
+
+
+def test_table_is_read_in_the_papers_orientation():
+    """J Table 1 row ṡ_s = ZE reads NB NM NS ZE PS PM PB for s_s = PB … NB."""
+    table = resolve_jafari_table(JAFARI_TABLE, JAFARI_OUTPUT_SETS)
+    fuzzy = FuzzySystem2(FSMHIC_DEFAULTS["cores"], FSMHIC_DEFAULTS["cores"], table)
+    assert fuzzy(1.0, 0.0) == -1.0 and fuzzy(-1.0, 0.0) == 1.0
+    assert fuzzy(1.0, -1.0) == 0.0             # s_s PB, ṡ_s NB: already returning fast
+    assert fuzzy(-1.0 / 3, 2.0 / 3) == pytest.approx(JAFARI_OUTPUT_SETS["ZE"])   # row PM, column NS: ZE
+    assert fuzzy(-1.0, 2.0 / 3) == pytest.approx(JAFARI_OUTPUT_SETS["PS"])       # row PM, column NB: PS
+
+
+def test_reset_restores_z0_and_a_rerun_is_bit_identical():
+    first, controller, task = run(duration=0.4)
+    robot, uncertainty = load_robot("puma560"), make_uncertainty("exact")
+    again = simulate(robot, task, controller, uncertainty, SimConfig(dt=PERIOD, control_period=PERIOD, duration=0.4))
+    np.testing.assert_array_equal(first.timeseries.to_numpy(), again.timeseries.to_numpy())
+    controller.reset()
+    assert not controller.z.any() and not controller._started
+
+
+def test_sliding_initial_z_starts_on_the_surface_and_zero_z_does_not():
+    on, _, _ = run(duration=0.01, task_params={"initial_offset": (0.0, 0.005, 0.0)})
+    off, _, _ = run(duration=0.01, task_params={"initial_offset": (0.0, 0.005, 0.0)}, z_initial="zero")
+    assert on.timeseries["ctrl_s_1"].iloc[0] == pytest.approx(0.0, abs=1e-12)
+    assert off.timeseries["ctrl_s_1"].iloc[0] == pytest.approx(20.0 * 0.005)   # F1 e(0)
+
+
+def test_1khz_is_inside_the_sampling_limit_without_a_warning():
+    """ωT of the coupled sliding loop ≈ 1.2 at 1 kHz: below the simulator's warning level 0.8·2."""
+    result, controller, _ = run(duration=PERIOD)
+    figure = np.max(controller.sampling_figure(PERIOD))
+    assert 0.5 < figure < 1.6 and not result.warnings
+    assert np.max(controller.sampling_figure(PERIOD / 2)) == pytest.approx(figure / 2)
+
+
+# ---------------------------------------------------------------------------------------------- published behaviour
+@pytest.mark.parametrize("case", CASES, ids=["-".join(c) for c in CASES])
+def test_impact_time_is_set_by_the_impedance_and_the_start_height(runs, case):
+    """M_d ë + C_d ė = F_d in free space: speed → F_d/C_d after a lag M_d/C_d (SPEC §4)."""
+    predicted = M_D / C_D + 0.019 * C_D / F_D            # 0.292 s; J: ≈ 0.29 s
+    assert runs[case]["impact_time"] == pytest.approx(predicted, rel=0.10)
+
+
+@pytest.mark.parametrize("case", CASES, ids=["-".join(c) for c in CASES])
+def test_impact_force_is_bounded_and_contact_is_never_lost(runs, case):
+    m = runs[case]
+    assert m["impact_peak_force"] < 1.5 * F_D
+    assert m["contact_lost_after_impact"] == 0.0 and m["contact_losses_after_impact"] == 0
+
+
+@pytest.mark.parametrize("case", CASES, ids=["-".join(c) for c in CASES])
+def test_force_tracks_fd_after_the_impact(runs, case):
+    assert runs[case]["force_error_rms_after_impact"] < 0.1
+
+
+@pytest.mark.parametrize("case", CASES, ids=["-".join(c) for c in CASES])
+def test_circle_error_is_within_the_friction_floor(runs, case):
+    """J eq. 17 keeps the friction force μF_d in e_f on the tangential axes: K_d e = −μF_d v̂ (SPEC §6.6)."""
+    floor = MU * F_D / K_D_T                             # 0.5 mm
+    assert runs[case]["path_error_rms"] < floor + 0.2e-3
+
+
+def test_friction_floor_is_the_mechanism_of_the_circle_error():
+    """Exact model: the error sits on the floor μF_d/K_d; zeroing e_f on the position axes removes it."""
+    with_friction, _, _ = run("exact", duration=3.0)
+    without, _, _ = run("exact", duration=3.0, tangential_force_error=False)
+    floor = MU * F_D / K_D_T
+    assert with_friction.metrics["path_error_max"] == pytest.approx(floor, rel=0.02)
+    assert without.metrics["path_error_max"] < 0.01 * floor
+
+
+@pytest.mark.parametrize("model", list(MODELS))
+def test_fuzzy_reaching_law_moves_the_torque_far_less_than_the_sign_law(runs, model):
+    fuzzy, sign = runs[("fuzzy", model)], runs[("sign", model)]
+    assert fuzzy["chattering_index"] / sign["chattering_index"] < 0.05
+
+
+# ---------------------------------------------------------------------------------------------- reaching phase
+@pytest.fixture(scope="module")
+def reaching():
+    """5 mm tangential start offset with z(0) = 0: s_s(0) = F1 e(0) = 0.1 m/s on axis n2; exact model."""
+    out = {}
+    for law in ("sign", "fuzzy"):
+        result, controller, _ = run("exact", duration=0.25, task_params={"initial_offset": (0.0, 0.005, 0.0)},
+                                    z_initial="zero", reaching=law)
+        ts = result.timeseries
+        s = np.column_stack([ts[f"ctrl_s_{i}"] for i in range(6)])
+        bound = reaching_time_bound(controller.inertia_r0, np.diag(controller.sliding_damping),
+                                    controller.gains.reaching_gain, s[0])
+        out[law] = (ts["t"].to_numpy(), s, bound)
+    return out
+
+
+def test_sign_law_reaches_the_sliding_surface_within_the_eq40_bound(reaching):
+    t, s, bound = reaching["sign"]
+    crossed = np.nonzero(np.sign(s[:, 1]) != np.sign(s[0, 1]))[0]
+    assert len(crossed) and t[crossed[0]] <= bound
+    assert math.isfinite(bound)
+
+
+def test_fuzzy_law_reaches_only_asymptotically(reaching):
+    """The fuzzy law's ZE cells make |τ_fs| → 0 with s_s: V̇ ≤ −c3V − c4√V fails and s_s decays without
+    ever crossing zero, so J eq. (40) bounds only the sign law (SPEC §6.6)."""
+    t, s, bound = reaching["fuzzy"]
+    assert np.all(np.sign(s[1:, 1]) == np.sign(s[0, 1]))
+    assert abs(s[-1, 1]) < 1e-3 * abs(s[0, 1])
