@@ -49,6 +49,33 @@ PUBLISHED: dict[str, dict] = {
     },
 }
 
+#: A paper that prints no numbers (HF95 shows only Figs. 3–4) has no ``values``: the report lists its published
+#: ``claims`` instead of an ordering. ``signal_plots``: (time-series column, axis label, y scale[, values of
+#: ``by`` to restrict to]) of signals plotted against time, one line per run that logged them.
+PUBLISHED["hsufu1995"] = {
+    "title": "Hsu & Fu 1995 (ICRA), adaptive fuzzy hybrid force/position control, 5-DOF arm, circle, "
+             "unknown k_e and surface",
+    "metric": "force_error_rms",
+    "unit": "N",
+    "by": "controller",
+    "values": {},
+    "reference": "afhc",
+    "claims": [
+        "Fig. 3: during the first period (4 s) the force error is like a PD controller's (Θ(0) = 0); after it "
+        "the error is quickly driven towards zero (see force_rms_per_period).",
+        "Fig. 4: the virtual force error e_p converges to zero fast (see ep_rms_per_period, ep_below_1N_after).",
+        "Proposition 1 / Theorem 1: tracking errors converge to a neighbourhood of zero "
+        "(see tangential_rms_per_period).",
+    ],
+    "signal_plots": [
+        ("f_err", "force error f_n − f_d [N] (afhc runs, cf. HF95 Fig. 3)", "linear", ["afhc"]),
+        ("ctrl_e_p", "e_p = f_c1 − f̂_c1 [N] (cf. HF95 Fig. 4)", "symlog"),
+        ("ctrl_ke_hat", "k̂_e [N/m]", "linear"),
+        ("ctrl_xi_hat", "ξ̂ [N]", "linear"),
+        ("ctrl_fs_0", "normal fuzzy output f_s1 [N]", "linear"),
+    ],
+}
+
 #: Config groups whose selected option (``<group>.name`` in the composed config) becomes a column when no
 #: override names the group.
 GROUP_KEYS = ("controller", "task", "robot", "uncertainty")
@@ -63,6 +90,13 @@ SUMMARY_METRICS = (
     ("peak_torque", "N·m", 1.0),
     ("time_out_of_contact", "s", 1.0),
 )
+
+#: Per-period / per-lap list metrics: unit and factor from the metrics.json unit to the displayed one.
+LIST_METRIC_UNITS = {
+    "force_rms_per_period": ("N", 1.0),
+    "ep_rms_per_period": ("N", 1.0),
+    "tangential_rms_per_period": ("mm", 1e3),  # metrics.json holds metres
+}
 
 #: Keys that name a perturbation draw: runs differing only in these are repeats of one setting.
 SEED_KEY = re.compile(r"(^|[._])seed$")
@@ -534,6 +568,10 @@ def _published_section(df: pd.DataFrame, experiment: str) -> str:
     entry = PUBLISHED[experiment]
     by, metric, unit, reference = entry["by"], entry["metric"], entry["unit"], entry["reference"]
     lines = [f"## Published vs ours: {entry['title']}", ""]
+    if not entry["values"]:
+        lines += ["The paper prints no figures of merit; its published behaviour, to compare with the tables "
+                  "above and the plots below:", ""]
+        return "\n".join(lines + [f"- {claim}" for claim in entry.get("claims", ())])
     blocks = compare_published(df, experiment)
     if not blocks:
         lines.append(f"No `{by}` / `{metric}` columns in these runs: nothing to compare.")
@@ -626,10 +664,13 @@ def _list_metrics_section(df: pd.DataFrame, group_keys: list[str]) -> str:
                 row.append(_DASH)
                 continue
             medians = np.nanmedian(np.asarray(series, dtype=float), axis=0)
+            medians = medians * LIST_METRIC_UNITS.get(metric, ("", 1.0))[1]
             row.append("[" + ", ".join(format_number(x) for x in medians) + "]")
         rows.append(row)
+    header = [*group_keys, *(f"{m} [{LIST_METRIC_UNITS[m][0]}]" if m in LIST_METRIC_UNITS else m
+                             for m in list_metrics)]
     return "\n".join(["## Per-period and per-lap metrics", "",
-                      _md_table([*group_keys, *list_metrics], rows), "",
+                      _md_table(header, rows), "",
                       "Element-wise median over each row's ok runs."])
 
 
@@ -813,6 +854,40 @@ def _scatter_plot(df: pd.DataFrame, by: str | None, entry: dict | None, plots_di
     return [("chattering index against force SSE", path)]
 
 
+def _signal_plots(df: pd.DataFrame, signals, by: str | None, label_keys: list[str], plots_dir: Path) -> list[tuple]:
+    """(e) signals (e.g. e_p, k̂_e) against time: one figure per (column, label, y scale[, values of ``by``]),
+    one line per run that has the column (and whose ``by`` is among the values, when given)."""
+    runs = df[df["status"] != "incomplete"]
+    made = []
+    for column, label, scale, *only in signals:
+        fig, (ax,) = _new_figure(1, 3.0)
+        for _, row in runs.iterrows():
+            if only and by is not None and _norm(row.get(by)) not in only[0]:
+                continue
+            ts = _read_timeseries(row["run_dir"], ["t", column])
+            if ts is None or column not in ts.columns:
+                continue
+            ax.plot(ts["t"], ts[column], lw=0.9, label=_line_label(row, label_keys))
+            if len(ax.get_lines()) >= _MAX_LINES_PER_AXIS:
+                break
+        if not ax.get_lines():
+            continue
+        if scale == "symlog":
+            ax.set_yscale("symlog", linthresh=1e-2)
+        ax.axhline(0.0, color="k", lw=0.5)
+        ax.set_xlabel("t [s]")
+        ax.set_ylabel(label)
+        ax.grid(alpha=0.3)
+        if len(ax.get_lines()) <= 11:
+            ax.legend(fontsize=7, loc="best")
+        stem = column.removeprefix("ctrl_") + ("_" + "_".join(only[0]) if only else "")
+        name = re.sub(r"[^A-Za-z0-9_.-]", "_", stem)
+        path = plots_dir / f"signal_{name}.png"
+        _save(fig, path)
+        made.append((f"{label} against time", path))
+    return made
+
+
 # --------------------------------------------------------------------------------------------------
 # The report
 
@@ -971,6 +1046,8 @@ def write_report(df_or_paths, out: Path, *, title: str | None = None, experiment
             plots += _ratio_plots(df, by, reference, entry["metric"] if entry else "force_sse", entry,
                                   context, plots_dir)
         plots += _scatter_plot(df, by, entry, plots_dir)
+        if entry and entry.get("signal_plots"):
+            plots += _signal_plots(df, entry["signal_plots"], by, [*([by] if by else []), *label_keys], plots_dir)
     if len(df):
         robustness, robustness_plots = _robustness_section(
             df, by, group_keys, varying, entry["reference"] if entry else "smc", plots_dir)

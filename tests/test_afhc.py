@@ -182,3 +182,30 @@ def test_fuzzy_sliding_mode_controllers_run_on_the_circle(controller):
     result, _ = run(controller, duration=1.0)
     assert result.status == "ok", result.reason
     assert result.metrics["time_out_of_contact"] == 0.0
+
+
+# ------------------------------------------------------------------------------------- report
+def test_report_lists_the_hf95_claims_period_metrics_in_mm_and_plots_ep_and_ke_hat(tmp_path):
+    import json
+
+    import yaml
+
+    from fsmc_lab import runs
+    from fsmc_lab.report import format_number, write_report
+
+    result, _ = run(duration=0.3, task_params={"period": 0.1})
+    run_dir = tmp_path / "sweep" / "0"
+    (run_dir / ".hydra").mkdir(parents=True)
+    config = {"controller": {"name": "afhc"}, "task": {"name": "circle"}, "robot": {"name": "arm5dof"},
+              "uncertainty": {"name": "mass30"}, "experiment": "hsufu1995"}
+    (run_dir / ".hydra" / "config.yaml").write_text(yaml.safe_dump(config))
+    (run_dir / ".hydra" / "overrides.yaml").write_text(yaml.safe_dump(["+experiment=hsufu1995"]))
+    runs.write_results(run_dir, result)
+    out = write_report([tmp_path / "sweep"], tmp_path / "hf.md")
+    text = out.read_text()
+    assert "## Published vs ours: Hsu & Fu 1995" in text and "Fig. 4: the virtual force error e_p" in text
+    assert "tangential_rms_per_period [mm]" in text
+    tangential_mm = json.loads((run_dir / "metrics.json").read_text())["tangential_rms_per_period"][0] * 1e3
+    assert f"[{format_number(tangential_mm)}, " in text  # shown in mm, metrics.json holds metres
+    for name in ("signal_e_p.png", "signal_ke_hat.png", "signal_xi_hat.png", "signal_f_err_afhc.png"):
+        assert (tmp_path / "hf_plots" / name).is_file()
