@@ -76,6 +76,63 @@ PUBLISHED["hsufu1995"] = {
     ],
 }
 
+#: J prints one number (the collision at ≈ 0.29 s) and behaviours. ``summary_metrics`` replaces the summary's
+#: columns (M99's force SSE means nothing with a free-space approach at f_d = 10 N); ``contour_plot`` (J Fig. 3)
+#: projects the tool path on the default 30° plane's axes n2, n3 about its centre; ``selected_plots`` draw
+#: chosen columns of chosen runs (the exact-model runs: the impact as in J Fig. 4, the joint torques as in J
+#: Fig. 5, and a 0.1 s zoom that shows the sign law's switching).
+_JAFARI_EXACT = {"uncertainty": ["exact"]}
+PUBLISHED["jafari"] = {
+    "title": "Jafari et al., VSMRC fuzzy sliding mode hybrid impedance control, 6-DOF PUMA 560, tilted plane "
+             "with friction, free-space approach and impact",
+    "metric": "impact_time",
+    "unit": "s",
+    "by": "controller",
+    "values": {},
+    "reference": "fsmhic",
+    "claims": [
+        "§IV, Fig. 4: a collision happens at about t = 0.29 s; the commanded impedance limits the approach "
+        "velocity, so the impact force is bounded (impact_time, impact_peak_force; with h0 = 19 mm the "
+        "objective impedance predicts M_d/C_d + h0 C_d/F_d = 0.292 s).",
+        "§IV, Figs. 3–4: after the collision position and contact force track the desired circle and F_d = 10 N "
+        "(force_error_rms_after_impact, path_error_rms, contact_lost_after_impact).",
+        "§III.C, Fig. 5: the fuzzy reaching law removes the chattering of the control torques that a sign-based "
+        "sliding mode shows (chattering_index of fsmhic with reaching = fuzzy vs sign, same E).",
+        "Theorem 3.1, eq. (40): the sliding surface is reached in finite time, t_r ≤ t_max.",
+    ],
+    "summary_metrics": [
+        ("impact_time", "s", 1.0),
+        ("impact_peak_force", "N", 1.0),
+        ("contact_lost_after_impact", "s", 1.0),
+        ("force_error_rms_after_impact", "N", 1.0),
+        ("force_error_max_after_impact", "N", 1.0),
+        ("path_error_rms", "mm", 1e3),
+        ("path_error_max", "mm", 1e3),
+        ("chattering_index", "N·m/s", 1.0),
+        ("chattering_index_after_impact", "N·m/s", 1.0),
+        ("peak_torque", "N·m", 1.0),
+    ],
+    "sse_scatter": False,
+    "contour_plot": {
+        "origin": [0.45, 0.0, 0.60],
+        "axes": [[0.8660254037844387, 0.0, -0.5], [0.0, -1.0, 0.0]],
+        "labels": ("along n2 (down the slope)", "along n3 = −y"),
+        "where": _JAFARI_EXACT,
+        "caption": "tool path on the tilted plane (cf. J Fig. 3) and tangential error, exact-model runs",
+    },
+    "selected_plots": [
+        {"name": "impact", "caption": "normal force around the impact (cf. J Fig. 4), exact-model runs",
+          "columns": ["f_n"], "labels": ["f_n [N]"], "reference": "f_d", "t_range": (0.0, 1.5),
+          "where": _JAFARI_EXACT},
+        {"name": "torques", "caption": "joint torques (cf. J Fig. 5), exact-model runs",
+          "columns": [f"tau_{j}" for j in range(6)], "labels": [f"τ_{j + 1} [N·m]" for j in range(6)],
+          "where": _JAFARI_EXACT},
+        {"name": "torques_zoom", "caption": "joint torques over 0.1 s of the circle, exact-model runs",
+          "columns": [f"tau_{j}" for j in range(6)], "labels": [f"τ_{j + 1} [N·m]" for j in range(6)],
+          "t_range": (10.0, 10.1), "where": _JAFARI_EXACT},
+    ],
+}
+
 #: Config groups whose selected option (``<group>.name`` in the composed config) becomes a column when no
 #: override names the group.
 GROUP_KEYS = ("controller", "task", "robot", "uncertainty")
@@ -608,9 +665,9 @@ def _published_section(df: pd.DataFrame, experiment: str) -> str:
 # Sections
 
 
-def _summary_section(df: pd.DataFrame, group_keys: list[str]) -> str:
+def _summary_section(df: pd.DataFrame, group_keys: list[str], columns=None) -> str:
     ok = _ok(df)
-    metrics = [(m, unit, factor) for m, unit, factor in SUMMARY_METRICS
+    metrics = [(m, unit, factor) for m, unit, factor in (columns or SUMMARY_METRICS)
                if m in df.columns and _finite(df[m]).size]
     sse_note, sse_column = "", False
     if "force_sse" in df.columns and "force_sse_samples" in df.columns:
@@ -888,6 +945,93 @@ def _signal_plots(df: pd.DataFrame, signals, by: str | None, label_keys: list[st
     return made
 
 
+def _where(df: pd.DataFrame, where: Mapping | None) -> pd.DataFrame:
+    """Runs (not incomplete) whose columns take one of the allowed values: ``{"uncertainty": ["exact"]}``."""
+    runs = df[df["status"] != "incomplete"]
+    for key, allowed in (where or {}).items():
+        if key not in runs.columns:
+            return runs.iloc[0:0]
+        runs = runs[[_norm(v) in allowed for v in runs[key]]]
+    return runs
+
+
+def _contour_plot(df: pd.DataFrame, spec: Mapping, label_keys: list[str], plots_dir: Path) -> list[tuple]:
+    """(f) the tool path on a surface (e.g. J Fig. 3): tool point x projected on two in-plane axes about an
+    origin, desired path x_d dashed, for the runs ``spec["where"]`` selects; beside it the tangential error
+    ‖(e_1, e_2)‖ against time. ``spec``: origin (3), axes (2 × 3), labels (2), where, t_from (s, optional)."""
+    runs = _where(df, spec.get("where"))
+    origin, axes = np.asarray(spec["origin"], dtype=float), np.asarray(spec["axes"], dtype=float)
+    columns = ["t", "x_x", "x_y", "x_z", "x_d_x", "x_d_y", "x_d_z", "e_1", "e_2"]
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=(11.0, 4.8), layout="constrained")
+    ax_path, ax_err = fig.subplots(1, 2, gridspec_kw={"width_ratios": [1.0, 1.4]})
+    desired_drawn = False
+    for _, row in runs.iloc[:_MAX_LINES_PER_AXIS].iterrows():
+        ts = _read_timeseries(row["run_dir"], columns)
+        if ts is None or not set(columns) <= set(ts.columns):
+            continue
+        ts = ts[ts["t"] >= spec.get("t_from", 0.0)]
+        x = (ts[["x_x", "x_y", "x_z"]].to_numpy() - origin) @ axes.T
+        label = _line_label(row, label_keys)
+        ax_path.plot(x[:, 0] * 1e3, x[:, 1] * 1e3, lw=0.9, label=label)
+        if not desired_drawn:
+            xd = (ts[["x_d_x", "x_d_y", "x_d_z"]].to_numpy() - origin) @ axes.T
+            ax_path.plot(xd[:, 0] * 1e3, xd[:, 1] * 1e3, "k--", lw=0.8, label="desired")
+            desired_drawn = True
+        ax_err.plot(ts["t"], np.hypot(ts["e_1"], ts["e_2"]) * 1e3, lw=0.8, label=label)
+    if not ax_path.get_lines():
+        return []
+    labels = spec.get("labels", ("axis 1", "axis 2"))
+    ax_path.set_xlabel(f"{labels[0]} [mm]")
+    ax_path.set_ylabel(f"{labels[1]} [mm]")
+    ax_path.set_aspect("equal", adjustable="datalim")
+    ax_err.set_xlabel("t [s]")
+    ax_err.set_ylabel("tangential error ‖(e_1, e_2)‖ [mm]")
+    ax_err.set_yscale("log")
+    for ax in (ax_path, ax_err):
+        ax.grid(alpha=0.3)
+    ax_err.legend(fontsize=7, loc="best")
+    path = plots_dir / "contour.png"
+    _save(fig, path)
+    return [(spec.get("caption", "tool path on the surface and tangential error"), path)]
+
+
+def _selected_plot(df: pd.DataFrame, spec: Mapping, label_keys: list[str], plots_dir: Path) -> list[tuple]:
+    """(g) time plots of chosen columns for chosen runs: one subplot per column, one line per run.
+
+    ``spec``: name (file stem), caption, columns, labels (y labels), where (see :func:`_where`), t_range
+    (s, optional), reference (a column drawn dashed from the first run, optional, e.g. f_d)."""
+    runs = _where(df, spec.get("where"))
+    columns = list(spec["columns"])
+    reference = spec.get("reference")
+    wanted = ["t", *columns, *([reference] if reference else [])]
+    fig, axes = _new_figure(len(columns), 1.9 if len(columns) > 2 else 2.6)
+    t_range = spec.get("t_range")
+    drawn = False
+    for _, row in runs.iloc[:_MAX_LINES_PER_AXIS].iterrows():
+        ts = _read_timeseries(row["run_dir"], wanted)
+        if ts is None or not set(columns) <= set(ts.columns):
+            continue
+        if t_range is not None:
+            ts = ts[(ts["t"] >= t_range[0]) & (ts["t"] <= t_range[1])]
+        for ax, column in zip(axes, columns, strict=True):
+            ax.plot(ts["t"], ts[column], lw=0.8, label=_line_label(row, label_keys))
+        if reference and reference in ts.columns and not drawn:
+            axes[0].plot(ts["t"], ts[reference], "k--", lw=0.8, label=reference)
+        drawn = True
+    if not drawn:
+        return []
+    for ax, label in zip(axes, spec.get("labels", columns), strict=True):
+        ax.set_ylabel(label)
+        ax.grid(alpha=0.3)
+    axes[0].legend(fontsize=7, loc="best")
+    axes[-1].set_xlabel("t [s]")
+    path = plots_dir / f"{re.sub(r'[^A-Za-z0-9_.-]', '_', spec['name'])}.png"
+    _save(fig, path)
+    return [(spec.get("caption", spec["name"]), path)]
+
+
 # --------------------------------------------------------------------------------------------------
 # The report
 
@@ -1024,7 +1168,7 @@ def write_report(df_or_paths, out: Path, *, title: str | None = None, experiment
         shown = os.path.relpath(root) if not os.path.relpath(root).startswith("..") else str(root)
         parts.append(f"Runs under `{shown}`.")
     if len(df):
-        parts += ["", _summary_section(df, group_keys)]
+        parts += ["", _summary_section(df, group_keys, entry.get("summary_metrics") if entry else None)]
         listed = _list_metrics_section(df, group_keys)
         if listed:
             parts += ["", listed]
@@ -1045,9 +1189,14 @@ def write_report(df_or_paths, out: Path, *, title: str | None = None, experiment
         if by and (df[by] == reference).any():
             plots += _ratio_plots(df, by, reference, entry["metric"] if entry else "force_sse", entry,
                                   context, plots_dir)
-        plots += _scatter_plot(df, by, entry, plots_dir)
+        if not (entry and entry.get("sse_scatter") is False):  # J: SSE includes the free-space approach
+            plots += _scatter_plot(df, by, entry, plots_dir)
         if entry and entry.get("signal_plots"):
             plots += _signal_plots(df, entry["signal_plots"], by, [*([by] if by else []), *label_keys], plots_dir)
+        if entry and entry.get("contour_plot"):
+            plots += _contour_plot(df, entry["contour_plot"], [*([by] if by else []), *label_keys], plots_dir)
+        for spec in (entry or {}).get("selected_plots", ()):
+            plots += _selected_plot(df, spec, [*([by] if by else []), *label_keys], plots_dir)
     if len(df):
         robustness, robustness_plots = _robustness_section(
             df, by, group_keys, varying, entry["reference"] if entry else "smc", plots_dir)
