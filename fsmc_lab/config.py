@@ -23,6 +23,10 @@ from fsmc_lab.tasks import TASKS, make_task
 from fsmc_lab.uncertainty import Uncertainty
 
 
+#: Longest run accepted (RK4 steps): 1e8 steps is about 2 h of compute and 10 GB of samples.
+MAX_STEPS = 1e8
+
+
 class ConfigError(ValueError):
     """A config value that is out of range or not one of the allowed choices (one-line message)."""
 
@@ -313,6 +317,13 @@ def validate(cfg: DictConfig) -> None:
                           f"sim.dt ({cfg.sim.dt})")
     if cfg.robot.coulomb_smoothing < 0:
         raise ConfigError("robot.coulomb_smoothing must be >= 0")
+    if cfg.robot.tool_length is not None:
+        _positive(cfg.robot.tool_length, "robot.tool_length")
+    steps = cfg.sim.duration / cfg.sim.dt
+    if steps > MAX_STEPS:
+        raise ConfigError(f"sim.duration / sim.dt = {steps:.3g} steps; at most {MAX_STEPS:.0e} per run")
+    if "center" in cfg.task and cfg.task.center is not None and len(cfg.task.center) != 2:
+        raise ConfigError(f"task.center needs 2 values (m), got {list(cfg.task.center)}")
     ctrl = cfg.controller
     if "phi" in ctrl:
         for key in ("lam", "phi", "k", "g"):
