@@ -322,8 +322,11 @@ def validate(cfg: DictConfig) -> None:
     steps = cfg.sim.duration / cfg.sim.dt
     if steps > MAX_STEPS:
         raise ConfigError(f"sim.duration / sim.dt = {steps:.3g} steps; at most {MAX_STEPS:.0e} per run")
-    if "center" in cfg.task and cfg.task.center is not None and len(cfg.task.center) != 2:
+    if "center" in cfg.task and cfg.task.center is not None and len(cfg.task.center) != 2 \
+            and cfg.task.name == "plane":  # (y, z) on the plane; tilted_plane/circle centres are (x, y, z)
         raise ConfigError(f"task.center needs 2 values (m), got {list(cfg.task.center)}")
+    if cfg.task.name == "tilted_plane" and len(cfg.task.center) != 3:
+        raise ConfigError(f"task.center needs 3 values (x, y, z; m), got {list(cfg.task.center)}")
     ctrl = cfg.controller
     if "phi" in ctrl:
         for key in ("lam", "phi", "k", "g"):
