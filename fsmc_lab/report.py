@@ -73,6 +73,7 @@ PUBLISHED["hsufu1995"] = {
         ("ctrl_ke_hat", "k̂_e [N/m]", "linear"),
         ("ctrl_xi_hat", "ξ̂ [N]", "linear"),
         ("ctrl_fs_0", "normal fuzzy output f_s1 [N]", "linear"),
+        ("ctrl_zoh_figure", "sampling figure max Re λ(T Ĥ⁻¹ D) (limit 2)", "linear", ["afhc"]),
     ],
 }
 
@@ -153,6 +154,7 @@ LIST_METRIC_UNITS = {
     "force_rms_per_period": ("N", 1.0),
     "ep_rms_per_period": ("N", 1.0),
     "tangential_rms_per_period": ("mm", 1e3),  # metrics.json holds metres
+    "tilt_rms_per_period": ("mrad", 1e3),
 }
 
 #: Keys that name a perturbation draw: runs differing only in these are repeats of one setting.

@@ -110,6 +110,35 @@ def test_logged_normal_error_is_x_minus_virtual_desired_in_the_project_conventio
     assert row["e_0"] == pytest.approx(x_c1 - row["ctrl_xd1_hat"], abs=1e-9)
 
 
+def test_torque_chatters_at_nyquist_only_while_the_learned_slopes_exceed_the_sampling_limit(afhc):
+    """Mechanism of afhc's chattering (module docstring): zoh_figure > 2 ⇔ period-2 torque oscillation."""
+    ts = afhc.timeseries
+    tau = ts[[f"tau_{j}" for j in range(5)]].to_numpy()
+    nyquist = np.abs(tau[2:] - 2 * tau[1:-1] + tau[:-2]).sum(axis=1)
+    unstable = ts["ctrl_zoh_figure"].to_numpy()[2:] > 2.0
+    assert afhc.timeseries["ctrl_zoh_figure"].iloc[0] < 1.0  # K alone is far inside the limit
+    assert unstable.any() and not unstable.all()
+    assert np.median(nyquist[unstable]) > 20 * np.median(nyquist[~unstable])
+
+
+def test_sampling_figure_before_learning_matches_the_plant_task_inertia():
+    robot, task = load_robot("arm5dof"), make_task("circle")
+    # no fuzzy term: D = K (+ k̂_e/λ1); with it, the first update already gives the tables a slope
+    ctrl = make_controller("afhc", robot, make_uncertainty("none"), task=task, fuzzy=False)
+    q, qd = task.initial_state(robot)
+    ref = task.new_reference()
+    task.update_reference(ref, 0.0)
+    ctrl.step(0.0, q, qd, np.zeros(3), ref)
+    _, _, jac, _, _ = robot.task_kinematics(q, qd)
+    jinv = np.linalg.inv(jac)
+    rot = np.eye(5)
+    rot[:3, :3] = ref.frame
+    inertia = rot.T @ jinv.T @ robot.mass_matrix(q) @ jinv @ rot  # H_x = J⁻ᵀ M J⁻¹ in the task frame
+    damping = np.diag([2000.0 + ctrl.ke_hat / 30.0, 2000.0, 2000.0, 20.0, 20.0])  # k̂_e after this step's update
+    expected = np.max(np.linalg.eigvals(0.5e-3 * np.linalg.solve(inertia, damping)).real)
+    assert ctrl.signals[-1] == pytest.approx(expected, rel=1e-9)
+
+
 # ------------------------------------------------------------------------------------- controller pieces
 def test_reset_restores_zero_rules_and_initial_estimates_so_reruns_are_identical():
     first, ctrl = run(duration=0.3)

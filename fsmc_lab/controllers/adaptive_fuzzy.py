@@ -30,6 +30,19 @@ The law, per control period T (HF95 eqs. (4)–(10), (13), (24); reconstruction 
   ``gravity_compensation`` adds ĝ(q) of the controller's model (a variant; SPEC §4 circle).
 - f_s: the decentralized compensator on (x_cj, s_j); position inputs are the task-frame tool
   coordinates from p_s (x_c1 as above, x_c2, x_c3 along n2, n3), tilt inputs −e_m (SPEC §6.4).
+
+Signals (``ctrl_*`` columns): ``ke_hat`` (N/m), ``xi_hat`` (N), ``e_p`` (N), ``xd1_hat`` (m, from the nominal
+surface), ``s_hf_j`` (HF95 sign, m/s or rad/s), ``fs_j`` (fuzzy output, N or N·m), ``theta_norm_j`` (‖Θ_j‖)
+and ``zoh_figure`` (:meth:`AdaptiveFuzzyHybridController.sampling_figure_at`; the last two every 10 ms).
+
+Sampling (our finding with the SPEC §6.4 gains): the update integrates s_Δ per cell, so cells on either
+side of s = 0 drift apart and each table learns a slope ∂f_s/∂s that adds to K. The fastest sampled mode
+of the 5-DOF arm couples the n2 translation with a tool tilt (K alone: figure 0.52 at the start pose);
+the learned slopes of the position tables (a few 1000 N/(m/s), needed for the force tracking) plus
+those of the tilt tables (≈ 150–200 N·m/(rad/s), where a ±0.5 rad/s universe has 0.05 rad/s cells) push
+``zoh_figure`` past 2 and the torque chatters at 1 kHz in bursts. Force and tangential errors are not
+affected; no tilt learning removes it (with a 9× larger tilt error), a wider tilt s universe or a smaller
+tilt γ reduces it (``experiments/hsufu1995_tilt.yaml``).
 """
 
 from __future__ import annotations
@@ -110,6 +123,20 @@ class DecentralizedFuzzyCompensator:
             if s_delta != 0.0:
                 table.update(period * self._gamma[j] * s_delta)
 
+    def s_slopes(self, x_c, s) -> np.ndarray:
+        """∂f_sj/∂s_j at (x_cj, s_j) per axis: the gain the learned table adds to K (0 beyond a universe)."""
+        out = np.zeros(self.m)
+        for j, table in enumerate(self.tables):
+            cores_s = table.partition_s.cores
+            if not cores_s[0] < s[j] < cores_s[-1]:
+                continue  # clamped input: flat
+            i, wx = table.partition_x.locate(x_c[j])
+            k, _ = table.partition_s.locate(s[j])
+            th = table.theta
+            out[j] = ((1.0 - wx) * (th[k + 1, i] - th[k, i]) + wx * (th[k + 1, i + 1] - th[k, i + 1])) \
+                / (cores_s[k + 1] - cores_s[k])
+        return out
+
     def theta_norms(self) -> np.ndarray:
         """‖Θ_j‖ (Frobenius) per axis."""
         return np.array([float(np.linalg.norm(t.theta)) for t in self.tables])
@@ -184,12 +211,14 @@ class AdaptiveFuzzyHybridController:
         self.period = period
         axes = range(m)
         self.signal_names = ("ke_hat", "xi_hat", "e_p", "xd1_hat", *(f"s_hf_{j}" for j in axes),
-                             *(f"fs_{j}" for j in axes), *(f"theta_norm_{j}" for j in axes))
+                             *(f"fs_{j}" for j in axes), *(f"theta_norm_{j}" for j in axes), "zoh_figure")
         self.signals = np.zeros(len(self.signal_names))
         self._force = np.zeros(m)
         self._s = np.zeros(m)
         self._x_c = np.zeros(m)
-        self._theta_stride = max(1, int(round(0.01 / self.control_period)))  # ‖Θ‖ logged every 10 ms
+        # ‖Θ‖ and the sampling diagnostic are refreshed every 10 ms (held in between)
+        self._theta_stride = max(1, int(round(0.01 / self.control_period)))
+        self._frame6 = np.eye(m)
         self.reset()
 
     def reset(self) -> None:
@@ -268,9 +297,31 @@ class AdaptiveFuzzyHybridController:
         if comp is not None:
             sig[4 + m:4 + 2 * m] = comp.output
             if self._steps % self._theta_stride == 0:
-                sig[4 + 2 * m:] = comp.theta_norms()
+                sig[4 + 2 * m:4 + 3 * m] = comp.theta_norms()
+        if self._steps % self._theta_stride == 0:
+            slopes = comp.s_slopes(self._x_c, s) if comp is not None else np.zeros(m)
+            sig[-1] = self.sampling_figure_at(q, qd, frame, slopes)
         self._steps += 1
         return tau
+
+    def sampling_figure_at(self, q, qd, frame, slopes) -> float:
+        """Largest real part of the eigenvalues of T Ĥ_t⁻¹ D, D = diag(K + ∂f_s/∂s (+ k̂_e/λ1)): the coupled
+        form of K_d T (SPEC §4 plane). The sampled velocity loop v⁺ = (I − T Ĥ_t⁻¹ D) v has an eigenvalue
+        below −1, a limit cycle at the Nyquist frequency, once this exceeds 2.
+
+        The learned slopes of the fuzzy tables add to K. Ĥ_t = task-frame inertia of the controller's model
+        (an estimate of the plant's); position feedback and contact stiffness are left out (they matter at
+        low frequency, not at the Nyquist frequency).
+        """
+        inertia, _ = self.model.task_dynamics(q, qd)
+        rot = self._frame6
+        rot[:3, :3] = frame
+        inertia_t = rot.T @ inertia @ rot
+        damping = self.k + slopes
+        if self.stiffness_damping:
+            damping[0] += self.ke_hat / self.lam[0]
+        step = self.control_period * np.linalg.solve(inertia_t, np.diag(damping))
+        return float(np.max(np.linalg.eigvals(step).real))
 
     def metrics(self, series: dict) -> dict:
         """e_p RMS per period, when |e_p| last exceeded 1 N, final estimates and fuzzy outputs (SPEC §8)."""
@@ -296,6 +347,9 @@ class AdaptiveFuzzyHybridController:
         }
         if self.compensator is not None:
             out["fuzzy_output_final"] = [float(ctrl[f"fs_{j}"][-1]) for j in range(self.m)]
+        figure = ctrl["zoh_figure"]
+        out["zoh_figure_max"] = float(np.max(figure))
+        out["time_zoh_figure_above_2"] = float(np.count_nonzero(figure > 2.0) * (t[1] - t[0])) if len(t) > 1 else 0.0
         return out
 
 

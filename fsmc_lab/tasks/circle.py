@@ -209,8 +209,8 @@ class CircleTask:
 
     # ------------------------------------------------------------------ metrics
     def metrics(self, series: dict) -> dict:
-        """Per-period RMS of the force error and of the tangential error (every controller), and, when the
-        controller logs stiffness estimates (``ke_hat``, ``xi_hat``), their final relative errors against
+        """Per-period RMS of the force error, the tangential error and the tool-axis tilt (every controller),
+        and, when the controller logs stiffness estimates (``ke_hat``, ``xi_hat``), their final errors against
         the truth (k_e and k_e x_s with x_s = −offset, SPEC §8)."""
         t = series["t"]
         force_error = series["f_n"] - series["f_d"]
@@ -219,6 +219,9 @@ class CircleTask:
             "force_rms_per_period": per_window_rms(t, force_error, self.period),
             "tangential_rms_per_period": per_window_rms(t, tangential, self.period),
         }
+        e_task = series["e_task"]
+        if e_task.shape[1] == 5 and len(t):  # tilt of the tool axis from the desired one, rad
+            out["tilt_rms_per_period"] = per_window_rms(t, np.linalg.norm(e_task[:, 3:5], axis=1), self.period)
         ctrl = series.get("ctrl", {})
         if "ke_hat" in ctrl and len(t):
             out["ke_hat_error_final"] = float(ctrl["ke_hat"][-1] / self.ke - 1.0)
