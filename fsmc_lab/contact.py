@@ -89,8 +89,10 @@ class EllipticCylinder:
         swap = self.a < self.b
         e0, e1 = (self.b, self.a) if swap else (self.a, self.b)
         y0, y1 = (abs(v), abs(u)) if swap else (abs(u), abs(v))
-        if y1 > 0.0:
-            if y0 > 0.0:
+        # Below 1e-100 of a semi-axis a coordinate is taken as 0: the closest point is continuous there
+        # and the root σ would underflow.
+        if y1 > 1e-100 * e1:
+            if y0 > 1e-100 * e0:
                 z0, z1 = y0 / e0, y1 / e1
                 g = z0 * z0 + z1 * z1 - 1.0
                 if g != 0.0:
@@ -134,7 +136,7 @@ class EllipticCylinder:
                 return sigma
             df = -2.0 * (t0 * t0 / (sigma + d) + t1 * t1 / sigma)
             new = sigma - f / df
-            if not lo < new < hi or abs(new - sigma) > 0.5 * step_old:
+            if not (lo < new < hi and abs(new - sigma) <= 0.5 * step_old):
                 new = math.sqrt(lo) * math.sqrt(hi) if hi > 4.0 * lo else 0.5 * (lo + hi)
             step_old = abs(new - sigma)
             sigma = new

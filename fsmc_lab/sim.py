@@ -177,6 +177,9 @@ def simulate(robot, task, controller, uncertainty, sim: SimConfig | None = None,
 
     plant = Plant(robot, task.contact_model(), uncertainty)
     sensor = uncertainty.force_sensor()
+    if per_stage and not sensor.ideal:
+        # Noise, delay and filter are defined per control sample, not per RK4 stage.
+        raise ValueError("sim.control_mode=per_stage needs an ideal force sensor (no noise, bias, delay or filter)")
     ref = task.new_reference(uncertainty)
     q, qd = task.initial_state(robot)
     controller.reset()
@@ -222,7 +225,7 @@ def simulate(robot, task, controller, uncertainty, sim: SimConfig | None = None,
             progress(t, duration)
         plant.contact(q, qd)
         if k % ratio == 0:
-            p, force, f_n, depth = plant.position, plant.force, plant.normal_force, plant.depth
+            p, force, f_n, depth = plant.position.copy(), plant.force, plant.normal_force, plant.depth
             measured = sensor.measure(-force if force is not None else np.zeros(3), control_period)
             task.update_reference(ref, t, p, measured)
             tau = controller.step(t, q, qd, measured, ref)

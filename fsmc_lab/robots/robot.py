@@ -131,7 +131,7 @@ class Robot:
         inv_width = 1.0 / self.coulomb_smoothing if self.coulomb_smoothing > 0.0 else 0.0
         out = []
         for v, viscous, odd, even in zip(qd.tolist(), self._friction_coefficients[0],
-                                         self._friction_coefficients[1], self._friction_coefficients[2]):
+                                         self._friction_coefficients[1], self._friction_coefficients[2], strict=True):
             sgn = math.tanh(v * inv_width) if inv_width else (v > 0.0) - (v < 0.0)
             out.append(-(viscous * v + odd * sgn + even * abs(sgn)))
         return np.array(out)
