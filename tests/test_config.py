@@ -98,9 +98,10 @@ def test_pair_builds_or_is_refused(group, option, group2, option2):
     cfg = cfg_of(f"{group}={option}", f"{group2}={option2}")
     try:
         experiment = build(cfg)
-    except ConfigError as err:
+    except ConfigError as err:  # invalid by design (e.g. a 5-DOF controller on the 3-link arm): refused cleanly
         assert is_one_line(str(err))
-        pytest.skip(f"invalid by design: {err}")
+        assert group in str(err) or group2 in str(err) or "robot" in str(err), err
+        return
     assert experiment.sim.dt == cfg.sim.dt
     assert experiment.task.dt == cfg.sim.dt
     assert experiment.robot.name == cfg.robot.name
