@@ -114,6 +114,7 @@ PUBLISHED["jafari"] = {
         ("peak_torque", "N·m", 1.0),
     ],
     "sse_scatter": False,
+    "ratio_plots": False,  # no published ratios; impact_time ratios mean nothing
     "contour_plot": {
         "origin": [0.45, 0.0, 0.60],
         "axes": [[0.8660254037844387, 0.0, -0.5], [0.0, -1.0, 0.0]],
@@ -329,6 +330,13 @@ def _config_value(config: Mapping, key: str):
         node = node[part]
     if isinstance(node, Mapping):
         return node.get("name")
+    if isinstance(node, str) and "${" in node:  # an interpolation as Hydra saved it: resolve it
+        from omegaconf import OmegaConf
+
+        try:
+            return OmegaConf.select(OmegaConf.create(dict(config)), key)
+        except Exception:  # noqa: BLE001 - an unresolvable value stays as written
+            return node
     return node
 
 
@@ -1188,7 +1196,7 @@ def write_report(df_or_paths, out: Path, *, title: str | None = None, experiment
         plots_dir.mkdir(parents=True, exist_ok=True)
         plots += _trace_plots(df, by, label_keys, plots_dir)
         reference = entry["reference"] if entry else "smc"
-        if by and (df[by] == reference).any():
+        if by and (df[by] == reference).any() and not (entry and entry.get("ratio_plots") is False):
             plots += _ratio_plots(df, by, reference, entry["metric"] if entry else "force_sse", entry,
                                   context, plots_dir)
         if not (entry and entry.get("sse_scatter") is False):  # J: SSE includes the free-space approach
