@@ -26,3 +26,51 @@ robustness:
   report: robustness.md
   notes: notes/robustness.md
   published_experiment: marques1999
+jafari:
+  title: "Jafari et al. — VSMRC fuzzy sliding mode hybrid impedance control, 6-DOF PUMA 560, tilted plane"
+  experiments: [jafari, jafari_sign, jafari_models, jafari_rate]
+  report: jafari.md
+  notes: notes/jafari.md
+  # no published_experiment: J prints no figure of merit to order; the report takes its PUBLISHED entry
+  # from the runs' experiment key
+  checks:
+    - claim: "impact time of fsmhic, exact model, within 10 % of M_d/C_d + h0 C_d/F_d = 0.292 s"
+      published: "≈ 0.29 s"
+      metric: impact_time
+      where: {controller: fsmhic, controller.reaching: fuzzy, uncertainty: exact, experiment: jafari}
+      op: within
+      value: [0.292, 0.0292]
+    - claim: "peak normal force at the impact, fsmhic (all models and laws) < 1.5 F_d"
+      published: "bounded"
+      metric: impact_peak_force
+      where: {controller: fsmhic}
+      op: "<"
+      value: 15.0
+    - claim: "contact lost after the impact, fsmhic [s]"
+      published: "none"
+      metric: contact_lost_after_impact
+      where: {controller: fsmhic}
+      op: "<="
+      value: 0.0
+    - claim: "force error RMS after the impact, fsmhic [N]"
+      published: "tracks F_d"
+      metric: force_error_rms_after_impact
+      where: {controller: fsmhic}
+      op: "<"
+      value: 0.1
+    - claim: "circle error RMS, fsmhic [m] < mu F_d / K_d + 0.2 mm"
+      published: "tracks the circle"
+      metric: path_error_rms
+      where: {controller: fsmhic}
+      op: "<"
+      value: 0.0007
+    - claim: "chattering fuzzy / sign, exact model"
+      published: "no chattering, unlike sign-based SMC"
+      ratio: {metric: chattering_index, where: {controller: fsmhic, controller.reaching: fuzzy, uncertainty: exact}, over: {controller: fsmhic, controller.reaching: sign, uncertainty: exact}}
+      op: "<"
+      value: 0.05
+    - claim: "chattering fuzzy / sign, ±30 % models (mass30 draws 0-4)"
+      published: "no chattering, unlike sign-based SMC"
+      ratio: {metric: chattering_index, where: {controller: fsmhic, controller.reaching: fuzzy, uncertainty: mass30, uncertainty.pattern: random}, over: {controller: fsmhic, controller.reaching: sign, uncertainty: mass30, uncertainty.pattern: random}}
+      op: "<"
+      value: 0.05
