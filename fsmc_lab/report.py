@@ -50,8 +50,14 @@ PUBLISHED: dict[str, dict] = {
 }
 
 #: A paper that prints no numbers (HF95 shows only Figs. 3–4) has no ``values``: the report lists its published
-#: ``claims`` instead of an ordering. ``signal_plots``: (time-series column, axis label, y scale[, values of
-#: ``by`` to restrict to]) of signals plotted against time, one line per run that logged them.
+#: ``claims`` instead of an ordering. ``signal_plots``: (time-series column, axis label, y scale[, where]) of
+#: signals plotted against time, one line per run that logged them (and matches a ``where`` mapping).
+_HF95_FIGURE_RUNS = [  # the paper's case, the same without the fuzzy term, and the identifiable case
+    {"experiment": "hsufu1995", "controller": "afhc"},
+    {"experiment": "hsufu1995_afhc", "controller.fuzzy": False, "controller.gravity_compensation": False,
+     "controller.xd_rate_includes_adaptation": True},
+    {"experiment": "hsufu1995_identifiable"},
+]
 PUBLISHED["hsufu1995"] = {
     "title": "Hsu & Fu 1995 (ICRA), adaptive fuzzy hybrid force/position control, 5-DOF arm, circle, "
              "unknown k_e and surface",
@@ -68,12 +74,13 @@ PUBLISHED["hsufu1995"] = {
         "(see tangential_rms_per_period).",
     ],
     "signal_plots": [
-        ("f_err", "force error f_n − f_d [N] (afhc runs, cf. HF95 Fig. 3)", "linear", ["afhc"]),
-        ("ctrl_e_p", "e_p = f_c1 − f̂_c1 [N] (cf. HF95 Fig. 4)", "symlog"),
-        ("ctrl_ke_hat", "k̂_e [N/m]", "linear"),
-        ("ctrl_xi_hat", "ξ̂ [N]", "linear"),
-        ("ctrl_fs_0", "normal fuzzy output f_s1 [N]", "linear"),
-        ("ctrl_zoh_figure", "sampling figure max Re λ(T Ĥ⁻¹ D) (limit 2)", "linear", ["afhc"]),
+        ("f_err", "force error f_n − f_d [N] (cf. HF95 Fig. 3)", "linear", _HF95_FIGURE_RUNS[:2]),
+        ("ctrl_e_p", "e_p = f_c1 − f̂_c1 [N] (cf. HF95 Fig. 4)", "symlog", _HF95_FIGURE_RUNS),
+        ("ctrl_ke_hat", "k̂_e [N/m]", "linear", _HF95_FIGURE_RUNS),
+        ("ctrl_xi_hat", "ξ̂ [N]", "linear", _HF95_FIGURE_RUNS),
+        ("ctrl_fs_0", "normal fuzzy output f_s1 [N]", "linear", [{"experiment": "hsufu1995_afhc"}]),
+        ("ctrl_zoh_figure", "sampling figure max Re λ(T Ĥ⁻¹ D) (limit 2)", "linear",
+         [{"experiment": "hsufu1995_tilt"}]),
     ],
 }
 
@@ -921,22 +928,29 @@ def _scatter_plot(df: pd.DataFrame, by: str | None, entry: dict | None, plots_di
     return [("chattering index against force SSE", path)]
 
 
-def _signal_plots(df: pd.DataFrame, signals, by: str | None, label_keys: list[str], plots_dir: Path) -> list[tuple]:
-    """(e) signals (e.g. e_p, k̂_e) against time: one figure per (column, label, y scale[, values of ``by``]),
-    one line per run that has the column (and whose ``by`` is among the values, when given)."""
+def _matches(row: pd.Series, where) -> bool:
+    """Whether a run matches any of the ``where`` mappings (column → value; a missing column is None)."""
+    if not where:
+        return True
+    return any(all(_norm(row.get(key)) == _norm(value) for key, value in rule.items()) for rule in where)
+
+
+def _signal_plots(df: pd.DataFrame, signals, label_keys: list[str], plots_dir: Path) -> list[tuple]:
+    """(e) signals (e.g. e_p, k̂_e) against time: one figure per (column, label, y scale[, where]), one line per
+    run that has the column and matches ``where`` (see :func:`_matches`); lines are labelled by the keys that
+    differ among the plotted runs."""
     runs = df[df["status"] != "incomplete"]
     made = []
-    for column, label, scale, *only in signals:
+    for column, label, scale, *where in signals:
+        chosen = runs[[_matches(row, where[0] if where else None) for _, row in runs.iterrows()]]
+        chosen = chosen.iloc[:_MAX_LINES_PER_AXIS]
+        keys = [k for k in label_keys if len(set(_normed(chosen[k])) if k in chosen.columns else ()) > 1]
         fig, (ax,) = _new_figure(1, 3.0)
-        for _, row in runs.iterrows():
-            if only and by is not None and _norm(row.get(by)) not in only[0]:
-                continue
+        for _, row in chosen.iterrows():
             ts = _read_timeseries(row["run_dir"], ["t", column])
             if ts is None or column not in ts.columns:
                 continue
-            ax.plot(ts["t"], ts[column], lw=0.9, label=_line_label(row, label_keys))
-            if len(ax.get_lines()) >= _MAX_LINES_PER_AXIS:
-                break
+            ax.plot(ts["t"], ts[column], lw=0.9, label=_line_label(row, keys))
         if not ax.get_lines():
             continue
         if scale == "symlog":
@@ -947,9 +961,7 @@ def _signal_plots(df: pd.DataFrame, signals, by: str | None, label_keys: list[st
         ax.grid(alpha=0.3)
         if len(ax.get_lines()) <= 11:
             ax.legend(fontsize=7, loc="best")
-        stem = column.removeprefix("ctrl_") + ("_" + "_".join(only[0]) if only else "")
-        name = re.sub(r"[^A-Za-z0-9_.-]", "_", stem)
-        path = plots_dir / f"signal_{name}.png"
+        path = plots_dir / f"signal_{re.sub(r'[^A-Za-z0-9_.-]', '_', column.removeprefix('ctrl_'))}.png"
         _save(fig, path)
         made.append((f"{label} against time", path))
     return made
@@ -1202,7 +1214,7 @@ def write_report(df_or_paths, out: Path, *, title: str | None = None, experiment
         if not (entry and entry.get("sse_scatter") is False):  # J: SSE includes the free-space approach
             plots += _scatter_plot(df, by, entry, plots_dir)
         if entry and entry.get("signal_plots"):
-            plots += _signal_plots(df, entry["signal_plots"], by, [*([by] if by else []), *label_keys], plots_dir)
+            plots += _signal_plots(df, entry["signal_plots"], [*([by] if by else []), *label_keys], plots_dir)
         if entry and entry.get("contour_plot"):
             plots += _contour_plot(df, entry["contour_plot"], [*([by] if by else []), *label_keys], plots_dir)
         for spec in (entry or {}).get("selected_plots", ()):

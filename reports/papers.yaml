@@ -74,3 +74,40 @@ jafari:
       ratio: {metric: chattering_index, where: {controller: fsmhic, controller.reaching: fuzzy, uncertainty: mass30, uncertainty.pattern: random}, over: {controller: fsmhic, controller.reaching: sign, uncertainty: mass30, uncertainty.pattern: random}}
       op: "<"
       value: 0.05
+hsufu1995:
+  title: "Hsu & Fu 1995 — adaptive fuzzy hybrid force/position control, 5-DOF arm, circle, unknown k_e and surface"
+  experiments: [hsufu1995, hsufu1995_afhc, hsufu1995_identifiable, hsufu1995_tilt]
+  report: hsufu1995.md
+  notes: notes/hsufu1995.md
+  checks:
+    - claim: "e_p converges fast (Fig. 4): |e_p| < 1 N after [s]"
+      published: "fast"
+      metric: ep_below_1N_after
+      where: {experiment: hsufu1995, controller: afhc}
+      op: "<="
+      value: 0.5
+    - claim: "e_p RMS in period 3 [N]"
+      published: "→ 0"
+      metric: "ep_rms_per_period[2]"
+      where: {experiment: hsufu1995, controller: afhc}
+      op: "<"
+      value: 0.05
+    - claim: "force error RMS in period 3 [N] (Fig. 3)"
+      published: "→ 0 after the first period"
+      metric: "force_rms_per_period[2]"
+      where: {experiment: hsufu1995, controller: afhc}
+      op: "<="
+      value: 0.2
+    - claim: "force error RMS in period 3, with / without the fuzzy term"
+      published: "PD-like without"
+      ratio: {metric: "force_rms_per_period[2]",
+              where: {experiment: hsufu1995_afhc, controller.fuzzy: true, controller.gravity_compensation: false, controller.xd_rate_includes_adaptation: true},
+              over: {experiment: hsufu1995_afhc, controller.fuzzy: false, controller.gravity_compensation: false, controller.xd_rate_includes_adaptation: true}}
+      op: "<="
+      value: 0.3
+    - claim: "k̂_e at 12 s in the identifiable case (zero offset) [N/m], k_e = 10 000"
+      published: "(not studied)"
+      metric: ke_hat_final
+      where: {experiment: hsufu1995_identifiable, controller.fuzzy: true}
+      op: ">="
+      value: 9500

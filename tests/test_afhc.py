@@ -236,5 +236,5 @@ def test_report_lists_the_hf95_claims_period_metrics_in_mm_and_plots_ep_and_ke_h
     assert "tangential_rms_per_period [mm]" in text
     tangential_mm = json.loads((run_dir / "metrics.json").read_text())["tangential_rms_per_period"][0] * 1e3
     assert f"[{format_number(tangential_mm)}, " in text  # shown in mm, metrics.json holds metres
-    for name in ("signal_e_p.png", "signal_ke_hat.png", "signal_xi_hat.png", "signal_f_err_afhc.png"):
+    for name in ("signal_e_p.png", "signal_ke_hat.png", "signal_xi_hat.png", "signal_f_err.png"):
         assert (tmp_path / "hf_plots" / name).is_file()
