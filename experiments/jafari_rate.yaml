@@ -19,4 +19,4 @@ hydra:
     params:
       controller: fsmhic,smc
       sim.control_period: 0.001,0.0005
-      uncertainty.pattern: fixed   # fixed_pattern default: +1 on every link, i.e. +30 %
+      uncertainty.pattern: choice(fixed)   # fixed_pattern default: +1 on every link, i.e. +30 %
