@@ -323,7 +323,7 @@ def validate(cfg: DictConfig) -> None:
     if steps > MAX_STEPS:
         raise ConfigError(f"sim.duration / sim.dt = {steps:.3g} steps; at most {MAX_STEPS:.0e} per run")
     if "center" in cfg.task and cfg.task.center is not None and len(cfg.task.center) != 2 \
-            and cfg.task.name == "plane":  # (y, z) on the plane; tilted_plane/circle centres are (x, y, z)
+            and cfg.task.name in ("plane", "ellipse"):  # 2-D centres; tilted_plane/circle take (x, y, z)
         raise ConfigError(f"task.center needs 2 values (m), got {list(cfg.task.center)}")
     if cfg.task.name == "tilted_plane" and len(cfg.task.center) != 3:
         raise ConfigError(f"task.center needs 3 values (x, y, z; m), got {list(cfg.task.center)}")
