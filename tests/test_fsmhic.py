@@ -221,3 +221,14 @@ def test_fuzzy_law_reaches_only_asymptotically(reaching):
     t, s, bound = reaching["fuzzy"]
     assert np.all(np.sign(s[1:, 1]) == np.sign(s[0, 1]))
     assert abs(s[-1, 1]) < 1e-3 * abs(s[0, 1])
+
+
+def test_robust_term_scales_with_the_model_error_bound_and_keeps_the_behaviour():
+    """K τ_df with δ_T = ε_M|M̂_r||r̈_eq| + ε_G|Ĝ_r| + δ_0 (J Theorem 3.1, our reading): on with K = 1 it adds
+    to the reaching output and the impact is unchanged (SPEC §6.6: K > 0 changed nothing)."""
+    off, _, _ = run("mass30_plus", duration=0.5)
+    on, controller, _ = run("mass30_plus", duration=0.5, robust_gain=1.0, robust_bound=[0.5] * 6)
+    assert controller.robust_gain == 1.0
+    assert on.metrics["impact_time"] == pytest.approx(off.metrics["impact_time"], abs=2e-3)
+    assert on.metrics["impact_peak_force"] < 1.5 * F_D
+    assert not np.array_equal(on.timeseries["tau_1"].to_numpy(), off.timeseries["tau_1"].to_numpy())
