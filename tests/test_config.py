@@ -16,7 +16,7 @@ from hypothesis import strategies as st
 from omegaconf import OmegaConf
 from omegaconf.errors import ValidationError
 
-from fsmc_lab.config import ConfigError, Experiment, build, register_schemas, validate
+from fsmc_lab.config import MAX_STEPS, ConfigError, Experiment, build, register_schemas, validate
 
 REPO = Path(__file__).resolve().parents[1]
 CONF_DIR = REPO / "conf"
@@ -238,7 +238,12 @@ NON_POSITIVE = st.floats(max_value=0.0, allow_nan=False)  # includes -0.0 and -i
 @given(dt=POSITIVE, duration=POSITIVE, ke=POSITIVE)
 @example(dt=5e-324, duration=5e-324, ke=5e-324).via("smallest positive floats")
 @example(dt=1e300, duration=1e300, ke=1e300).via("huge floats")
-def test_any_positive_dt_duration_ke_builds(dt, duration, ke):
+@example(dt=1e-9, duration=1.0, ke=1.0).via("1e9 steps: too long")
+def test_any_positive_dt_duration_ke_builds_unless_the_run_is_too_long(dt, duration, ke):
+    if duration / dt > MAX_STEPS:  # refused, naming the keys, rather than run for years
+        with pytest.raises(ConfigError, match="sim.duration / sim.dt"):
+            built(f"sim.dt={dt!r}", f"sim.control_period={dt!r}", f"sim.duration={duration!r}", f"task.ke={ke!r}")
+        return
     experiment = built(f"sim.dt={dt!r}", f"sim.control_period={dt!r}", f"sim.duration={duration!r}",
                        f"task.ke={ke!r}")
     assert experiment.sim.dt == dt
