@@ -246,6 +246,55 @@ class AdaptiveFuzzyConf:
     gravity_compensation: bool = False
 
 
+@dataclass
+class EllipseTaskConf(TaskConf):
+    semi_axes: list[float] = field(default_factory=lambda: [0.060, 0.045])     # m, true [a, b]
+    center: list[float] = field(default_factory=lambda: [0.50, 0.0])           # m, true centre [x, y]
+    angle_deg: float = 0.0               # deg, true orientation of a about z
+    nominal_center: list[float] = field(default_factory=lambda: [0.50, 0.0])   # m, what the controller is told
+    radius: float = 0.05                 # m, initial virtual circle
+    period: float = 4.0                  # s per lap
+    table_height: float = 0.465          # m, z_t (cylinder bottom)
+    cylinder_height: float = 0.07        # m
+    path_base: float = 0.01              # m, z_0 - z_t
+    height_amplitude: float = 0.025      # m, z = z_0 + A (1 - cos theta)
+    force_final: float = 10.0            # N, f_d = F - F_s exp(-t/tau_f)
+    force_step: float = 5.0              # N, F_s
+    force_time_constant: float = 1.0     # s, tau_f
+    force_threshold: float = 0.5         # N, moving-frame / contact-point threshold
+    contour_storage: str = "polar"       # polar | phase
+    harmonics: int = 8
+    min_coverage: float = 0.75           # fraction of a turn
+    speed_ratio_warn: float = 3.0
+    q_guess: dict[str, list[float]] = field(default_factory=lambda: {
+        "arm5dof": [0.271, 0.807, -3.309, 0.0, -0.639],
+        "puma560": [0.271, 0.706, -3.289, 0.0, -0.558, 0.0],
+        "puma560_3link": [0.271, 0.494, -3.210]})
+
+
+@dataclass
+class AfcfRotationConf(AdaptiveFuzzyRotationConf):
+    s_universe: list[float] = field(default_factory=lambda: [-2.0, 2.0])      # rad/s
+
+
+@dataclass
+class AfcfConf:
+    name: str = MISSING                  # afcf
+    k: list[float] = field(default_factory=lambda: [2000.0, 2000.0, 2000.0])   # N/(m/s)
+    lam: list[float] = field(default_factory=lambda: [30.0, 30.0, 30.0])       # 1/s
+    gamma: list[float] = field(default_factory=lambda: [2.0e4, 2.0e4, 2.0e4])
+    deadzone: list[float] = field(default_factory=lambda: [-0.0005, 0.0005])   # m/s
+    x_universe: list = field(default_factory=lambda: [[-0.080, 0.080], [-0.080, 0.080], [-0.040, 0.040]])
+    s_universe: list[float] = field(default_factory=lambda: [-0.1, 0.1])       # m/s
+    n_sets: int = 21
+    rotation: AfcfRotationConf = field(default_factory=AfcfRotationConf)
+    fuzzy: bool = True
+    compensator_frame: str = "world"     # world | task
+    origin: list[float] | None = None    # m, world-frame input origin (None = the task's path centre)
+    stiffness_damping: bool = True
+    gravity_compensation: bool = True
+
+
 #: schema name → (group, dataclass). Task and controller schemas are per family.
 SCHEMAS = {
     "config_schema": (None, Config),
@@ -258,6 +307,8 @@ SCHEMAS = {
     "impedance_schema": ("controller", ImpedanceConf),
     "circle_schema": ("task", CircleTaskConf),
     "adaptive_fuzzy_schema": ("controller", AdaptiveFuzzyConf),
+    "ellipse_schema": ("task", EllipseTaskConf),
+    "afcf_schema": ("controller", AfcfConf),
     "uncertainty_schema": ("uncertainty", UncertaintyConf),
     "sim_schema": ("sim", SimConf),
 }

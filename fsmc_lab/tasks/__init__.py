@@ -2,11 +2,13 @@
 
 from fsmc_lab.tasks.base import Reference
 from fsmc_lab.tasks.circle import CircleTask
+from fsmc_lab.tasks.ellipse import EllipseTask
 from fsmc_lab.tasks.plane import PlaneTask
 from fsmc_lab.tasks.tilted_plane import TiltedPlaneTask
 
 TASKS = {"plane": PlaneTask, "circle": CircleTask}
 TASKS["tilted_plane"] = TiltedPlaneTask
+TASKS["ellipse"] = EllipseTask
 
 
 def make_task(name: str, **params):
@@ -16,4 +18,4 @@ def make_task(name: str, **params):
     return TASKS[name](**params)
 
 
-__all__ = ["TASKS", "CircleTask", "PlaneTask", "Reference", "make_task"]
+__all__ = ["TASKS", "CircleTask", "EllipseTask", "PlaneTask", "Reference", "make_task"]
