@@ -101,6 +101,7 @@ class Plant:
         self.jac_p = np.zeros((3, robot.n))
         self.force = None
         self.normal_force, self.depth = 0.0, -1.0
+        self.held_torque = np.zeros(robot.n)
 
     def contact(self, q: np.ndarray, qd: np.ndarray) -> None:
         jac = pin.computeFrameJacobian(self.model, self.data, q, self.frame, pin.LOCAL_WORLD_ALIGNED)
@@ -119,6 +120,27 @@ class Plant:
     def acceleration(self, t: float, q: np.ndarray, qd: np.ndarray, tau: np.ndarray) -> np.ndarray:
         self.contact(q, qd)
         return self.acceleration_after_contact(t, q, qd, tau)
+
+    def acceleration_held(self, t: float, q: np.ndarray, qd: np.ndarray) -> np.ndarray:
+        """:meth:`acceleration` under the zero-order-hold torque ``held_torque``."""
+        self.contact(q, qd)
+        return self.acceleration_after_contact(t, q, qd, self.held_torque)
+
+
+def rk4_step(accel, t: float, q: np.ndarray, qd: np.ndarray, a1: np.ndarray, dt: float):
+    """One classical RK4 step of q̈ = accel(t, q, q̇) from (q, q̇), given a1 = accel(t, q, q̇).
+
+    Shared by the simulator and the benchmark's bare plant loop, so both pay the same arithmetic.
+    """
+    half = 0.5 * dt
+    q2, qd2 = q + half * qd, qd + half * a1
+    a2 = accel(t + half, q2, qd2)
+    q3, qd3 = q + half * qd2, qd + half * a2
+    a3 = accel(t + half, q3, qd3)
+    q4, qd4 = q + dt * qd3, qd + dt * a3
+    a4 = accel(t + dt, q4, qd4)
+    sixth = dt / 6.0
+    return q + sixth * (qd + qd4 + 2.0 * (qd2 + qd3)), qd + sixth * (a1 + a4 + 2.0 * (a2 + a3))
 
 
 def _check_sampling(controller, period: float, mode: str) -> tuple[list, dict]:
@@ -208,14 +230,13 @@ def simulate(robot, task, controller, uncertainty, sim: SimConfig | None = None,
         exerted = -plant.force if plant.force is not None else np.zeros(3)
         return controller.step(t_now, q_now, qd_now, sensor.measure(exerted, control_period), ref)
 
-    def stage_per_stage(t_now, q_now, qd_now, _held):
+    def stage_per_stage(t_now, q_now, qd_now):
         plant.contact(q_now, qd_now)
         return plant.acceleration_after_contact(t_now, q_now, qd_now, control(t_now, q_now, qd_now))
 
-    stage = stage_per_stage if per_stage else plant.acceleration
+    stage = stage_per_stage if per_stage else plant.acceleration_held
     status, reason, diverged_at = "ok", None, None
     sample = 0
-    half, sixth = 0.5 * dt, dt / 6.0
     tau = np.zeros(n)
     progress_stride = max(1, n_steps // 200) if progress is not None else n_steps + 1
     wall_start = time.perf_counter()
@@ -243,15 +264,9 @@ def simulate(robot, task, controller, uncertainty, sim: SimConfig | None = None,
         if k == n_steps:
             break
         # RK4 on (q, q̇); the torque is held (or re-evaluated per stage). Contact at every stage.
+        plant.held_torque = tau
         a1 = plant.acceleration_after_contact(t, q, qd, control(t, q, qd) if per_stage else tau)
-        q2, qd2 = q + half * qd, qd + half * a1
-        a2 = stage(t + half, q2, qd2, tau)
-        q3, qd3 = q + half * qd2, qd + half * a2
-        a3 = stage(t + half, q3, qd3, tau)
-        q4, qd4 = q + dt * qd3, qd + dt * a3
-        a4 = stage(t + dt, q4, qd4, tau)
-        q = q + sixth * (qd + 2.0 * qd2 + 2.0 * qd3 + qd4)
-        qd = qd + sixth * (a1 + 2.0 * a2 + 2.0 * a3 + a4)
+        q, qd = rk4_step(stage, t, q, qd, a1, dt)
         # A NaN anywhere in the state reaches q̇ within a step, so one reduction checks both limits.
         speed = float(np.abs(qd).max())
         if not math.isfinite(speed):
