@@ -142,6 +142,72 @@ PUBLISHED["jafari"] = {
     ],
 }
 
+#: HF96 prints no numbers (Figs. 5–7). ``list_metrics`` restricts the per-lap table to the named list metrics;
+#: ``contour_laps_plot`` (HF96 Fig. 7) draws, for the first run each panel's ``where`` selects, the true ellipse
+#: of its config and the virtual desired contour of every lap (the task's ``virtual_contour_xy_per_lap``),
+#: with the distance of each lap's contour from the truth beside it; ``lap_plots`` draws per-lap list metrics
+#: against the lap; a ``selected_plots`` entry with ``norm`` draws the Euclidean norm of its columns.
+_HF96_MAIN = {"experiment": ["hsufu1996"]}
+PUBLISHED["hsufu1996"] = {
+    "title": "Hsu & Fu 1996 (ICRA), adaptive fuzzy contour following of an unknown ellipse, 5-DOF arm, "
+             "repetitive contour correction",
+    "metric": "force_error_rms",
+    "unit": "N",
+    "by": "controller",
+    "values": {},
+    "reference": "afcf",
+    "claims": [
+        "Fig. 7: the virtual desired contour converges to the real contour of the object; the contour of lap 2 "
+        "(k = 2) lies on it (contour_rms_per_lap, contour_max_per_lap).",
+        "Fig. 5: the position error ‖e_p‖ is large in the first period (Θ(0) = 0: like a PD controller) and is "
+        "then quickly driven towards zero (position_rms_per_lap).",
+        "Fig. 6: the force error e_fm converges to zero (force_rms_per_lap).",
+        "Theorem 1: the tracking errors converge to a neighbourhood of zero.",
+    ],
+    "summary_metrics": [
+        ("force_error_rms", "N", 1.0),
+        ("force_error_max", "N", 1.0),
+        ("tangential_error_rms", "mm", 1e3),
+        ("time_out_of_contact", "s", 1.0),
+        ("chattering_index", "N·m/s", 1.0),
+        ("peak_torque", "N·m", 1.0),
+    ],
+    "list_metrics": ["contour_rms_per_lap", "contour_max_per_lap", "force_rms_per_lap", "position_rms_per_lap",
+                     "contact_lag_per_lap", "virtual_lag_per_lap"],
+    "ratio_plots": False,
+    "sse_scatter": False,
+    "contour_laps_plot": {
+        "caption": "virtual desired contour of each lap over the true ellipse (cf. HF96 Fig. 7) and its distance "
+                   "from the truth",
+        "panels": [
+            {"experiment": ["hsufu1996"], "controller": ["afcf"]},
+            {"experiment": ["hsufu1996_stiffness"], "controller": ["afcf"]},
+            {"experiment": ["hsufu1996_shapes"], "controller": ["afcf"], "task.semi_axes": [(0.065, 0.04)],
+             "task.center": [(0.502, 0.003)]},
+            {"experiment": ["hsufu1996_shapes"], "controller": ["afcf"], "task.semi_axes": [(0.055, 0.05)],
+             "task.center": [(0.505, -0.004)]},
+            {"experiment": ["hsufu1996_storage"], "controller": ["afcf"], "task.contour_storage": ["phase"]},
+        ],
+    },
+    "lap_plots": [
+        {"name": "laps_main", "caption": "per-lap contour, position and force errors, main experiment",
+         "where": _HF96_MAIN, "label": ["controller"],
+         "metrics": [("contour_rms_per_lap", "contour error RMS [mm]", 1e3, "log"),
+                     ("position_rms_per_lap", "‖e_p‖ RMS [mm]", 1e3, "log"),
+                     ("force_rms_per_lap", "force error RMS [N]", 1.0, "log")]},
+    ],
+    "selected_plots": [
+        {"name": "position_error_main", "caption": "position error ‖e_p‖ = ‖x_pd − x_p‖ (cf. HF96 Fig. 5), main "
+         "experiment", "columns": ["e_0", "e_1", "e_2"], "norm": "‖e_p‖ [m]", "where": _HF96_MAIN,
+         "label": ["controller"]},
+        {"name": "force_error_main", "caption": "force error f_n − f_d (cf. HF96 Fig. 6), main experiment",
+         "columns": ["f_err"], "labels": ["f_n − f_d [N]"], "where": _HF96_MAIN, "label": ["controller"]},
+        {"name": "force_error_afcf_long", "caption": "afcf force error over 7 laps, with and without the fuzzy "
+         "term", "columns": ["f_err"], "labels": ["f_n − f_d [N]"], "where": {"experiment": ["hsufu1996_long"]},
+         "label": ["controller.fuzzy"]},
+    ],
+}
+
 #: Config groups whose selected option (``<group>.name`` in the composed config) becomes a column when no
 #: override names the group.
 GROUP_KEYS = ("controller", "task", "robot", "uncertainty")
@@ -163,6 +229,14 @@ LIST_METRIC_UNITS = {
     "ep_rms_per_period": ("N", 1.0),
     "tangential_rms_per_period": ("mm", 1e3),  # metrics.json holds metres
     "tilt_rms_per_period": ("mrad", 1e3),
+    "contour_rms_per_lap": ("mm", 1e3),
+    "contour_max_per_lap": ("mm", 1e3),
+    "force_rms_per_lap": ("N", 1.0),
+    "position_rms_per_lap": ("mm", 1e3),
+    "tangential_rms_per_lap": ("mm", 1e3),
+    "contact_point_error_rms_per_lap": ("mm", 1e3),
+    "contact_lag_per_lap": ("deg", 180.0 / math.pi),
+    "virtual_lag_per_lap": ("deg", 180.0 / math.pi),
 }
 
 #: Keys that name a perturbation draw: runs differing only in these are repeats of one setting.
@@ -720,8 +794,10 @@ def _summary_section(df: pd.DataFrame, group_keys: list[str], columns=None) -> s
     return "\n".join(text)
 
 
-def _list_metrics_section(df: pd.DataFrame, group_keys: list[str]) -> str:
+def _list_metrics_section(df: pd.DataFrame, group_keys: list[str], only=None) -> str:
     metric_keys = df.attrs.get("metric_keys") or [c for c in df.columns if c not in _BOOKKEEPING]
+    if only:
+        metric_keys = [m for m in only if m in metric_keys]
     list_metrics = [m for m in metric_keys if m in df.columns
                     and any(isinstance(v, (list, tuple)) and v and all(isinstance(x, (int, float)) for x in v)
                             for v in df[m])]
@@ -1023,12 +1099,16 @@ def _selected_plot(df: pd.DataFrame, spec: Mapping, label_keys: list[str], plots
     """(g) time plots of chosen columns for chosen runs: one subplot per column, one line per run.
 
     ``spec``: name (file stem), caption, columns, labels (y labels), where (see :func:`_where`), t_range
-    (s, optional), reference (a column drawn dashed from the first run, optional, e.g. f_d)."""
+    (s, optional), reference (a column drawn dashed from the first run, optional, e.g. f_d), norm (a y label:
+    draw the Euclidean norm of the columns in one subplot instead, optional), label (the keys that name a
+    line, optional; default every varying key)."""
     runs = _where(df, spec.get("where"))
+    label_keys = list(spec.get("label", label_keys))
     columns = list(spec["columns"])
     reference = spec.get("reference")
     wanted = ["t", *columns, *([reference] if reference else [])]
-    fig, axes = _new_figure(len(columns), 1.9 if len(columns) > 2 else 2.6)
+    norm = spec.get("norm")
+    fig, axes = _new_figure(1 if norm else len(columns), 2.6 if norm or len(columns) <= 2 else 1.9)
     t_range = spec.get("t_range")
     drawn = False
     for _, row in runs.iloc[:_MAX_LINES_PER_AXIS].iterrows():
@@ -1037,18 +1117,126 @@ def _selected_plot(df: pd.DataFrame, spec: Mapping, label_keys: list[str], plots
             continue
         if t_range is not None:
             ts = ts[(ts["t"] >= t_range[0]) & (ts["t"] <= t_range[1])]
-        for ax, column in zip(axes, columns, strict=True):
-            ax.plot(ts["t"], ts[column], lw=0.8, label=_line_label(row, label_keys))
+        if norm:
+            axes[0].plot(ts["t"], np.linalg.norm(ts[columns].to_numpy(), axis=1), lw=0.8,
+                         label=_line_label(row, label_keys))
+        else:
+            for ax, column in zip(axes, columns, strict=True):
+                ax.plot(ts["t"], ts[column], lw=0.8, label=_line_label(row, label_keys))
         if reference and reference in ts.columns and not drawn:
             axes[0].plot(ts["t"], ts[reference], "k--", lw=0.8, label=reference)
         drawn = True
     if not drawn:
         return []
-    for ax, label in zip(axes, spec.get("labels", columns), strict=True):
+    for ax, label in zip(axes, [norm] if norm else spec.get("labels", columns), strict=True):
         ax.set_ylabel(label)
         ax.grid(alpha=0.3)
+    if norm:  # log scale down to 1e-4 of the largest value (a zero error at t = 0 would stretch it)
+        axes[0].set_yscale("log")
+        axes[0].set_ylim(bottom=1e-4 * max(float(np.nanmax(line.get_ydata())) for line in axes[0].get_lines()))
     axes[0].legend(fontsize=7, loc="best")
     axes[-1].set_xlabel("t [s]")
+    path = plots_dir / f"{re.sub(r'[^A-Za-z0-9_.-]', '_', spec['name'])}.png"
+    _save(fig, path)
+    return [(spec.get("caption", spec["name"]), path)]
+
+
+def _run_config(run_dir: str) -> Mapping:
+    path = Path(run_dir) / ".hydra" / "config.yaml"
+    try:
+        config = _read_yaml(path) if path.is_file() else {}
+    except (OSError, yaml.YAMLError):
+        config = {}
+    return config if isinstance(config, Mapping) else {}
+
+
+def _contour_laps_plot(df: pd.DataFrame, spec: Mapping, plots_dir: Path) -> list[tuple]:
+    """(h) HF96 Fig. 7: per panel (the first run its ``where`` selects), the true ellipse of the run's config
+    (``task.semi_axes``, ``center``, ``angle_deg``) and the virtual desired contour of each lap (metric
+    ``virtual_contour_xy_per_lap``, m); beside it the distance of each lap's contour from the truth against the
+    polar angle about the nominal centre, log scale. ``spec``: caption, panels (list of where mappings; the
+    panel's title names the keys its mapping selects on)."""
+    from matplotlib.figure import Figure
+
+    from fsmc_lab.contact import EllipticCylinder
+
+    chosen = []
+    ok = df[df["status"] == "ok"]
+    if "virtual_contour_xy_per_lap" not in ok.columns:
+        return []
+    for where in spec.get("panels", ()):
+        runs = _where(ok, where)
+        runs = runs[[isinstance(v, (list, tuple)) and len(v) > 0 for v in runs["virtual_contour_xy_per_lap"]]]
+        if len(runs):
+            chosen.append((runs.iloc[0], list(where)))
+    if not chosen:
+        return []
+    fig = Figure(figsize=(10.0, 3.4 * len(chosen)), layout="constrained")
+    axes = fig.subplots(len(chosen), 2, squeeze=False, gridspec_kw={"width_ratios": [1.0, 1.5]})
+    theta = np.linspace(0.0, 2.0 * math.pi, 361)
+    for (ax_xy, ax_err), (row, selected) in zip(axes, chosen, strict=True):
+        task = _run_config(row["run_dir"]).get("task", {})
+        a, b = task.get("semi_axes", (0.06, 0.045))
+        center = task.get("center", (0.5, 0.0))
+        nominal = task.get("nominal_center", center)
+        angle = math.radians(task.get("angle_deg", 0.0) or 0.0)
+        truth = EllipticCylinder(center, (a, b), (-1.0, 1.0), angle)
+        c, s_ = math.cos(angle), math.sin(angle)
+        u, v = a * np.cos(theta), b * np.sin(theta)
+        ex, ey = center[0] + c * u - s_ * v, center[1] + s_ * u + c * v
+        ax_xy.plot((ex - nominal[0]) * 1e3, (ey - nominal[1]) * 1e3, "k-", lw=2.0, label="true contour")
+        for lap, points in enumerate(row["virtual_contour_xy_per_lap"]):
+            xy = np.asarray(points, dtype=float)
+            closed = np.vstack([xy, xy[:1]])
+            style = "--" if lap == 0 else "-"
+            ax_xy.plot((closed[:, 0] - nominal[0]) * 1e3, (closed[:, 1] - nominal[1]) * 1e3, style, lw=1.0,
+                       label=f"lap {lap + 1}")
+            polar = np.degrees(np.mod(np.arctan2(xy[:, 1] - nominal[1], xy[:, 0] - nominal[0]), 2.0 * math.pi))
+            order = np.argsort(polar)
+            distance = np.maximum(truth.distance_to_contour(xy) * 1e3, 1e-5)
+            ax_err.plot(polar[order], distance[order], style, lw=1.0, marker=".", ms=3, label=f"lap {lap + 1}")
+        ax_xy.set_aspect("equal", adjustable="datalim")
+        ax_xy.set_xlabel("x − c_x [mm]")
+        ax_xy.set_ylabel("y − c_y [mm]")
+        ax_xy.set_title(_line_label(row, selected), fontsize=8, loc="left")
+        ax_err.set_yscale("log")
+        ax_err.set_xlabel("polar angle about the nominal centre [deg]")
+        ax_err.set_ylabel("distance to the true contour [mm]")
+        for ax in (ax_xy, ax_err):
+            ax.grid(alpha=0.3)
+        ax_xy.legend(fontsize=7, loc="best")
+    path = plots_dir / "contours_per_lap.png"
+    _save(fig, path)
+    return [(spec.get("caption", "virtual desired contour per lap"), path)]
+
+
+def _lap_plots(df: pd.DataFrame, spec: Mapping, label_keys: list[str], plots_dir: Path) -> list[tuple]:
+    """(i) per-lap list metrics against the lap number: one subplot per (metric, y label, factor, y scale),
+    one line per run that ``spec["where"]`` selects. ``spec``: name, caption, where, metrics, label (as in
+    :func:`_selected_plot`)."""
+    runs = _where(df[df["status"] == "ok"], spec.get("where"))
+    label_keys = list(spec.get("label", label_keys))
+    metrics = [m for m in spec["metrics"] if m[0] in runs.columns]
+    if not len(runs) or not metrics:
+        return []
+    fig, axes = _new_figure(len(metrics), 2.2)
+    drawn = False
+    for _, row in runs.iloc[:_MAX_LINES_PER_AXIS].iterrows():
+        for ax, (metric, _, factor, _) in zip(axes, metrics, strict=True):
+            values = row.get(metric)
+            if isinstance(values, (list, tuple)) and values:
+                ax.plot(np.arange(1, len(values) + 1), np.asarray(values, dtype=float) * factor, marker="o",
+                        lw=1.0, label=_line_label(row, label_keys))
+                drawn = True
+    if not drawn:
+        return []
+    for ax, (_, label, _, scale) in zip(axes, metrics, strict=True):
+        ax.set_ylabel(label)
+        ax.set_yscale(scale)
+        ax.grid(alpha=0.3)
+    axes[0].legend(fontsize=7, loc="best")
+    axes[-1].set_xlabel("lap")
+    axes[-1].xaxis.get_major_locator().set_params(integer=True)
     path = plots_dir / f"{re.sub(r'[^A-Za-z0-9_.-]', '_', spec['name'])}.png"
     _save(fig, path)
     return [(spec.get("caption", spec["name"]), path)]
@@ -1191,7 +1379,7 @@ def write_report(df_or_paths, out: Path, *, title: str | None = None, experiment
         parts.append(f"Runs under `{shown}`.")
     if len(df):
         parts += ["", _summary_section(df, group_keys, entry.get("summary_metrics") if entry else None)]
-        listed = _list_metrics_section(df, group_keys)
+        listed = _list_metrics_section(df, group_keys, entry.get("list_metrics") if entry else None)
         if listed:
             parts += ["", listed]
     for name in experiments:
@@ -1219,6 +1407,10 @@ def write_report(df_or_paths, out: Path, *, title: str | None = None, experiment
             plots += _contour_plot(df, entry["contour_plot"], [*([by] if by else []), *label_keys], plots_dir)
         for spec in (entry or {}).get("selected_plots", ()):
             plots += _selected_plot(df, spec, [*([by] if by else []), *label_keys], plots_dir)
+        if entry and entry.get("contour_laps_plot"):
+            plots += _contour_laps_plot(df, entry["contour_laps_plot"], plots_dir)
+        for spec in (entry or {}).get("lap_plots", ()):
+            plots += _lap_plots(df, spec, [*([by] if by else []), *label_keys], plots_dir)
     if len(df):
         robustness, robustness_plots = _robustness_section(
             df, by, group_keys, varying, entry["reference"] if entry else "smc", plots_dir)

@@ -310,3 +310,8 @@ def test_user_example_command_runs_from_the_cli(tmp_path):
 
     entities = {chunk.entity_path for chunk in RrdReader(run_dir / "recording.rrd").stream().to_chunks()}
     assert {"/world/contour/true_ellipse", "/world/contour/virtual_lap_1", "/world/contour/contact_path"} <= entities
+    # The report's HF96 Fig. 7 plot reads the per-lap contours from metrics.json and the truth from the config.
+    from fsmc_lab.report import _contour_laps_plot, load_runs
+
+    made = _contour_laps_plot(load_runs([run_dir]), {"panels": [{"controller": ["fsmc2"]}]}, tmp_path)
+    assert len(made) == 1 and made[0][1].read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"

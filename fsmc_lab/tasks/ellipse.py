@@ -319,7 +319,7 @@ class EllipseTask:
             warnings.warn(
                 f"task ellipse: the initial virtual contour passes {self.curvature_margin * 1e3:.1f} mm before "
                 f"the centre of curvature; the contact point runs up to {self.contact_speed_ratio:.1f}x faster "
-                f"than on the surface (expect large lap-1 errors or contact loss)", stacklevel=2)
+                f"than on the surface (expect large lap-1 errors or contact loss)", stacklevel=3)
         self.dt, self.control_period = 0.5e-3, 0.5e-3  # defaults; the config layer sets them
         self.reset()
 
