@@ -111,3 +111,66 @@ hsufu1995:
       where: {experiment: hsufu1995_identifiable, controller.fuzzy: true}
       op: ">="
       value: 9500
+hsufu1996:
+  title: "Hsu & Fu 1996 — adaptive fuzzy contour following of an unknown ellipse, 5-DOF arm, repetitive contour correction"
+  experiments: [hsufu1996, hsufu1996_stiffness, hsufu1996_shapes, hsufu1996_afcf, hsufu1996_storage, hsufu1996_long]
+  report: hsufu1996.md
+  notes: notes/hsufu1996.md
+  # no published_experiment: HF96 prints no figure of merit to order (Figs. 5-7 only)
+  checks:
+    - claim: "lap-1 contour error RMS, afcf [m]: the initial 50 mm circle against the 60 x 45 mm ellipse (analytic 5.45 mm)"
+      published: "(Fig. 7, k = 1)"
+      metric: "contour_rms_per_lap[0]"
+      where: {experiment: hsufu1996, controller: afcf}
+      op: within
+      value: [0.005448, 0.00001]
+    - claim: "lap-2 contour error max, afcf [m]"
+      published: "lap 2 on the real contour (Fig. 7)"
+      metric: "contour_max_per_lap[1]"
+      where: {experiment: hsufu1996, controller: afcf}
+      op: "<"
+      value: 0.001
+    - claim: "lap-2 contour error max, fsmc2 on the same task [m]"
+      published: "(afcf only)"
+      metric: "contour_max_per_lap[1]"
+      where: {experiment: hsufu1996, controller: fsmc2}
+      op: "<"
+      value: 0.001
+    - claim: "lap-2 contour error max, afcf, other shapes and centres (median of 4; afcf loses contact on one, see the notes) [m]"
+      published: "(one ellipse)"
+      metric: "contour_max_per_lap[1]"
+      where: {experiment: hsufu1996_shapes, controller: afcf}
+      op: "<"
+      value: 0.001
+    - claim: "lap-3 contour error RMS with k̂_e = 5000, afcf [m]: the floor f_n (1/k̂_e − 1/k_e) = 1 mm"
+      published: "(k_e known)"
+      metric: "contour_rms_per_lap[2]"
+      where: {experiment: hsufu1996_stiffness, controller: afcf}
+      op: within
+      value: [0.001, 0.0001]
+    - claim: "force error RMS lap 3, afcf with / without the fuzzy term (Fig. 6; per-lap values in the report)"
+      published: "converges to zero; PD-like in the first period"
+      ratio: {metric: "force_rms_per_lap[2]",
+              where: {experiment: hsufu1996_afcf, controller.fuzzy: true, controller.gravity_compensation: true, controller.rotation.s_universe: "[-2.0, 2.0]"},
+              over: {experiment: hsufu1996_afcf, controller.fuzzy: false, controller.gravity_compensation: true, controller.rotation.s_universe: "[-2.0, 2.0]"}}
+      op: "<="
+      value: 0.3
+    - claim: "position error ‖e_p‖ RMS lap 3, afcf with / without the fuzzy term (Fig. 5)"
+      published: "quickly driven towards zero after the first period"
+      ratio: {metric: "position_rms_per_lap[2]",
+              where: {experiment: hsufu1996_afcf, controller.fuzzy: true, controller.gravity_compensation: true, controller.rotation.s_universe: "[-2.0, 2.0]"},
+              over: {experiment: hsufu1996_afcf, controller.fuzzy: false, controller.gravity_compensation: true, controller.rotation.s_universe: "[-2.0, 2.0]"}}
+      op: "<="
+      value: 0.5
+    - claim: "time out of contact, afcf [s]"
+      published: "contact kept"
+      metric: time_out_of_contact
+      where: {experiment: hsufu1996, controller: afcf}
+      op: "<="
+      value: 0.0
+    - claim: "time out of contact, afcf without gravity compensation (HF96's no-model law) [s]"
+      published: "(no model terms)"
+      metric: time_out_of_contact
+      where: {experiment: hsufu1996_afcf, controller.fuzzy: true, controller.gravity_compensation: false, controller.rotation.s_universe: "[-2.0, 2.0]"}
+      op: ">"
+      value: 1.0
