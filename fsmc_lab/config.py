@@ -22,7 +22,6 @@ from fsmc_lab.sim import SimConfig
 from fsmc_lab.tasks import TASKS, make_task
 from fsmc_lab.uncertainty import Uncertainty
 
-
 #: Longest run accepted (RK4 steps): 1e8 steps is about 2 h of compute and 10 GB of samples.
 MAX_STEPS = 1e8
 

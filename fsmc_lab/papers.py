@@ -85,6 +85,19 @@ def run_experiment(experiment: str, sweep_dir: Path, launcher: str = "joblib") -
     return subprocess.run(command, cwd=PROJECT_ROOT).returncode
 
 
+def _committed_section(name: str, entry: dict) -> list[str]:
+    """The section of ``name`` in the committed index (used when its sweeps are not on this machine)."""
+    index = REPORTS_DIR / "README.md"
+    if not index.exists():
+        return []
+    text = index.read_text().split("\n## ")
+    heading = f"[{entry.get('title', name)}]"
+    for part in text[1:]:
+        if part.startswith(heading):
+            return ["## " + part.rstrip(), ""]
+    return []
+
+
 def _verdict(value: bool | None) -> str:
     return {True: "yes", False: "**no**", None: "n/a"}[value]
 
@@ -100,10 +113,13 @@ def reproduce_papers(only: list[str] | None = None, launcher: str = "joblib", sw
              "reproduced.",
              ""]
     for name, entry in registry.items():
-        if only and name not in only:
-            continue
         sweep_dirs = [sweeps_root / experiment for experiment in entry["experiments"]]
-        if run:
+        selected = not only or name in only
+        if not selected and not all(d.is_dir() for d in sweep_dirs):
+            # Not asked for and never run here: keep its committed section of the index.
+            lines += _committed_section(name, entry)
+            continue
+        if run and selected:
             for experiment, sweep_dir in zip(entry["experiments"], sweep_dirs, strict=True):
                 code = run_experiment(experiment, sweep_dir, launcher)
                 if code != 0:

@@ -8,8 +8,8 @@ registry :data:`BUILDERS` (name → ``builder(name, plant, nominal, task, contro
 from __future__ import annotations
 
 from fsmc_lab.controllers.adaptive_fuzzy import build_adaptive_fuzzy, build_afcf
-from fsmc_lab.controllers.baselines import build_baseline
 from fsmc_lab.controllers.base import Controller, TaskSpaceModel
+from fsmc_lab.controllers.baselines import build_baseline
 from fsmc_lab.controllers.sliding_mode import SlidingModeController, SlidingModeGains, build_sliding_mode
 from fsmc_lab.controllers.vsmrc import build_vsmrc
 
