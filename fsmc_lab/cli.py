@@ -20,7 +20,7 @@ from hydra.core.hydra_config import HydraConfig
 from hydra.experimental.callback import Callback
 from omegaconf import DictConfig, OmegaConf
 
-from fsmc_lab.config import ConfigError, build, register_schemas
+from fsmc_lab.config import ConfigError, build, register_schemas, validate
 from fsmc_lab.runs import PROJECT_ROOT
 from fsmc_lab.sweeps import basic_sweep_jobs
 
@@ -97,15 +97,14 @@ def split_arguments(args: list[str]) -> tuple[list[str], list[str]]:
 def check_jobs(overrides: list[str], multirun: bool) -> int:
     """Compose and validate every job; return the number of jobs. Exits 2 on bad input."""
     from hydra import compose, initialize_config_dir
-    from hydra.errors import HydraException
+    from hydra.core.override_parser.overrides_parser import OverridesParser
+    from hydra.errors import ConfigCompositionException, HydraException
     from omegaconf.errors import OmegaConfBaseException
 
     try:
         with initialize_config_dir(str(CONF_DIR), version_base="1.3"):
             base_overrides = overrides
             if multirun:
-                from hydra.core.override_parser.overrides_parser import OverridesParser
-
                 parsed = OverridesParser.create().parse_overrides(overrides)
                 base_overrides = [o.input_line for o in parsed if not o.is_sweep_override()]
             base = compose("config", overrides=base_overrides, return_hydra_config=True)
@@ -118,9 +117,35 @@ def check_jobs(overrides: list[str], multirun: bool) -> int:
                 to_check = [list(s) for s in sorted(singles)] or [base_overrides]
             else:
                 to_check = jobs
+            # Compose once per distinct set of structural overrides (group choices, +/~ edits); apply the
+            # plain `key=value` overrides to a copy with OmegaConf (typed, struct: same errors as a
+            # compose, at a fraction of its cost). Objects are built once per distinct override value.
+            parser = OverridesParser.create()
+            composed: dict[tuple, DictConfig] = {}
+            built_values: set[str] = set()
             for job in to_check:
-                cfg = compose("config", overrides=job)
-                build(cfg)
+                structural, values = [], []
+                for override in parser.parse_overrides(job):
+                    plain = "." in override.key_or_group and override.package is None \
+                        and not (override.is_add() or override.is_delete() or override.is_force_add()) \
+                        and not override.key_or_group.startswith("hydra.")
+                    (values if plain else structural).append(override)
+                key = tuple(o.input_line for o in structural)
+                if key not in composed:
+                    composed[key] = compose("config", overrides=list(key))
+                cfg = composed[key].copy()
+                for override in values:
+                    try:
+                        OmegaConf.update(cfg, override.key_or_group, override.value(), merge=False)
+                    except OmegaConfBaseException as err:
+                        raise ConfigCompositionException(f"Error merging override {override.input_line}") \
+                            from err
+                fresh = [item for item in job if item not in built_values]
+                if fresh:
+                    build(cfg)
+                    built_values.update(fresh)
+                else:
+                    validate(cfg)
     except ConfigError as err:
         fail(str(err))
     except (HydraException, OmegaConfBaseException, ValueError) as err:
