@@ -16,4 +16,4 @@ experiment: hsufu1995
 hydra:
   sweeper:
     params:
-      controller: afhc,smc,fsmc2
+      controller: afhc,smc,fsmc2,hybrid_pi,impedance

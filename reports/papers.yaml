@@ -5,7 +5,7 @@
 # (`within` takes [centre, tolerance]).
 marques1999:
   title: "Marques & Sá da Costa 1999 — SMC vs FSMC1 vs FSMC2, PUMA 560 3-link, plane"
-  experiments: [marques1999, marques1999_dgain, marques1999_friction]
+  experiments: [marques1999, marques1999_dgain, marques1999_friction, marques1999_baselines]
   report: marques1999.md
   notes: notes/marques1999.md
   published_experiment: marques1999
