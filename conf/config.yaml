@@ -7,6 +7,7 @@ defaults:
   - controller: smc
   - uncertainty: mass30
   - sim: default
+  - override hydra/sweeper: fsmc_validated   # basic sweeper minus its serial re-validation (cli validated)
   - _self_
 
 record: true                 # write recording.rrd (rerun) next to the metrics
