@@ -144,6 +144,19 @@ class DecentralizedFuzzyCompensator:
         return np.array([float(np.linalg.norm(t.theta)) for t in self.tables])
 
 
+def _sliding_pd_gains(model, k, lam, compensator) -> tuple[np.ndarray, np.ndarray]:
+    """Checked K and Λ of the PD-on-sliding-vector law f = K s (+ …), one value per task axis."""
+    m = model.task_dim
+    k, lam = np.asarray(k, dtype=float), np.asarray(lam, dtype=float)
+    if k.shape != (m,) or lam.shape != (m,):
+        raise ValueError(f"controller.k and controller.lam need {m} values (one per task axis) for {model.name}")
+    if np.any(k < 0) or np.any(lam <= 0):
+        raise ValueError("controller.k must be >= 0 and controller.lam > 0")
+    if compensator is not None and compensator.m != m:
+        raise ValueError(f"the fuzzy compensator has {compensator.m} axes, the robot {m}")
+    return k, lam
+
+
 class AdaptiveFuzzyHybridController:
     """``afhc``: HF95 adaptive fuzzy hybrid force/position control (module docstring for the law).
 
@@ -188,14 +201,7 @@ class AdaptiveFuzzyHybridController:
         self.task = TaskSpaceModel(model)
         m = model.task_dim
         self.m = m
-        self.k = np.asarray(k, dtype=float)
-        self.lam = np.asarray(lam, dtype=float)
-        if self.k.shape != (m,) or self.lam.shape != (m,):
-            raise ValueError(f"controller.k and controller.lam need {m} values (one per task axis) for {model.name}")
-        if np.any(self.k < 0) or np.any(self.lam <= 0):
-            raise ValueError("controller.k must be >= 0 and controller.lam > 0")
-        if compensator is not None and compensator.m != m:
-            raise ValueError(f"the fuzzy compensator has {compensator.m} axes, the robot {m}")
+        self.k, self.lam = _sliding_pd_gains(model, k, lam, compensator)
         if not ke_min > 0:
             raise ValueError("controller.ke_min (sigma) must be > 0")
         if ke_initial is not None and ke_initial < ke_min:
@@ -503,14 +509,7 @@ class AdaptiveFuzzyContourController:
         self.task = TaskSpaceModel(model)
         m = model.task_dim
         self.m = m
-        self.k = np.asarray(k, dtype=float)
-        self.lam = np.asarray(lam, dtype=float)
-        if self.k.shape != (m,) or self.lam.shape != (m,):
-            raise ValueError(f"controller.k and controller.lam need {m} values (one per task axis) for {model.name}")
-        if np.any(self.k < 0) or np.any(self.lam <= 0):
-            raise ValueError("controller.k must be >= 0 and controller.lam > 0")
-        if compensator is not None and compensator.m != m:
-            raise ValueError(f"the fuzzy compensator has {compensator.m} axes, the robot {m}")
+        self.k, self.lam = _sliding_pd_gains(model, k, lam, compensator)
         if compensator_frame not in COMPENSATOR_FRAMES:
             raise ValueError(f"controller.compensator_frame must be one of {', '.join(COMPENSATOR_FRAMES)}, "
                              f"got {compensator_frame!r}")

@@ -45,6 +45,18 @@ class Reference:
         self.phase = 0.0
 
 
+def told_stiffness(ke: float, ke_nominal: float | None, uncertainty=None) -> float:
+    """The k̂_e a controller is told: the task's nominal value (the truth when None) times the
+    uncertainty's ``ke_scale`` (SPEC §5 stiffness)."""
+    ke_hat = ke if ke_nominal is None else ke_nominal
+    return ke_hat * (uncertainty.ke_scale if uncertainty is not None else 1.0)
+
+
+def told_surface_offset(uncertainty=None) -> float:
+    """The error of the nominal surface location along n1 the controller is told, m (SPEC §5 surface)."""
+    return uncertainty.surface_offset if uncertainty is not None else 0.0
+
+
 def cycloid(tau: float) -> tuple[float, float, float]:
     """Cycloidal rest-to-rest profile s(τ) = τ − sin(2πτ)/2π on [0, 1] and its τ-derivatives."""
     if tau <= 0.0:

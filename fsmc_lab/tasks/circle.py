@@ -46,7 +46,7 @@ import numpy as np
 
 from fsmc_lab.contact import ContactModel, Plane
 from fsmc_lab.metrics import per_window_rms
-from fsmc_lab.tasks.base import Reference
+from fsmc_lab.tasks.base import Reference, told_stiffness, told_surface_offset
 
 SPEED_PROFILES = ("jump", "ramp")
 
@@ -137,14 +137,9 @@ class CircleTask:
         """The reference with what the controller is told: nominal surface point (circle centre projected
         on the nominal surface) and k̂_e."""
         ref = Reference()
-        ke_hat = self.ke if self.ke_nominal is None else self.ke_nominal
-        extra = 0.0
-        if uncertainty is not None:
-            ke_hat *= uncertainty.ke_scale
-            extra = uncertainty.surface_offset
         # Kept for metrics(): the true surface's coordinate along n1 from the nominal one is −offset.
-        self._offset_total = self.surface_offset + extra
-        ref.ke_nominal = ke_hat
+        self._offset_total = self.surface_offset + told_surface_offset(uncertainty)
+        ref.ke_nominal = told_stiffness(self.ke, self.ke_nominal, uncertainty)
         n1 = FRAME[:, 0]
         ref.surface_point[:] = np.asarray(self.center) + self._offset_total * n1
         ref.frame[:] = FRAME

@@ -58,7 +58,7 @@ import numpy as np
 
 from fsmc_lab.contact import ContactModel, EllipticCylinder
 from fsmc_lab.metrics import per_window_rms
-from fsmc_lab.tasks.base import Reference
+from fsmc_lab.tasks.base import Reference, told_stiffness
 
 CONTOUR_STORAGES = ("polar", "phase")
 
@@ -364,10 +364,7 @@ class EllipseTask:
     def new_reference(self, uncertainty=None) -> Reference:
         """The reference with what the controller is told (k̂_e) and the frame at the start."""
         ref = Reference()
-        ke_hat = self.ke if self.ke_nominal is None else self.ke_nominal
-        if uncertainty is not None:
-            ke_hat *= uncertainty.ke_scale
-        ref.ke_nominal = ke_hat
+        ref.ke_nominal = told_stiffness(self.ke, self.ke_nominal, uncertainty)
         ref.rotation[:] = TOOL_DOWN
         self._start_frame(ref)
         self.update_reference(ref, 0.0)

@@ -16,7 +16,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from fsmc_lab.contact import ContactModel, Plane
-from fsmc_lab.tasks.base import Reference, cycloid, force_ramp_hold_release
+from fsmc_lab.tasks.base import Reference, cycloid, force_ramp_hold_release, told_stiffness, told_surface_offset
 
 
 @dataclass
@@ -69,12 +69,8 @@ class PlaneTask:
 
     def new_reference(self, uncertainty=None) -> Reference:
         ref = Reference()
-        ke_hat = self.ke if self.ke_nominal is None else self.ke_nominal
-        if uncertainty is not None:
-            ke_hat *= uncertainty.ke_scale
-        ref.ke_nominal = ke_hat
-        ref.surface_point[:] = (self.surface_x + (0.0 if uncertainty is None else
-                                                  uncertainty.surface_offset), 0.0, 0.0)
+        ref.ke_nominal = told_stiffness(self.ke, self.ke_nominal, uncertainty)
+        ref.surface_point[:] = (self.surface_x + told_surface_offset(uncertainty), 0.0, 0.0)
         ref.frame[:] = np.eye(3)  # n1 = +x, n2 = +y, n3 = +z
         # Tool axis (5/6-DOF robots on this task): pointing into the plane.
         ref.rotation[:] = np.array([[0.0, 0.0, 1.0], [0.0, 1.0, 0.0], [-1.0, 0.0, 0.0]])

@@ -56,7 +56,7 @@ import numpy as np
 
 from fsmc_lab.contact import ContactModel, Plane
 from fsmc_lab.metrics import impact_metrics
-from fsmc_lab.tasks.base import Reference, cycloid
+from fsmc_lab.tasks.base import Reference, cycloid, told_stiffness, told_surface_offset
 
 #: J §IV's q(0), rad: outside the q5 limit, kept to show why it is refused (SPEC §4).
 PAPER_Q0 = (0.22, 2.1, 2.5, 0.0, 2.43, -0.28)
@@ -164,13 +164,8 @@ class TiltedPlaneTask:
 
     def new_reference(self, uncertainty=None) -> Reference:
         ref = Reference()
-        ke_hat = self.ke if self.ke_nominal is None else self.ke_nominal
-        offset = 0.0
-        if uncertainty is not None:
-            ke_hat *= uncertainty.ke_scale
-            offset = uncertainty.surface_offset
-        ref.ke_nominal = ke_hat
-        ref.surface_point[:] = self.center_point + offset * self.normal
+        ref.ke_nominal = told_stiffness(self.ke, self.ke_nominal, uncertainty)
+        ref.surface_point[:] = self.center_point + told_surface_offset(uncertainty) * self.normal
         ref.frame[:] = self.frame
         ref.rotation[:] = self.tool_rotation
         return ref
