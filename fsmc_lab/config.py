@@ -224,24 +224,30 @@ class AdaptiveFuzzyRotationConf:
 
 
 @dataclass
-class AdaptiveFuzzyConf:
-    name: str = MISSING                  # afhc
+class FuzzyCompensatorConf:
+    """Keys shared by afhc and afcf: PD on the sliding vector and the adaptive fuzzy compensator."""
+
+    name: str = MISSING                  # afhc | afcf
     k: list[float] = field(default_factory=lambda: [2000.0, 2000.0, 2000.0])   # N/(m/s)
     lam: list[float] = field(default_factory=lambda: [30.0, 30.0, 30.0])       # 1/s
     gamma: list[float] = field(default_factory=lambda: [2.0e4, 2.0e4, 2.0e4])
     deadzone: list[float] = field(default_factory=lambda: [-0.0005, 0.0005])   # m/s
-    x_universe: list = field(default_factory=lambda: [[-0.020, 0.030], [-0.070, 0.070], [-0.070, 0.070]])
     s_universe: list[float] = field(default_factory=lambda: [-0.1, 0.1])       # m/s
     n_sets: int = 21
-    rotation: AdaptiveFuzzyRotationConf = field(default_factory=AdaptiveFuzzyRotationConf)
     fuzzy: bool = True
+    stiffness_damping: bool = True
+
+
+@dataclass
+class AdaptiveFuzzyConf(FuzzyCompensatorConf):
+    x_universe: list = field(default_factory=lambda: [[-0.020, 0.030], [-0.070, 0.070], [-0.070, 0.070]])
+    rotation: AdaptiveFuzzyRotationConf = field(default_factory=AdaptiveFuzzyRotationConf)
     gamma_ke: float = 2.0e7
     gamma_xi: float = 20.0
     ke_min: float = 1000.0               # N/m, sigma
     ke_initial: float | None = None      # N/m (None = the task's nominal k_e)
     xi_initial: float = 0.0              # N
     xd_rate_includes_adaptation: bool = True
-    stiffness_damping: bool = True
     gravity_compensation: bool = False
 
 
@@ -277,20 +283,11 @@ class AfcfRotationConf(AdaptiveFuzzyRotationConf):
 
 
 @dataclass
-class AfcfConf:
-    name: str = MISSING                  # afcf
-    k: list[float] = field(default_factory=lambda: [2000.0, 2000.0, 2000.0])   # N/(m/s)
-    lam: list[float] = field(default_factory=lambda: [30.0, 30.0, 30.0])       # 1/s
-    gamma: list[float] = field(default_factory=lambda: [2.0e4, 2.0e4, 2.0e4])
-    deadzone: list[float] = field(default_factory=lambda: [-0.0005, 0.0005])   # m/s
+class AfcfConf(FuzzyCompensatorConf):
     x_universe: list = field(default_factory=lambda: [[-0.080, 0.080], [-0.080, 0.080], [-0.040, 0.040]])
-    s_universe: list[float] = field(default_factory=lambda: [-0.1, 0.1])       # m/s
-    n_sets: int = 21
     rotation: AfcfRotationConf = field(default_factory=AfcfRotationConf)
-    fuzzy: bool = True
     compensator_frame: str = "world"     # world | task
     origin: list[float] | None = None    # m, world-frame input origin (None = the task's path centre)
-    stiffness_damping: bool = True
     gravity_compensation: bool = True
 
 
