@@ -409,6 +409,18 @@ def build_compensator(m: int, params: dict, rotation: dict) -> DecentralizedFuzz
     return DecentralizedFuzzyCompensator(cores_x, cores_s, gamma, lower, upper)
 
 
+def _merged_params(name: str, params: dict, defaults: dict) -> tuple[dict, dict]:
+    """Config keys over ``defaults`` (unknown keys, also under ``rotation``, refused): (params, rotation)."""
+    unknown = set(params) - set(defaults)
+    if unknown:
+        raise ValueError(f"unknown parameter(s) {sorted(unknown)} for controller {name!r}")
+    rotation = {**defaults["rotation"], **(params.get("rotation") or {})}
+    unknown = set(rotation) - set(defaults["rotation"])
+    if unknown:
+        raise ValueError(f"unknown parameter(s) controller.rotation.{sorted(unknown)[0]} for {name!r}")
+    return {**defaults, **params, "rotation": rotation}, rotation
+
+
 def build_adaptive_fuzzy(name: str, robot, nominal, task, control_period: float,
                          params: dict) -> AdaptiveFuzzyHybridController:
     """Build ``afhc`` from its config keys (``conf/controller/afhc.yaml``; defaults :data:`AFHC_DEFAULTS`).
@@ -424,14 +436,7 @@ def build_adaptive_fuzzy(name: str, robot, nominal, task, control_period: float,
     """
     if name != "afhc":
         raise ValueError(f"build_adaptive_fuzzy builds afhc, not {name!r}")
-    unknown = set(params) - set(AFHC_DEFAULTS)
-    if unknown:
-        raise ValueError(f"unknown parameter(s) {sorted(unknown)} for controller {name!r}")
-    rotation = {**AFHC_DEFAULTS["rotation"], **(params.get("rotation") or {})}
-    unknown = set(rotation) - set(AFHC_DEFAULTS["rotation"])
-    if unknown:
-        raise ValueError(f"unknown parameter(s) controller.rotation.{sorted(unknown)[0]} for {name!r}")
-    p = {**AFHC_DEFAULTS, **params, "rotation": rotation}
+    p, rotation = _merged_params(name, params, AFHC_DEFAULTS)
     m = nominal.task_dim
     if m != 5:
         raise ValueError(f"afhc runs on the 5-DOF tool-axis task (arm5dof), not {robot.name}")
@@ -636,14 +641,7 @@ def build_afcf(name: str, robot, nominal, task, control_period: float,
     """
     if name != "afcf":
         raise ValueError(f"build_afcf builds afcf, not {name!r}")
-    unknown = set(params) - set(AFCF_DEFAULTS)
-    if unknown:
-        raise ValueError(f"unknown parameter(s) {sorted(unknown)} for controller {name!r}")
-    rotation = {**AFCF_DEFAULTS["rotation"], **(params.get("rotation") or {})}
-    unknown = set(rotation) - set(AFCF_DEFAULTS["rotation"])
-    if unknown:
-        raise ValueError(f"unknown parameter(s) controller.rotation.{sorted(unknown)[0]} for {name!r}")
-    p = {**AFCF_DEFAULTS, **params, "rotation": rotation}
+    p, rotation = _merged_params(name, params, AFCF_DEFAULTS)
     if len(p["deadzone"]) != 2 or len(rotation["deadzone"]) != 2:
         raise ValueError("controller.deadzone needs [lower, upper]")
     m = nominal.task_dim
