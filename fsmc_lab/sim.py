@@ -364,7 +364,6 @@ def simulate(robot, task, controller, uncertainty, sim: SimConfig | None = None,
 
     fast = sim.backend == "fast" and not per_stage
     if fast:  # numba is imported only here
-        from fsmc_lab.kernels.laws import compiled_law
         from fsmc_lab.kernels.plant import FastPlant
         plant = FastPlant(robot, task.contact_model(), uncertainty)
     else:
@@ -373,15 +372,21 @@ def simulate(robot, task, controller, uncertainty, sim: SimConfig | None = None,
     ref = task.new_reference(uncertainty)
     q, qd = task.initial_state(robot)
     law, compiled = controller.step, None
+    update_reference = task.update_reference
     if fast:
         plant.set_state(q, qd)
         q, qd = plant.q, plant.qd  # views of the fast plant's state, updated in place
-        compiled = compiled_law(controller)
+        # A controller (a task) with a kernel offers it through compiled_step() (compiled_update_reference());
+        # either returns None when this configuration has none, and the Python then runs.
+        compiled = controller.compiled_step() if hasattr(controller, "compiled_step") else None
+        if hasattr(task, "compiled_update_reference"):
+            update_reference = task.compiled_update_reference() or update_reference
         # A Python law gets copies: it may keep q, q̇ between samples.
         law = compiled or (
             lambda t_now, q_now, qd_now, f, r: controller.step(t_now, q_now.copy(), qd_now.copy(), f, r))
     info["backend"] = "fast" if fast else "python"
     info["law_backend"] = "compiled" if compiled else "python"
+    info["reference_backend"] = "python" if update_reference == task.update_reference else "compiled"
     controller.reset()
     sensor.reset()
     if hasattr(task, "reset"):
@@ -398,7 +403,7 @@ def simulate(robot, task, controller, uncertainty, sim: SimConfig | None = None,
         """Control sample (after plant.contact at this state): measure, reference, law, saturate, log."""
         p, force, f_n, depth = plant.position.copy(), plant.force, plant.normal_force, plant.depth
         measured = sensor.measure(-force if force is not None else no_force, control_period)
-        task.update_reference(ref, t_now, p, measured)
+        update_reference(ref, t_now, p, measured)
         demanded = law(t_now, q_now, qd_now, measured, ref)
         applied = clip(demanded)
         record(t_now, f_n, ref.force, depth, q_now, qd_now, applied, demanded, p, ref.position, measured,

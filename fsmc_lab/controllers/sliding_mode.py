@@ -166,6 +166,12 @@ class SlidingModeController:
     def sampling_source(self) -> str:
         return f"{self.law.slope_source}: slope {self.law.max_slope:.2f}"
 
+    def compiled_step(self):
+        """This law on the kernels (:mod:`fsmc_lab.kernels.laws`, same signature as :meth:`step`), or None."""
+        from fsmc_lab.kernels.laws import compiled_law
+
+        return compiled_law(self)
+
     def step(self, t, q, qd, force, ref) -> np.ndarray:
         task = self.task
         task.evaluate(q, qd, ref)
