@@ -215,6 +215,13 @@ class CircleTask:
         ref.lap = int(math.floor(laps + 1e-12))
         ref.phase = laps - ref.lap
 
+    def compiled_update_reference(self):
+        """:meth:`update_reference` by the kernel :func:`fsmc_lab.kernels.references.circle_reference`
+        (fast backend)."""
+        from fsmc_lab.kernels.references import circle_reference, pack_circle, time_reference
+
+        return time_reference(circle_reference, pack_circle(self))
+
     def initial_state(self, robot) -> tuple[np.ndarray, np.ndarray]:
         """At rest at the circle's first point on the true undeformed surface, tool pointing down."""
         if robot.task_dim != 5:

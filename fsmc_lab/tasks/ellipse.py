@@ -420,11 +420,29 @@ class EllipseTask:
         """Back to lap 1: initial contour, no recorded contact points."""
         self._contours = [self._initial_contour()]
         self._lap = 0
-        self._record_t: list[float] = []
-        self._record_xyz: list[tuple[float, float, float]] = []
-        self._record_phi: list[float] = []
+        # Recorded contact points, rows [t, x_s (3), φ] (φ unwrapped), the first _n_records valid; room for a
+        # point per control sample of the run (grown if needed).
+        self._records = np.empty((min(int(self.duration / self.control_period) + 2, 1 << 16), 5))
+        self._n_records = 0
         self._phi_raw = 0.0
         self.contour_updates_skipped = 0
+
+    @property
+    def _record_t(self) -> np.ndarray:
+        return self._records[:self._n_records, 0]
+
+    @property
+    def _record_xyz(self) -> np.ndarray:
+        return self._records[:self._n_records, 1:4]
+
+    @property
+    def _record_phi(self) -> np.ndarray:
+        return self._records[:self._n_records, 4]
+
+    def _reserve_record(self) -> None:
+        """Room for one more recorded point."""
+        if self._n_records == len(self._records):
+            self._records = np.concatenate([self._records, np.empty_like(self._records)])
 
     def update_reference(self, ref: Reference, t: float, tool_position=None, measured_force=None) -> None:
         """Moving frame, contact point and desired signals at time t (module docstring).
@@ -468,18 +486,48 @@ class EllipseTask:
         ref.lap = lap
         ref.phase = laps - lap
 
+    def compiled_update_reference(self):
+        """:meth:`update_reference` by the kernel :func:`fsmc_lab.kernels.references.ellipse_reference` (fast
+        backend): same arguments, same state (lap, contours, recorded points). A call without a measurement
+        runs the Python; the fit of the next lap's contour stays in Python (once per lap)."""
+        from fsmc_lab.kernels.references import PackedReference, ellipse_reference, pack_contour, pack_ellipse
+
+        packed, python_update = PackedReference(pack_ellipse(self)), self.update_reference
+        packed_contour = [None, None]  # (work array, contour) last written into it
+
+        def update_reference(ref, t, tool_position=None, measured_force=None) -> None:
+            if tool_position is None or measured_force is None:
+                return python_update(ref, t, tool_position, measured_force)
+            work = packed.work_for(ref)
+            laps = t / self.period
+            lap = int(math.floor(laps + 1e-12))
+            while self._lap < lap:
+                self._next_contour()
+            contour = self._contours[-1]
+            if contour is not packed_contour[1] or work is not packed_contour[0]:
+                pack_contour(work, contour)
+                packed_contour[:] = work, contour
+            self._reserve_record()
+            ref.force, ref.force_rate, self._n_records, self._phi_raw = ellipse_reference(
+                work, t, float(ref.ke_nominal), tool_position, measured_force, self._records, self._n_records,
+                self._phi_raw)
+            ref.lap, ref.phase = lap, laps - lap
+
+        return update_reference
+
     def _record(self, t: float, x_s: np.ndarray) -> None:
         dx, dy = x_s[0] - self.nominal_center[0], x_s[1] - self.nominal_center[1]
         raw = math.atan2(dy, dx)
-        if self._record_phi:
+        n = self._n_records
+        if n:
             step = (raw - self._phi_raw + math.pi) % (2.0 * math.pi) - math.pi
-            phi = self._record_phi[-1] + step
+            phi = self._records[n - 1, 4] + step
         else:
             phi = raw
         self._phi_raw = raw
-        self._record_t.append(t)
-        self._record_xyz.append((float(x_s[0]), float(x_s[1]), float(x_s[2])))
-        self._record_phi.append(phi)
+        self._reserve_record()
+        self._records[n] = (t, x_s[0], x_s[1], x_s[2], phi)
+        self._n_records = n + 1
 
     def _next_contour(self) -> None:
         """Fit the contour of the next lap from the stored contact points (or keep the current one)."""
@@ -491,10 +539,9 @@ class EllipseTask:
         self._contours.append(contour)
 
     def _fit_contour(self):
-        if not self._record_phi:
+        if not self._n_records:
             return None
-        phi = np.asarray(self._record_phi)
-        xyz = np.asarray(self._record_xyz)
+        phi, xyz = self._record_phi, self._record_xyz
         cx, cy = self.nominal_center
         if self.contour_storage == "polar":
             keep = phi > phi[-1] - 2.0 * math.pi
@@ -541,7 +588,7 @@ class EllipseTask:
 
     def contact_points(self) -> np.ndarray:
         """Recorded contact points x_s (N, 3), m."""
-        return np.asarray(self._record_xyz, dtype=float).reshape(-1, 3)
+        return self._record_xyz.copy()
 
     def true_contour(self, n: int = PLOT_POINTS, z: float | None = None) -> np.ndarray:
         """Points (n, 3) of the true ellipse at height z (default: the path's mean height)."""

@@ -124,6 +124,13 @@ class PlaneTask:
         ref.acceleration[:] = (ddf_d * inv_ke, ay, az)
         ref.phase = min(t / self.duration, 1.0)
 
+    def compiled_update_reference(self):
+        """:meth:`update_reference` by the kernel :func:`fsmc_lab.kernels.references.plane_reference`
+        (fast backend)."""
+        from fsmc_lab.kernels.references import pack_plane, plane_reference, time_reference
+
+        return time_reference(plane_reference, pack_plane(self))
+
     def initial_state(self, robot) -> tuple[np.ndarray, np.ndarray]:
         """At rest on the undeformed surface at the path's first point (inverse kinematics)."""
         pos, _, _ = self.path(0.0)

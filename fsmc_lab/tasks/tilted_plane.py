@@ -234,6 +234,13 @@ class TiltedPlaneTask:
         ref.lap = int(phi // (2.0 * math.pi))
         ref.phase = (phi / (2.0 * math.pi)) % 1.0
 
+    def compiled_update_reference(self):
+        """:meth:`update_reference` by the kernel :func:`fsmc_lab.kernels.references.tilted_plane_reference`
+        (fast backend)."""
+        from fsmc_lab.kernels.references import pack_tilted_plane, tilted_plane_reference, time_reference
+
+        return time_reference(tilted_plane_reference, pack_tilted_plane(self))
+
     # ------------------------------------------------------------------ initial state
     def start_point(self) -> np.ndarray:
         """Tool point at t = 0: h0 above the circle's first point along −n1, plus ``initial_offset``."""
