@@ -246,8 +246,12 @@ def test_compiled_sliding_mode_step_equals_controller_step(name):
 
 def test_compiled_law_is_none_for_controllers_without_kernel():
     uncertainty = make_uncertainty("mass30")
-    # orientation axes (5-DOF task vector): the Python law
-    assert kl.compiled_law(make_controller("smc", load_robot("arm5dof"), uncertainty, task=make_task("plane"))) is None
+    # a switching law the kernel does not know: the Python law
+    custom = make_controller("smc", load_robot("puma560_3link"), uncertainty, task=make_task("plane"))
+    custom.law = lambda e, ed, lam, phi: -math.tanh((ed + lam * e) / phi)
+    assert kl.compiled_law(custom) is None
+    # orientation axes (5-DOF task vector) have one now
+    assert kl.compiled_law(make_controller("smc", load_robot("arm5dof"), uncertainty, task=make_task("plane")))
     circle = make_task("circle")
     assert kl.compiled_law(make_controller("afhc", load_robot(circle.default_robot), uncertainty, task=circle)) is None
 

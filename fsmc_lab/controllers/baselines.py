@@ -87,6 +87,12 @@ class _GravityCompensatedTaskLaw:
     def _torque(self, q: np.ndarray, wrench_task: np.ndarray) -> np.ndarray:
         return self.task.jac.T @ self.task.to_task_vector(wrench_task) + self.model.gravity(q)
 
+    def compiled_step(self):
+        """This law on the kernels (:mod:`fsmc_lab.kernels.baselines`, same signature as ``step``), or None."""
+        from fsmc_lab.kernels.baselines import compiled_baseline
+
+        return compiled_baseline(self)
+
 
 class HybridPIController(_GravityCompensatedTaskLaw):
     """Raibert–Craig hybrid control: PD on position axes, PI (+ feedforward, damping) on the force axis.
@@ -133,7 +139,17 @@ class HybridPIController(_GravityCompensatedTaskLaw):
         self.force_axis = self.selection[0] == 0.0
         self.signal_names = ("force_integral", "force_command")
         self.signals = np.zeros(2)
-        self.integral = 0.0
+        # The state K_fi ∫(f_d − f_m) dt, N: an array so that the compiled law (compiled_step) steps it in place.
+        self._integral = np.zeros(1)
+
+    @property
+    def integral(self) -> float:
+        """K_fi ∫(f_d − f_m) dt, N (clamped to ±integral_limit)."""
+        return float(self._integral[0])
+
+    @integral.setter
+    def integral(self, value: float) -> None:
+        self._integral[0] = value
 
     def reset(self) -> None:
         self.integral = 0.0

@@ -1,19 +1,18 @@
-"""Law kernels: the sliding-mode family (smc, fsmc1, fsmc2) per control sample.
+"""Law kernels: the sliding-mode family (smc, fsmc1, fsmc2) per control sample, on every robot.
 
 The compiled twin of :class:`fsmc_lab.controllers.sliding_mode.SlidingModeController` with its switching
 laws (M99 §3–§4, eqs. (13)–(21); ``docs/controllers.md``) and the fuzzy systems of :mod:`fsmc_lab.fuzzy`
-(the reference). Per task axis i, in the task frame R_t (e = x − x_d):
+(the reference). Per task axis i, in task coordinates (e = x − x_d; :mod:`fsmc_lab.kernels.task_space`):
 
-    s_i = ė_i + λ_i e_i,  ū_i = G_i (ẍ_di − λ_i ė_i + k_i y_i),  τ = M̂ J⁻¹(R_t ū − J̇q̇) + ĥ − τ̂_f + J_pᵀ f_e,
+    s_i = ė_i + λ_i e_i,  ū_i = G_i (ẍ_di − λ_i ė_i + k_i y_i),  τ = M̂ J⁻¹(T ū − J̇q̇) + ĥ − τ̂_f + J_pᵀ f_e,
 
 with y = −sat(s/φ) (smc), −F1(s/φ) (fsmc1) or the fsmc2 table output on the normalized phase plane. Pinocchio
-gives the nominal model's kinematics and ``rnea``; :func:`sliding_mode_command` computes everything between
-them and :func:`task_torque` what comes after. Only the 3-DOF task vector (position) is compiled: a robot
-with orientation axes runs the Python law (:func:`compiled_law` returns None).
+gives the nominal model's kinematics and ``rnea``; one kernel (:func:`sliding_mode_position` for a 3-DOF task
+vector, :func:`sliding_mode_pose` for 5 and 6 DOF) computes everything between them and
+:func:`~fsmc_lab.kernels.task_space.task_torque` what comes after.
 
-Equal to the reference to rounding: the frame rotations, J q̇ and the solve of J a = b are hand loops where
-numpy calls BLAS/LAPACK (which fuse and reorder); the switching laws and fuzzy interpolations are the
-reference's scalar arithmetic, bit for bit.
+Equal to the reference to rounding: the task-space part as :mod:`~fsmc_lab.kernels.task_space` says; the
+switching laws and fuzzy interpolations are the reference's scalar arithmetic, bit for bit.
 """
 
 from __future__ import annotations
@@ -21,16 +20,27 @@ from __future__ import annotations
 import math
 
 import numpy as np
-import pinocchio as pin
 from numba import njit
 
-from fsmc_lab.kernels.friction import joint_friction, pack_friction
+from fsmc_lab.kernels.task_space import (
+    COMMAND,
+    ED,
+    XDD_D,
+    CompiledTaskSpace,
+    E,
+    evaluate_pose,
+    evaluate_position,
+    joint_acceleration,
+    solve_small,  # noqa: F401 - re-exported: the solve of J a = b lived here first
+    task_torque,
+)
 
 SMC, FSMC1, FSMC2 = 0, 1, 2
-#: Rows of the packed gains (width m): λ, φ, k, G, then [law kind, G_d of fsmc2, 0].
-LAM, PHI, K, G, SETTINGS = 0, 1, 2, 3, 4
-#: Rows of a law's output (width m): e, ė, s, y (s and y together are the controller's signals), q̈ command.
-E, ED, S, Y, JOINT_ACC = 0, 1, 2, 3, 4
+#: Rows of the packed law (width ≥ 2m and ≥ the cores): λ, φ, k, G (first m columns); SETTINGS = [law kind,
+#: G_d of fsmc2, number of s_p (or s/φ) cores, number of d cores]; SIGNALS = [s_0 … s_m−1, y_0 … y_m−1] (the
+#: controller's ``signals``); the cores of the first and second input; the rule table (fsmc2: one row per d
+#: set; fsmc1: its outputs in one row).
+LAM, PHI, K, G, SETTINGS, SIGNALS, CORES_X, CORES_Y, TABLE = 0, 1, 2, 3, 4, 5, 6, 7, 8
 SQRT2 = math.sqrt(2.0)
 
 
@@ -88,135 +98,116 @@ def fuzzy2_switching(cores_sp, cores_d, table, d_gain, e, ed, lam, phi):
 
 
 @njit(cache=True)
-def solve_small(jac, rhs, out):
-    """x with J x = b for a small square J (Gaussian elimination, partial pivoting, as LAPACK's gesv)."""
-    n = rhs.shape[0]
-    lu = np.empty((n, n + 1))
-    for r in range(n):
-        for c in range(n):
-            lu[r, c] = jac[r, c]
-        lu[r, n] = rhs[r]
-    for col in range(n):
-        pivot = col
-        for r in range(col + 1, n):
-            if abs(lu[r, col]) > abs(lu[pivot, col]):
-                pivot = r
-        if pivot != col:
-            for c in range(n + 1):
-                lu[col, c], lu[pivot, c] = lu[pivot, c], lu[col, c]
-        for r in range(col + 1, n):
-            factor = lu[r, col] / lu[col, col]
-            for c in range(col, n + 1):
-                lu[r, c] -= factor * lu[col, c]
-    for r in range(n - 1, -1, -1):
-        acc = lu[r, n]
-        for c in range(r + 1, n):
-            acc -= lu[r, c] * out[c]
-        out[r] = acc / lu[r, r]
-
-
-@njit(cache=True)
-def sliding_mode_command(gains, cores_x, cores_y, table, qd, jac, p, bias, x_d, xd_d, xdd_d, frame, out):
-    """Task-frame errors, switching, ū and the joint acceleration command J⁻¹(R_t ū − J̇q̇) into ``out``
-    (rows E, ED, S, Y, JOINT_ACC) for the 3-DOF task vector (TaskSpaceModel.evaluate, then
-    SlidingModeController.step up to the rnea call)."""
-    m = 3
-    n = qd.shape[0]
-    kind = int(gains[SETTINGS, 0])
-    d_gain = gains[SETTINGS, 1]
-    dp, dv = np.empty(m), np.empty(m)
-    for r in range(m):
-        xdot = 0.0
-        for j in range(n):
-            xdot += jac[r, j] * qd[j]
-        dp[r], dv[r] = p[r] - x_d[r], xdot - xd_d[r]
-    command = np.empty(m)
+def sliding_mode_switching(law, ts):
+    """y_i, s_i and ū_i = G_i (ẍ_di − λ_i ė_i + k_i y_i) per task axis from the task-space errors in ``ts``
+    into the law's SIGNALS row and ``ts[COMMAND]`` (SlidingModeController.step between evaluate and torque)."""
+    m = ts.shape[1]
+    kind = int(law[SETTINGS, 0])
+    d_gain = law[SETTINGS, 1]
+    nx, ny = int(law[SETTINGS, 2]), int(law[SETTINGS, 3])
+    cores_x, cores_y = law[CORES_X, :nx], law[CORES_Y, :ny]
     for i in range(m):
-        # e = R_tᵀ(p − x_d), ė = R_tᵀ(ẋ − ẋ_d), ẍ_d in the task frame
-        e = frame[0, i] * dp[0] + frame[1, i] * dp[1] + frame[2, i] * dp[2]
-        ed = frame[0, i] * dv[0] + frame[1, i] * dv[1] + frame[2, i] * dv[2]
-        xdd = frame[0, i] * xdd_d[0] + frame[1, i] * xdd_d[1] + frame[2, i] * xdd_d[2]
-        lam, phi = gains[LAM, i], gains[PHI, i]
+        e, ed, xdd = ts[E, i], ts[ED, i], ts[XDD_D, i]
+        lam, phi = law[LAM, i], law[PHI, i]
         if kind == SMC:
             y = saturation_switching(e, ed, lam, phi)
         elif kind == FSMC1:
-            y = fuzzy1_switching(cores_x, table[0], e, ed, lam, phi)
+            y = fuzzy1_switching(cores_x, law[TABLE, :nx], e, ed, lam, phi)
         else:
-            y = fuzzy2_switching(cores_x, cores_y, table, d_gain, e, ed, lam, phi)
-        out[E, i], out[ED, i], out[S, i], out[Y, i] = e, ed, ed + lam * e, y
-        command[i] = gains[G, i] * (xdd - lam * ed + gains[K, i] * y)
-    world = np.empty(m)  # R_t ū − J̇q̇
-    for r in range(m):
-        world[r] = frame[r, 0] * command[0] + frame[r, 1] * command[1] + frame[r, 2] * command[2] - bias[r]
-    solve_small(jac[:m, :n], world, out[JOINT_ACC])
+            y = fuzzy2_switching(cores_x, cores_y, law[TABLE:TABLE + ny, :nx], d_gain, e, ed, lam, phi)
+        law[SIGNALS, i] = ed + lam * e
+        law[SIGNALS, m + i] = y
+        ts[COMMAND, i] = law[G, i] * (xdd - lam * ed + law[K, i] * y)
 
 
 @njit(cache=True)
-def task_torque(tau, jac, force, friction, qd):
-    """τ = rnea − τ̂_f + J_pᵀ f_e in place (TaskSpaceModel.torque after its rnea; M99 eq. 1 carries −f_e)."""
-    n = tau.shape[0]
-    tau_f = np.empty(n)
-    joint_friction(friction, qd, tau_f)
-    for j in range(n):
-        tau[j] = (tau[j] - tau_f[j]) + (jac[0, j] * force[0] + jac[1, j] * force[1] + jac[2, j] * force[2])
+def sliding_mode_position(law, ts, jac6, acc6, qd, p, x_d, v_d, a_d, frame):
+    """One sample of the law up to rnea for a 3-DOF task vector: task-frame errors, switching, ū and
+    q̈ = J⁻¹(R_t ū − J̇q̇) into ``ts[JOINT_ACC]``."""
+    evaluate_position(ts, jac6, acc6, qd, p, x_d, v_d, a_d, frame)
+    sliding_mode_switching(law, ts)
+    joint_acceleration(ts)
+
+
+@njit(cache=True)
+def sliding_mode_pose(law, ts, jac6, acc6, qd, p, rot, x_d, v_d, a_d, frame, rot_d, w_d, wd_d):
+    """:func:`sliding_mode_position` for a 5- or 6-DOF task vector (position, then tilt or rotation axes)."""
+    evaluate_pose(ts, jac6, acc6, qd, p, rot, x_d, v_d, a_d, frame, rot_d, w_d, wd_d)
+    sliding_mode_switching(law, ts)
+    joint_acceleration(ts)
+
+
+def pack_sliding_mode(controller) -> np.ndarray:
+    """The gains, law kind and fuzzy tables of a SlidingModeController in one array (rows above).
+    Raises TypeError for a switching law without a kernel."""
+    from fsmc_lab.controllers.sliding_mode import FuzzyLaw1, FuzzyLaw2, SaturationLaw
+
+    law, gains, m = controller.law, controller.gains, controller.model.task_dim
+    cores_x, cores_y, table = np.zeros(0), np.zeros(0), np.zeros((0, 0))
+    if isinstance(law, SaturationLaw):
+        kind, d_gain = SMC, 0.0
+    elif isinstance(law, FuzzyLaw1):
+        kind, d_gain = FSMC1, 0.0
+        cores_x, table = law.system.partition.cores, np.asarray(law.system.outputs)[None, :]
+    elif isinstance(law, FuzzyLaw2):
+        kind, d_gain = FSMC2, law.d_gain
+        cores_x, cores_y = law.system.partition_x.cores, law.system.partition_y.cores
+        table = np.asarray(law.system.table)
+    else:
+        raise TypeError(f"no law kernel for {type(law).__name__}")
+    width = max(2 * m, len(cores_x), len(cores_y))
+    packed = np.zeros((TABLE + max(table.shape[0], 1), width))
+    packed[LAM, :m], packed[PHI, :m], packed[K, :m], packed[G, :m] = gains.lam, gains.phi, gains.k, gains.g
+    packed[SETTINGS, :4] = kind, d_gain, len(cores_x), len(cores_y)
+    packed[CORES_X, :len(cores_x)], packed[CORES_Y, :len(cores_y)] = cores_x, cores_y
+    packed[TABLE:TABLE + table.shape[0], :table.shape[1]] = table
+    return packed
 
 
 class CompiledSlidingMode:
     """The per-sample law of a :class:`~fsmc_lab.controllers.sliding_mode.SlidingModeController` on the kernels.
 
     :meth:`step` has the controller's signature. The controller's ``signals`` and ``task.e`` are rebound to
-    views of this law's output, so the log reads them as it reads the Python law's.
+    views of this law's arrays, so the log reads them as it reads the Python law's.
     """
 
     def __init__(self, controller) -> None:
-        from fsmc_lab.controllers.sliding_mode import FuzzyLaw1, FuzzyLaw2, SaturationLaw
+        self.law = pack_sliding_mode(controller)
+        self.task = CompiledTaskSpace(controller.model)
+        m = self.task.m
+        controller.signals = self.law[SIGNALS, :2 * m]  # s_0..s_m−1, switch_0..switch_m−1 (a view)
+        controller.task.e = self.task.e
+        self.step = self._step_pose if self.task.pose else self._step_position
 
-        law, gains, model = controller.law, controller.gains, controller.model
-        self.model, self.data, self.frame = model.model, model.data, model.tool_frame
-        self.gains = np.zeros((5, 3))
-        self.gains[LAM], self.gains[PHI], self.gains[K], self.gains[G] = gains.lam, gains.phi, gains.k, gains.g
-        self.cores_x, self.cores_y, self.table = np.array([-1.0, 1.0]), np.array([0.0, 1.0]), np.zeros((2, 2))
-        if isinstance(law, SaturationLaw):
-            self.gains[SETTINGS, 0] = SMC
-        elif isinstance(law, FuzzyLaw1):
-            self.gains[SETTINGS, 0] = FSMC1
-            self.cores_x = law.system.partition.cores.copy()
-            self.table = law.system.outputs[None, :].copy()
-        elif isinstance(law, FuzzyLaw2):
-            self.gains[SETTINGS, 0], self.gains[SETTINGS, 1] = FSMC2, law.d_gain
-            self.cores_x = law.system.partition_x.cores.copy()
-            self.cores_y = law.system.partition_y.cores.copy()
-            self.table = np.ascontiguousarray(law.system.table)
-        else:
-            raise TypeError(f"no law kernel for {type(law).__name__}")
-        self.friction = pack_friction(model)
-        self.out = np.zeros((5, 3))
-        self._zeros = np.zeros(model.n)
-        pin.computeFrameJacobian(self.model, self.data, np.zeros(model.model.nq), self.frame, pin.LOCAL_WORLD_ALIGNED)
-        self._position = self.data.oMf[self.frame].translation
-        controller.signals = self.out[S:Y + 1].reshape(-1)  # s_0..s_2, switch_0..switch_2 (a view)
-        controller.task.e = self.out[E]
+    def _step_position(self, t, q, qd, force, ref) -> np.ndarray:
+        task = self.task
+        jac6, acc6 = task.kinematics(q, qd)
+        sliding_mode_position(self.law, task.state, jac6, acc6, qd, task.position, ref.position, ref.velocity,
+                              ref.acceleration, ref.frame)
+        tau = task.inverse_dynamics(q, qd)
+        task_torque(tau, task.state, force)
+        return tau
 
-    def step(self, t, q, qd, force, ref) -> np.ndarray:
-        model, data, frame = self.model, self.data, self.frame
-        pin.forwardKinematics(model, data, q, qd, self._zeros)
-        jac = pin.computeFrameJacobian(model, data, q, frame, pin.LOCAL_WORLD_ALIGNED)
-        bias = pin.getFrameClassicalAcceleration(model, data, frame, pin.LOCAL_WORLD_ALIGNED).linear
-        sliding_mode_command(self.gains, self.cores_x, self.cores_y, self.table, qd, jac, self._position, bias,
-                             ref.position, ref.velocity, ref.acceleration, ref.frame, self.out)
-        tau = pin.rnea(model, data, q, qd, self.out[JOINT_ACC])
-        task_torque(tau, jac, force, self.friction, qd)
+    def _step_pose(self, t, q, qd, force, ref) -> np.ndarray:
+        task = self.task
+        jac6, acc6 = task.kinematics(q, qd)
+        sliding_mode_pose(self.law, task.state, jac6, acc6, qd, task.position, task.rotation, ref.position,
+                          ref.velocity, ref.acceleration, ref.frame, ref.rotation, ref.angular_velocity,
+                          ref.angular_acceleration)
+        tau = task.inverse_dynamics(q, qd)
+        task_torque(tau, task.state, force)
         return tau
 
 
 def compiled_law(controller):
-    """The compiled per-sample law of ``controller``, or None when it has no kernel (it then runs in Python)."""
+    """The compiled per-sample law of ``controller``, or None when it has no kernel (it then runs in Python):
+    a subclass of SlidingModeController, a switching law other than smc/fsmc1/fsmc2, or a robot whose task
+    Jacobian is not square with task_dim 3, 5 or 6."""
     from fsmc_lab.controllers.sliding_mode import SlidingModeController
 
-    if type(controller) is not SlidingModeController or controller.model.task_dim != 3 \
-            or controller.model.n != 3:
+    if type(controller) is not SlidingModeController:
         return None
     try:
         return CompiledSlidingMode(controller).step
-    except TypeError:
+    except (TypeError, ValueError):
         return None
