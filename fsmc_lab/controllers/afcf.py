@@ -124,7 +124,13 @@ class AdaptiveFuzzyContourController:
         self.signals[:] = 0.0
         self._steps = 0
 
-    def _axes(self, q, qd, frame) -> tuple[np.ndarray, np.ndarray]:
+    def compiled_step(self):
+        """This law on the kernels (:mod:`fsmc_lab.kernels.adaptive`, same signature as :meth:`step`), or None."""
+        from fsmc_lab.kernels.adaptive import compiled_adaptive_law
+
+        return compiled_adaptive_law(self)
+
+    def _sampling_inertia(self, q, qd, frame) -> tuple[np.ndarray, np.ndarray]:
         """(Ĥ_t, P): task-frame inertia of the controller's model and the task → compensator axes rotation."""
         inertia, _ = self.model.task_dynamics(q, qd)
         rot = self._rot
@@ -147,9 +153,26 @@ class AdaptiveFuzzyContourController:
 
     def sampling_figure_at(self, q, qd, frame, slopes, ke_nominal: float) -> tuple[float, int]:
         """(figure, task axis) of the sampled velocity loop with the learned slopes (class docstring)."""
-        inertia_t, axes = self._axes(q, qd, frame)
+        return self._loop_figure(self._sampling_inertia(q, qd, frame), slopes, ke_nominal)
+
+    def _loop_figure(self, inertia, slopes, ke_nominal: float) -> tuple[float, int]:
+        inertia_t, axes = inertia
         damping = np.diag(self._base_damping(ke_nominal)) + axes.T @ np.diag(slopes) @ axes
         return loop_figure(inertia_t, damping, self.control_period)
+
+    def _slope_bounds(self, inertia, ref) -> np.ndarray:
+        """The bounds on the learned slopes at this pose, in the compensator's axes (``slope_bound``)."""
+        inertia_t, axes = inertia
+        base_c = np.diag(axes @ np.diag(self._base_damping(ref.ke_nominal)) @ axes.T)
+        return sampling_slope_bounds(axes @ inertia_t @ axes.T, base_c, self.control_period,
+                                     self.slope_bound_fraction, coupled=self.slope_bound == "coupled")
+
+    def _log_sampling(self, slopes, inertia, ref) -> None:
+        """Every 10 ms: ‖Θ_j‖ and the loop figure with the learned ``slopes`` into the signals."""
+        sig, m = self.signals, self.m
+        if self.compensator is not None:
+            sig[1 + 2 * m:1 + 3 * m] = self.compensator.theta_norms()
+        sig[-1], sig[-2] = self._loop_figure(inertia, slopes, ref.ke_nominal)
 
     def step(self, t, q, qd, force, ref) -> np.ndarray:
         task = self.task
@@ -166,12 +189,10 @@ class AdaptiveFuzzyContourController:
         if self.stiffness_damping:
             f[0] += ref.ke_nominal / self.lam[0] * (-ed[0])
         comp = self.compensator
-        if comp is not None and self.slope_bound != "none" and self._steps % self._theta_stride == 0:
-            inertia_t, axes = self._axes(q, qd, ref.frame)
-            base_c = np.diag(axes @ np.diag(self._base_damping(ref.ke_nominal)) @ axes.T)
-            comp.set_slope_bounds(sampling_slope_bounds(axes @ inertia_t @ axes.T, base_c, self.control_period,
-                                                        self.slope_bound_fraction,
-                                                        coupled=self.slope_bound == "coupled"))
+        stride = self._steps % self._theta_stride == 0
+        inertia = self._sampling_inertia(q, qd, ref.frame) if stride else None  # for the bounds and the figure
+        if comp is not None and self.slope_bound != "none" and stride:
+            comp.set_slope_bounds(self._slope_bounds(inertia, ref))
         if comp is not None:
             frame, x_c, s_c = ref.frame, self._x_c, self._s_c
             rotate = self.world and m == 6  # 6 DOF: rotation-vector axes are in the task frame too
@@ -199,11 +220,9 @@ class AdaptiveFuzzyContourController:
         sig[1:1 + m] = s
         if comp is not None:
             sig[1 + m:1 + 2 * m] = comp.output
-            if self._steps % self._theta_stride == 0:
-                sig[1 + 2 * m:1 + 3 * m] = comp.theta_norms()
-        if self._steps % self._theta_stride == 0:
-            slopes = comp.s_slopes(self._x_c, self._s_c) if comp is not None else np.zeros(m)
-            sig[-1], sig[-2] = self.sampling_figure_at(q, qd, ref.frame, slopes, ref.ke_nominal)
+        if stride:
+            self._log_sampling(comp.s_slopes(self._x_c, self._s_c) if comp is not None else np.zeros(m), inertia,
+                               ref)
         self._steps += 1
         return tau
 

@@ -169,11 +169,21 @@ class AdaptiveFuzzyHybridController:
         self.signals[:] = 0.0
         self._steps = 0
 
+    def compiled_step(self):
+        """This law on the kernels (:mod:`fsmc_lab.kernels.adaptive`, same signature as :meth:`step`), or None."""
+        from fsmc_lab.kernels.adaptive import compiled_adaptive_law
+
+        return compiled_adaptive_law(self)
+
+    def _start_estimates(self, ref) -> None:
+        """k̂_e(0) = the task's nominal stiffness (at least σ) when ``ke_initial`` is None."""
+        if self.ke_hat is None:
+            self.ke_hat = max(float(ref.ke_nominal), self.ke_min)
+
     def step(self, t, q, qd, force, ref) -> np.ndarray:
         task = self.task
         task.evaluate(q, qd, ref)
-        if self.ke_hat is None:
-            self.ke_hat = max(float(ref.ke_nominal), self.ke_min)
+        self._start_estimates(ref)
         ke_hat, xi_hat = self.ke_hat, self.xi_hat
         frame = ref.frame
         n1 = frame[:, 0]
@@ -213,13 +223,10 @@ class AdaptiveFuzzyHybridController:
             f[0] += ke_hat / lam[0] * (-ed[0])
 
         comp = self.compensator
-        if comp is not None and self.slope_bound != "none" and self._steps % self._theta_stride == 0:
-            base = self.k.copy()
-            if self.stiffness_damping:
-                base[0] += ke_hat / lam[0]
-            comp.set_slope_bounds(sampling_slope_bounds(self._task_inertia(q, qd, frame), base,
-                                                        self.control_period, self.slope_bound_fraction,
-                                                        coupled=self.slope_bound == "coupled"))
+        stride = self._steps % self._theta_stride == 0
+        inertia = self._sampling_inertia(q, qd, frame) if stride else None  # for the bounds and the figure
+        if comp is not None and self.slope_bound != "none" and stride:
+            comp.set_slope_bounds(self._slope_bounds(inertia, ref))
         if comp is not None:
             x_c = self._x_c
             x_c[0] = x_c1
@@ -242,15 +249,27 @@ class AdaptiveFuzzyHybridController:
         sig[4:4 + m] = s
         if comp is not None:
             sig[4 + m:4 + 2 * m] = comp.output
-            if self._steps % self._theta_stride == 0:
-                sig[4 + 2 * m:4 + 3 * m] = comp.theta_norms()
-        if self._steps % self._theta_stride == 0:
-            slopes = comp.s_slopes(self._x_c, s) if comp is not None else np.zeros(m)
-            sig[-1], sig[-2] = self.sampling_figure_at(q, qd, frame, slopes)
+        if stride:
+            self._log_sampling(comp.s_slopes(self._x_c, s) if comp is not None else np.zeros(m), inertia, ref)
         self._steps += 1
         return tau
 
-    def _task_inertia(self, q, qd, frame) -> np.ndarray:
+    def _slope_bounds(self, inertia, ref) -> np.ndarray:
+        """The bounds on the learned slopes at this pose (``slope_bound``; k̂_e before this sample's update)."""
+        base = self.k.copy()
+        if self.stiffness_damping:
+            base[0] += self.ke_hat / self.lam[0]
+        return sampling_slope_bounds(inertia, base, self.control_period, self.slope_bound_fraction,
+                                     coupled=self.slope_bound == "coupled")
+
+    def _log_sampling(self, slopes, inertia, ref) -> None:
+        """Every 10 ms: ‖Θ_j‖ and the loop figure with the learned ``slopes`` into the signals."""
+        sig, m = self.signals, self.m
+        if self.compensator is not None:
+            sig[4 + 2 * m:4 + 3 * m] = self.compensator.theta_norms()
+        sig[-1], sig[-2] = self._loop_figure(inertia, slopes)
+
+    def _sampling_inertia(self, q, qd, frame) -> np.ndarray:
         """Ĥ_t: the task-frame inertia of the controller's model at (q, q̇)."""
         inertia, _ = self.model.task_dynamics(q, qd)
         rot = self._frame6
@@ -266,10 +285,13 @@ class AdaptiveFuzzyHybridController:
         (an estimate of the plant's); position feedback and contact stiffness are left out (they matter at
         low frequency, not at the Nyquist frequency). Returns (figure, task axis of that mode).
         """
+        return self._loop_figure(self._sampling_inertia(q, qd, frame), slopes)
+
+    def _loop_figure(self, inertia, slopes) -> tuple[float, int]:
         damping = self.k + slopes
         if self.stiffness_damping:
             damping[0] += self.ke_hat / self.lam[0]
-        return loop_figure(self._task_inertia(q, qd, frame), np.diag(damping), self.control_period)
+        return loop_figure(inertia, np.diag(damping), self.control_period)
 
     def metrics(self, series: dict) -> dict:
         """e_p RMS per period, when |e_p| last exceeded 1 N, final estimates and fuzzy outputs

@@ -100,6 +100,14 @@ class DecentralizedFuzzyCompensator:
         self.m = m
         self.output = np.zeros(m)
         self._gamma, self._lower, self._upper = self.gamma.tolist(), self.lower.tolist(), self.upper.tolist()
+        # Θ of every axis in one (m, n_s, n_x) array when the tables have one size (each table's theta a view),
+        # so a compiled law learns into the arrays this object reads (fsmc_lab/kernels/adaptive.py); else None.
+        self.theta = None
+        shapes = {table.theta.shape for table in self.tables}
+        if len(shapes) == 1:
+            self.theta = np.zeros((m, *shapes.pop()))
+            for table, theta in zip(self.tables, self.theta, strict=True):
+                table.theta = theta
 
     @property
     def n_rules(self) -> int:

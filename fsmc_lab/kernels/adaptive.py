@@ -1,0 +1,445 @@
+"""Adaptive-law kernels: the decentralized adaptive fuzzy compensator and the afhc / afcf laws per sample.
+
+The compiled twins of :class:`fsmc_lab.controllers.fuzzy_compensator.DecentralizedFuzzyCompensator` with its
+tables (:class:`fsmc_lab.fuzzy.AdaptiveFuzzyTable`), of
+:meth:`fsmc_lab.controllers.afhc.AdaptiveFuzzyHybridController.step` (HF95 §3–§4) and of
+:meth:`fsmc_lab.controllers.afcf.AdaptiveFuzzyContourController.step` (HF96 §3), the references; the law is
+described in ``docs/controllers.md#afhc`` and ``#afcf``. Per task axis j, in HF's signs (e = x_d − x):
+
+    s = ė + Λe,  f_sj = Θ_jᵀ ξ_j(x_cj, s_j),  Θ_j += T γ_j s_Δj ξ_j (then the slope projection),
+    f = K s + f_d + (k̂_e/λ1) ė_1 n1 + f_s,  τ = J_cᵀ f (+ ĝ),
+
+with afhc's stiffness and surface estimation (HF95 eqs. 9–10) and virtual desired position in front.
+
+The compensator is packed in two arrays: ``theta`` (m, n_s, n_x) — the compensator's own Θ, every table's
+``theta`` is a view of it, so the kernel learns into the arrays Python reads — and ``tables`` (m, 4, w): rows
+CORES_X, CORES_S, STEPS_S (the cores' differences, as the tables keep them) and AXIS (γ_j, α_j, β_j, the slope
+bound and whether it is in force). The task coordinates are :mod:`fsmc_lab.kernels.task_space`'s.
+
+What stays in Python (:class:`CompiledAdaptiveLaw`): every 10 ms, the slope bounds and the loop figure
+(eigenvalues of T Ĥ_t⁻¹ D, numpy's LAPACK; computed once per such sample and shared by both) and ‖Θ_j‖.
+
+Equal to the reference to rounding: the compensator (locate, basis products, dead zone, update,
+projection, ∂f_s/∂s) and the estimation are the reference's scalar arithmetic in the same order, bit for
+bit; the 3-vector dot products, the frame rotations and Jᵀ f are hand loops where numpy calls BLAS.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+from fsmc_lab.kernels.laws import fuzzy_locate
+from fsmc_lab.kernels.task_space import (
+    ED,
+    XDOT,
+    CompiledTaskSpace,
+    jacobian_transpose_wrench,
+    orientation_errors,
+    position_errors,
+    task_kinematics,
+)
+from fsmc_lab.kernels.task_space import E as TS_E
+
+#: Rows of a packed compensator table block (``tables[j]``) and the columns of its AXIS row.
+CORES_X, CORES_S, STEPS_S, AXIS = 0, 1, 2, 3
+GAMMA, LOWER, UPPER, SLOPE_MAX, BOUNDED = 0, 1, 2, 3, 4
+
+#: Rows of a law's work array (width ≥ m, the signal count and 12): constants first, then what a sample writes.
+K, LAM, SETTINGS, ORIGIN, ESTIMATES = 0, 1, 2, 3, 4
+S, F, XC, SC, FS, SLOPES = 5, 6, 7, 8, 9, 10
+LOCATED = 11  # four rows: i, k, w_x, w_s of the last evaluation per axis
+TAU, SIGNALS, ZEROS = 15, 16, 17
+ROWS = 18
+#: Columns of the SETTINGS row.
+PERIOD, GAMMA_KE, GAMMA_XI, KE_MIN, XD_RATE_ADAPTIVE, STIFFNESS_DAMPING, HAS_COMPENSATOR, GRAVITY, WORLD = range(9)
+#: Columns of the ESTIMATES row (afhc): k̂_e, ξ̂.
+KE_HAT, XI_HAT = 0, 1
+
+
+# ---------------------------------------------------------------------------------------------- compensator
+@njit(cache=True)
+def deadzone(s, lower, upper):
+    """s_Δ = s − α below α, s − β above β, 0 between (HF95 eq. 35; :func:`fsmc_lab.fuzzy.deadzone`)."""
+    if s < lower:
+        return s - lower
+    if s > upper:
+        return s - upper
+    return 0.0
+
+
+@njit(cache=True)
+def fuzzy_basis_output(theta, cores_x, cores_s, x, s, located):
+    """f_s = Θᵀ ξ(x, s) with the four firing rules (HF95 eqs. 18, 24, Prop. 2; AdaptiveFuzzyTable.__call__).
+
+    Keeps (i, k, w_x, w_s) of the firing cells in ``located`` for :func:`fuzzy_basis_update`."""
+    i, wx = fuzzy_locate(cores_x, x)
+    k, ws = fuzzy_locate(cores_s, s)
+    located[0], located[1], located[2], located[3] = i, k, wx, ws
+    return ((1.0 - ws) * ((1.0 - wx) * theta[k, i] + wx * theta[k, i + 1])
+            + ws * ((1.0 - wx) * theta[k + 1, i] + wx * theta[k + 1, i + 1]))
+
+
+@njit(cache=True)
+def fuzzy_basis_update(theta, located, gain_dt):
+    """Θ += γ s_Δ T · ξ on the four cells of the last evaluation (HF95 eq. 33, forward Euler;
+    AdaptiveFuzzyTable.update)."""
+    i, k, wx, ws = int(located[0]), int(located[1]), located[2], located[3]
+    theta[k, i] += gain_dt * (1.0 - ws) * (1.0 - wx)
+    theta[k, i + 1] += gain_dt * (1.0 - ws) * wx
+    theta[k + 1, i] += gain_dt * ws * (1.0 - wx)
+    theta[k + 1, i + 1] += gain_dt * ws * wx
+
+
+@njit(cache=True)
+def slope_projection(theta, steps, cap, col, row):
+    """Restore ∂f/∂s ≤ cap in column ``col`` after an update of cells ``row``, ``row + 1``: the pair moves
+    symmetrically onto the bound, the cells beyond just enough (AdaptiveFuzzyTable._project)."""
+    excess = theta[row + 1, col] - theta[row, col] - cap * steps[row]
+    if excess > 0.0:
+        theta[row + 1, col] -= 0.5 * excess
+        theta[row, col] += 0.5 * excess
+    for r in range(row - 1, -1, -1):
+        floor = theta[r + 1, col] - cap * steps[r]
+        if theta[r, col] >= floor:
+            break
+        theta[r, col] = floor
+    for r in range(row + 1, steps.shape[0]):
+        ceiling = theta[r, col] + cap * steps[r]
+        if theta[r + 1, col] <= ceiling:
+            break
+        theta[r + 1, col] = ceiling
+
+
+@njit(cache=True)
+def compensator_evaluate(theta, tables, x_c, s, located, out):
+    """f_sj = Θ_jᵀ ξ_j(x_cj, s_j) for every axis into ``out`` (DecentralizedFuzzyCompensator.evaluate)."""
+    n_s, n_x = theta.shape[1], theta.shape[2]
+    for j in range(theta.shape[0]):
+        out[j] = fuzzy_basis_output(theta[j], tables[j, CORES_X, :n_x], tables[j, CORES_S, :n_s], x_c[j], s[j],
+                                    located[:, j])
+
+
+@njit(cache=True)
+def compensator_adapt(theta, tables, located, s, period):
+    """Θ_j += T γ_j s_Δj ξ_j at the last evaluation, then the slope projection where a bound is in force
+    (HF95 eqs. 33, 35; DecentralizedFuzzyCompensator.adapt)."""
+    n_s = theta.shape[1]
+    for j in range(theta.shape[0]):
+        axis = tables[j, AXIS]
+        s_delta = deadzone(s[j], axis[LOWER], axis[UPPER])
+        if s_delta != 0.0:
+            fuzzy_basis_update(theta[j], located[:, j], period * axis[GAMMA] * s_delta)
+            if axis[BOUNDED] != 0.0:
+                i, k = int(located[0, j]), int(located[1, j])
+                steps = tables[j, STEPS_S, :n_s - 1]
+                slope_projection(theta[j], steps, axis[SLOPE_MAX], i, k)
+                slope_projection(theta[j], steps, axis[SLOPE_MAX], i + 1, k)
+
+
+@njit(cache=True)
+def compensator_s_slopes(theta, tables, x_c, s, out):
+    """∂f_sj/∂s_j at (x_cj, s_j) per axis, 0 beyond the s universe (DecentralizedFuzzyCompensator.s_slopes)."""
+    n_s, n_x = theta.shape[1], theta.shape[2]
+    for j in range(theta.shape[0]):
+        cores_s = tables[j, CORES_S, :n_s]
+        if not cores_s[0] < s[j] < cores_s[n_s - 1]:
+            out[j] = 0.0
+            continue
+        i, wx = fuzzy_locate(tables[j, CORES_X, :n_x], x_c[j])
+        k, _ = fuzzy_locate(cores_s, s[j])
+        th = theta[j]
+        out[j] = ((1.0 - wx) * (th[k + 1, i] - th[k, i]) + wx * (th[k + 1, i + 1] - th[k, i + 1])) \
+            / (cores_s[k + 1] - cores_s[k])
+
+
+def pack_compensator(compensator) -> tuple[np.ndarray, np.ndarray]:
+    """(theta, tables) of a :class:`DecentralizedFuzzyCompensator` whose tables share one Θ array
+    (``compensator.theta``); placeholders for no compensator. The slope bounds are filled by
+    :func:`load_slope_bounds`."""
+    if compensator is None:
+        return np.zeros((1, 2, 2)), np.zeros((1, 4, 5))
+    theta = compensator.theta
+    m, n_s, n_x = theta.shape
+    tables = np.zeros((m, 4, max(n_x, n_s, 5)))
+    for j, table in enumerate(compensator.tables):
+        tables[j, CORES_X, :n_x] = table.partition_x.cores
+        tables[j, CORES_S, :n_s] = table.partition_s.cores
+        tables[j, STEPS_S, :n_s - 1] = table._steps_s
+        tables[j, AXIS, GAMMA:UPPER + 1] = compensator.gamma[j], compensator.lower[j], compensator.upper[j]
+    return theta, tables
+
+
+def load_slope_bounds(tables: np.ndarray, bounds) -> None:
+    """The compensator's slope bounds (a list per axis, or None = unbounded) into the packed tables."""
+    if bounds is None:
+        tables[:, AXIS, BOUNDED] = 0.0
+        tables[:, AXIS, SLOPE_MAX] = 0.0
+    else:
+        tables[:, AXIS, BOUNDED] = 1.0
+        tables[:, AXIS, SLOPE_MAX] = bounds
+
+
+# ---------------------------------------------------------------------------------------------- the laws
+@njit(cache=True)
+def task_coordinates(work, ts, jac6, p, rot, qd, x_d, v_d, frame, rot_d, w_d):
+    """TaskSpaceModel.evaluate (m = 5, 6) into ``ts``: J, J q̇, e, ė. J̇q̇ and ẍ_d are not read by these
+    laws (τ = J_cᵀ f has no model terms): zeros go in."""
+    zeros = work[ZEROS]
+    task_kinematics(ts, jac6, zeros, rot, qd)
+    position_errors(ts, p, x_d, v_d, zeros, frame)
+    orientation_errors(ts, rot, rot_d, w_d, zeros)
+
+
+@njit(cache=True)
+def sliding_vector_force(work, e, ed, m):
+    """s = ė + Λe in HF's signs (s = −(Λe + ė) in the project's) and f = K s (HF95 eq. 4, HF96 eq. 13)."""
+    for j in range(m):
+        s = -(work[LAM, j] * e[j] + ed[j])
+        work[S, j] = s
+        work[F, j] = work[K, j] * s
+
+
+@njit(cache=True)
+def wrench_torque(work, ts, gravity, n):
+    """τ = J_cᵀ(T f) (+ ĝ(q)) into row TAU (HF95 eq. 13, HF96 eq. 16, no model terms)."""
+    tau = work[TAU, :n]
+    tau[:] = 0.0
+    jacobian_transpose_wrench(ts, work[F], tau)
+    if work[SETTINGS, GRAVITY] != 0.0:
+        for j in range(n):
+            tau[j] = tau[j] + gravity[j]
+
+
+@njit(cache=True)
+def stiffness_surface_estimation(work, x_c1, f_c1):
+    """(e_p, k̂_e⁺, k̂̇_e, ξ̂̇): e_p = f_c1 − (k̂_e x_c1 − ξ̂), k̂̇_e = γ1 e_p x_c1, ξ̂̇ = −γ2 e_p, forward Euler
+    with the projection k̂_e ≥ σ (HF95 eqs. 9–10 and the remark after Prop. 1)."""
+    settings = work[SETTINGS]
+    ke_hat, xi_hat, period = work[ESTIMATES, KE_HAT], work[ESTIMATES, XI_HAT], settings[PERIOD]
+    e_p = f_c1 - (ke_hat * x_c1 - xi_hat)
+    ke_rate = settings[GAMMA_KE] * e_p * x_c1
+    xi_rate = -settings[GAMMA_XI] * e_p
+    ke_next = ke_hat + period * ke_rate
+    if ke_next < settings[KE_MIN]:
+        ke_next = settings[KE_MIN]
+        ke_rate = (ke_next - ke_hat) / period
+    return e_p, ke_next, ke_rate, xi_rate
+
+
+@njit(cache=True)
+def afhc_sample(work, theta, tables, ts, jac6, p, rot, qd, force, x_d, v_d, frame, rot_d, w_d, surface_point,
+                gravity, f_d, df_d, stride):
+    """One afhc sample (AdaptiveFuzzyHybridController.step between its Pinocchio calls and its 10 ms
+    figure): estimation, virtual desired position x̂_d1 = (f_d + ξ̂)/k̂_e and its rate, s, f = K s + f_d +
+    (k̂_e/λ1) ė_1 + f_s, the compensator update, τ = J_cᵀ f, the signals (HF95 eqs. 4–10, 13, 24, 33, 35)."""
+    m, n = ts.shape[1], qd.shape[0]
+    settings = work[SETTINGS]
+    task_coordinates(work, ts, jac6, p, rot, qd, x_d, v_d, frame, rot_d, w_d)
+    e, ed = ts[TS_E], ts[ED]
+    offset0, offset1, offset2 = p[0] - surface_point[0], p[1] - surface_point[1], p[2] - surface_point[2]
+    x_c1 = frame[0, 0] * offset0 + frame[1, 0] * offset1 + frame[2, 0] * offset2
+    xd_c1 = frame[0, 0] * ts[XDOT, 0] + frame[1, 0] * ts[XDOT, 1] + frame[2, 0] * ts[XDOT, 2]
+    f_c1 = frame[0, 0] * force[0] + frame[1, 0] * force[1] + frame[2, 0] * force[2]
+    ke_hat, xi_hat = work[ESTIMATES, KE_HAT], work[ESTIMATES, XI_HAT]
+    e_p, ke_next, ke_rate, xi_rate = stiffness_surface_estimation(work, x_c1, f_c1)
+
+    xd1 = (f_d + xi_hat) / ke_hat
+    xd1_rate = df_d / ke_hat
+    if settings[XD_RATE_ADAPTIVE] != 0.0:
+        xd1_rate += xi_rate / ke_hat - (f_d + xi_hat) * ke_rate / (ke_hat * ke_hat)
+    e[0] = x_c1 - xd1
+    ed[0] = xd_c1 - xd1_rate
+    sliding_vector_force(work, e, ed, m)
+    f = work[F]
+    f[0] += f_d
+    if settings[STIFFNESS_DAMPING] != 0.0:
+        f[0] += ke_hat / work[LAM, 0] * (-ed[0])
+
+    has_compensator = settings[HAS_COMPENSATOR] != 0.0
+    if has_compensator:
+        x_c, s = work[XC], work[S]
+        x_c[0] = x_c1
+        x_c[1] = frame[0, 1] * offset0 + frame[1, 1] * offset1 + frame[2, 1] * offset2
+        x_c[2] = frame[0, 2] * offset0 + frame[1, 2] * offset1 + frame[2, 2] * offset2
+        for j in range(3, m):
+            x_c[j] = e[j]  # −e_m (docs/robots.md#five-dof-tilt-coordinates)
+        compensator_evaluate(theta, tables, x_c, s, work[LOCATED:LOCATED + 4], work[FS])
+        for j in range(m):
+            f[j] += work[FS, j]
+        compensator_adapt(theta, tables, work[LOCATED:LOCATED + 4], s, settings[PERIOD])
+    wrench_torque(work, ts, gravity, n)
+
+    work[ESTIMATES, KE_HAT] = ke_next
+    work[ESTIMATES, XI_HAT] = xi_hat + settings[PERIOD] * xi_rate
+    sig = work[SIGNALS]
+    sig[0], sig[1], sig[2], sig[3] = ke_hat, xi_hat, e_p, xd1
+    for j in range(m):
+        sig[4 + j] = work[S, j]
+        if has_compensator:
+            sig[4 + m + j] = work[FS, j]
+    if stride:
+        if has_compensator:
+            compensator_s_slopes(theta, tables, work[XC], work[S], work[SLOPES])
+        else:
+            work[SLOPES, :m] = 0.0
+
+
+@njit(cache=True)
+def afcf_sample(work, theta, tables, ts, jac6, p, rot, qd, x_d, v_d, frame, rot_d, w_d, surface_point, gravity,
+                f_d, ke_nominal, stride):
+    """One afcf sample (AdaptiveFuzzyContourController.step between its Pinocchio calls and its 10 ms
+    figure): s, F = K s + f_d n1 + (k̂_e/λ1) ė_1 n1 + f_s on the world (R f_s) or moving-frame axes, the
+    compensator update, τ = Jᵀ F (+ ĝ), the signals (HF96 eqs. 13–22). Tilt axes of the 5-DOF arm only."""
+    m, n = ts.shape[1], qd.shape[0]
+    settings = work[SETTINGS]
+    task_coordinates(work, ts, jac6, p, rot, qd, x_d, v_d, frame, rot_d, w_d)
+    e, ed = ts[TS_E], ts[ED]
+    sliding_vector_force(work, e, ed, m)
+    f, s = work[F], work[S]
+    f[0] += f_d
+    if settings[STIFFNESS_DAMPING] != 0.0:
+        f[0] += ke_nominal / work[LAM, 0] * (-ed[0])
+    has_compensator = settings[HAS_COMPENSATOR] != 0.0
+    world = settings[WORLD] != 0.0
+    if has_compensator:
+        x_c, s_c, f_s = work[XC], work[SC], work[FS]
+        if world:  # x_c = x_p − origin, s_c = R_t s (world axes)
+            for r in range(3):
+                x_c[r] = p[r] - work[ORIGIN, r]
+                s_c[r] = frame[r, 0] * s[0] + frame[r, 1] * s[1] + frame[r, 2] * s[2]
+        else:  # x_c = R_tᵀ(x_p − x̂), s_c = s (moving-frame axes)
+            d0, d1, d2 = p[0] - surface_point[0], p[1] - surface_point[1], p[2] - surface_point[2]
+            for r in range(3):
+                x_c[r] = frame[0, r] * d0 + frame[1, r] * d1 + frame[2, r] * d2
+                s_c[r] = s[r]
+        for j in range(3, m):
+            x_c[j] = e[j]  # −e_m, rad
+            s_c[j] = s[j]
+        compensator_evaluate(theta, tables, x_c, s_c, work[LOCATED:LOCATED + 4], f_s)
+        if world:
+            for r in range(3):
+                f[r] += frame[0, r] * f_s[0] + frame[1, r] * f_s[1] + frame[2, r] * f_s[2]
+        else:
+            for r in range(3):
+                f[r] += f_s[r]
+        for j in range(3, m):
+            f[j] += f_s[j]
+        compensator_adapt(theta, tables, work[LOCATED:LOCATED + 4], s_c, settings[PERIOD])
+    wrench_torque(work, ts, gravity, n)
+
+    sig = work[SIGNALS]
+    sig[0] = math.sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2])
+    for j in range(m):
+        sig[1 + j] = s[j]
+        if has_compensator:
+            sig[1 + m + j] = work[FS, j]
+    if stride:
+        if has_compensator:
+            compensator_s_slopes(theta, tables, work[XC], work[SC], work[SLOPES])
+        else:
+            work[SLOPES, :m] = 0.0
+
+
+# ---------------------------------------------------------------------------------------------- Python side
+class CompiledAdaptiveLaw:
+    """The per-sample law of an ``afhc`` or ``afcf`` controller on the kernels; :meth:`step` has the
+    controller's signature.
+
+    The controller stays the owner of its state: Θ is the compensator's array (the kernel learns into it),
+    and ``signals``, ``task.e``/``task.ed``, the compensator's ``output`` and the controller's work vectors
+    are rebound to views of the kernel's arrays. k̂_e and ξ̂ are copied back to the controller after every
+    sample, and read from it on the first sample after :meth:`reset` (``_steps == 0``), together with the
+    slope bounds. Every 10 ms the Python computes the slope bounds (before the update, as the reference)
+    and the loop figure and ‖Θ_j‖ (after it), from one task-frame inertia.
+    """
+
+    def __init__(self, controller) -> None:
+        self.controller = ctl = controller
+        model = controller.model
+        self.m, self.n = controller.m, model.n
+        self.space = CompiledTaskSpace(model)
+        self.afhc = controller.name == "afhc"
+        comp = self.compensator = controller.compensator
+        self.theta, self.tables = pack_compensator(comp)
+        n_signals = len(controller.signal_names)
+        self.work = work = np.zeros((ROWS, max(self.m, n_signals, 12)))
+        m = self.m
+        work[K, :m], work[LAM, :m] = controller.k, controller.lam
+        settings = work[SETTINGS]
+        settings[PERIOD] = controller.control_period
+        settings[STIFFNESS_DAMPING] = controller.stiffness_damping
+        settings[HAS_COMPENSATOR] = comp is not None
+        settings[GRAVITY] = controller.gravity_compensation
+        if self.afhc:
+            settings[GAMMA_KE], settings[GAMMA_XI] = controller.gamma_ke, controller.gamma_xi
+            settings[KE_MIN] = controller.ke_min
+            settings[XD_RATE_ADAPTIVE] = controller.xd_rate_includes_adaptation
+        else:
+            settings[WORLD] = controller.world
+            work[ORIGIN, :3] = controller.origin
+        self._no_gravity = np.zeros(self.n)
+        self.tau = work[TAU, :self.n]
+        # The controller's state and logged vectors, as views of the kernel's arrays (values kept).
+        views = [("signals", work[SIGNALS, :n_signals]), ("_s", work[S, :m]), ("_force", work[F, :m]),
+                 ("_x_c", work[XC, :m])] + ([] if self.afhc else [("_s_c", work[SC, :m])])
+        for owner, pairs in ((ctl, views), (ctl.task, [("e", self.space.e), ("ed", self.space.ed)]),
+                             (comp, [("output", work[FS, :m])] if comp is not None else [])):
+            for name, view in pairs:
+                view[:] = getattr(owner, name)
+                setattr(owner, name, view)
+        self.bounded = comp is not None and ctl.slope_bound != "none"
+        self.stride = ctl._theta_stride
+        self._loaded = False  # the controller's estimates and bounds are read at the first sample
+
+    def _load_state(self, ref) -> None:
+        """After the controller's reset: k̂_e(0) (the task's when unset), ξ̂(0) and the slope bounds."""
+        ctl = self.controller
+        self._loaded = True
+        if self.afhc:
+            ctl._start_estimates(ref)
+            self.work[ESTIMATES, KE_HAT], self.work[ESTIMATES, XI_HAT] = ctl.ke_hat, ctl.xi_hat
+        if self.compensator is not None:
+            load_slope_bounds(self.tables, self.compensator.slope_bounds())
+
+    def step(self, t, q, qd, force, ref) -> np.ndarray:
+        ctl, work, space = self.controller, self.work, self.space
+        if ctl._steps == 0 or not self._loaded:
+            self._load_state(ref)
+        stride = ctl._steps % self.stride == 0
+        frame = ref.frame
+        inertia = None
+        if stride:  # every 10 ms, before the update: the slope bounds from the pose (the reference's order)
+            inertia = ctl._sampling_inertia(q, qd, frame)
+            if self.bounded:
+                bounds = ctl._slope_bounds(inertia, ref)
+                self.compensator.set_slope_bounds(bounds)
+                load_slope_bounds(self.tables, bounds)
+        gravity = ctl.model.gravity(q) if ctl.gravity_compensation else self._no_gravity
+        jac6 = space.jacobian(q)
+        if self.afhc:
+            afhc_sample(work, self.theta, self.tables, space.state, jac6, space.position, space.rotation, qd, force,
+                        ref.position, ref.velocity, frame, ref.rotation, ref.angular_velocity, ref.surface_point,
+                        gravity, ref.force, ref.force_rate, stride)
+            ctl.ke_hat, ctl.xi_hat = work[ESTIMATES, :2].tolist()
+        else:
+            afcf_sample(work, self.theta, self.tables, space.state, jac6, space.position, space.rotation, qd,
+                        ref.position, ref.velocity, frame, ref.rotation, ref.angular_velocity, ref.surface_point,
+                        gravity, ref.force, ref.ke_nominal, stride)
+        if stride:
+            ctl._log_sampling(work[SLOPES, :self.m], inertia, ref)  # ‖Θ_j‖ and the loop figure, after it
+        ctl._steps += 1
+        return self.tau
+
+
+def compiled_adaptive_law(controller):
+    """The compiled per-sample law of an ``afhc`` / ``afcf`` controller, or None when it has no kernel (a
+    robot other than the 5-DOF tool-axis arm, or compensator tables of different sizes)."""
+    if controller.m != 5 or controller.model.n != 5:
+        return None
+    comp = controller.compensator
+    if comp is not None and comp.theta is None:
+        return None
+    return CompiledAdaptiveLaw(controller).step
