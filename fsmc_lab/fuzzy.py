@@ -46,6 +46,15 @@ class FuzzyPartition:
         i = min(bisect_right(cores, x) - 1, self._last)
         return i, (x - cores[i]) / (cores[i + 1] - cores[i])
 
+    def locate_many(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """:meth:`locate` for an array: (i, w, inside), inside = x strictly within the universe (where the
+        output moves with x; outside it is clipped and its derivative along x is zero)."""
+        x = np.asarray(x, dtype=float)
+        cores = self.cores
+        i = np.clip(np.searchsorted(cores, x, side="right") - 1, 0, self._last)
+        w = np.clip((x - cores[i]) / (cores[i + 1] - cores[i]), 0.0, 1.0)
+        return i, w, (x > cores[0]) & (x < cores[-1])
+
     def memberships(self, x: float) -> np.ndarray:
         """All membership degrees at ``x`` (mostly zeros; they sum to one)."""
         mu = np.zeros(len(self.cores))
@@ -132,6 +141,33 @@ class FuzzySystem2:
         slope anywhere in the table is the largest of these.
         """
         return np.max(np.abs(np.diff(self.table, axis=1)) / np.diff(self.partition_x.cores)[None, :], axis=1)
+
+    def gradient_many(self, x: np.ndarray, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(∂out/∂x, ∂out/∂y) of the bilinear interpolation at arrays of points (zero along a clipped input)."""
+        i, wx, in_x = self.partition_x.locate_many(x)
+        j, wy, in_y = self.partition_y.locate_many(y)
+        t, cx, cy = self.table, self.partition_x.cores, self.partition_y.cores
+        dx = (1.0 - wy) * (t[j, i + 1] - t[j, i]) + wy * (t[j + 1, i + 1] - t[j + 1, i])
+        dy = (1.0 - wx) * (t[j + 1, i] - t[j, i]) + wx * (t[j + 1, i + 1] - t[j, i + 1])
+        return (np.where(in_x, dx / (cx[i + 1] - cx[i]), 0.0),
+                np.where(in_y, dy / (cy[j + 1] - cy[j]), 0.0))
+
+    def max_directional_slope(self, weight_x: float, weight_y: float) -> float:
+        """Largest weight_x |∂out/∂x| + weight_y |∂out/∂y| anywhere in the table.
+
+        In a cell ∂out/∂x is affine in y and ∂out/∂y affine in x, so the sum of their magnitudes is convex
+        there and its largest value is at one of the cell's four corners.
+        """
+        t = self.table
+        slope_x = np.diff(t, axis=1) / np.diff(self.partition_x.cores)[None, :]   # (M, N-1): per row, per cell
+        slope_y = np.diff(t, axis=0) / np.diff(self.partition_y.cores)[:, None]   # (M-1, N): per column, per cell
+        best = 0.0
+        for rows in ((slice(None, -1), slice(None, -1)), (slice(1, None), slice(None, -1)),
+                     (slice(None, -1), slice(1, None)), (slice(1, None), slice(1, None))):
+            row_sel, col_sel = rows  # corner: row j or j+1 for ∂/∂x, column i or i+1 for ∂/∂y
+            corner = weight_x * np.abs(slope_x[row_sel, :]) + weight_y * np.abs(slope_y[:, col_sel])
+            best = max(best, float(corner.max()))
+        return best
 
     def strengths(self, x: float, y: float) -> np.ndarray:
         """Full (M, N) array of normalized firing strengths (fuzzy basis functions); sums to one."""

@@ -219,6 +219,39 @@ def sampling_metrics(t: np.ndarray, ctrl: dict, static: list | None, limit: floa
     return {}, []
 
 
+#: A visited-state loop figure above the limit for at least this fraction of the samples warns: a transient
+#: crossing of a steep region is not a limit cycle; a period-2 cycle keeps the state there.
+VISITED_ABOVE_LIMIT_SHARE = 0.01
+
+
+def visited_sampling_metrics(t: np.ndarray, figure: np.ndarray, limit: float, mode: str,
+                             source: str) -> tuple[dict, list]:
+    """The loop figure at the states the run visited (``figure``: samples × task axes).
+
+    Metrics ``zoh_visited_p99`` (99th percentile of the largest axis), ``zoh_visited_axis`` (the axis most
+    often above the limit, else the one with the largest p99), ``zoh_visited_above_limit_share`` (fraction
+    of samples with any axis above), ``zoh_visited_above_limit_from`` (first such time, s; None if never).
+    Warns when that share is at least :data:`VISITED_ABOVE_LIMIT_SHARE`.
+    """
+    if not len(t) or figure.size == 0:
+        return {}, []
+    above = figure >= limit
+    any_above = above.any(axis=1)
+    share = float(any_above.mean())
+    per_axis = above.mean(axis=0)
+    p99 = np.percentile(figure, 99, axis=0)
+    axis = int(np.argmax(per_axis)) if per_axis.max() > 0 else int(np.argmax(p99))
+    first = np.flatnonzero(any_above)
+    metrics = {"zoh_visited_p99": float(p99.max()), "zoh_visited_axis": axis,
+               "zoh_visited_above_limit_share": share,
+               "zoh_visited_above_limit_from": float(t[first[0]]) if len(first) else None}
+    if share < VISITED_ABOVE_LIMIT_SHARE:
+        return metrics, []
+    return metrics, [f"sampling: at the visited states K_d*T is above the stability limit {limit} of {mode} control "
+                     f"{100 * share:.3g} % of the time (most on task axis {axis}, first at t = {t[first[0]]:.3f} s; "
+                     f"{source}): expect chattering at the Nyquist frequency"]
+
+
 def _timing(task, sim: SimConfig) -> tuple[float, float, float, int]:
     """(dt, control period, duration, control period / dt) from ``sim`` and the task's defaults, checked."""
     dt = sim.dt if sim.dt is not None else getattr(task, "dt", 0.5e-3)
@@ -360,6 +393,7 @@ def simulate(robot, task, controller, uncertainty, sim: SimConfig | None = None,
     per_stage = sim.control_mode == "per_stage"
     check_control_mode(task, controller, uncertainty, sim)
     warnings, info = check_sampling(controller, control_period if not per_stage else dt / 2, sim.control_mode)
+    info["control_period"] = control_period
     info["uncertainty"] = uncertainty.record()
 
     fast = sim.backend == "fast" and not per_stage
@@ -484,6 +518,12 @@ def _run_metrics(log: RunLog, task, controller, sim: SimConfig, info: dict, limi
     zoh, warnings = sampling_metrics(series["t"], series["ctrl"], info.get("sampling_kd_t"),
                                      SAMPLING_LIMITS[sim.control_mode], sim.control_mode)
     metrics.update(zoh)
+    if hasattr(controller, "visited_sampling_figure") and sim.control_mode == "zoh":
+        figure = controller.visited_sampling_figure(series, info["control_period"])
+        visited, more = visited_sampling_metrics(series["t"], figure, SAMPLING_LIMITS[sim.control_mode],
+                                                 sim.control_mode, "the switching law's local slope along ė")
+        metrics.update(visited)
+        warnings.extend(more)
     if limits is not None and metrics.get("saturated_fraction", 0.0) > 0.0:
         fractions = metrics["saturated_fraction_per_joint"]
         joint = int(np.argmax(fractions))

@@ -46,16 +46,33 @@ def test_fsmc2_slope_is_the_steepest_row_not_the_d0_row():
 
 
 def test_fsmc2_max_slope_bounds_a_finite_difference_anywhere_in_the_table():
+    """Along ė both table inputs move (s_p and d): the ė-direction bound holds the finite differences and is
+    reached; the along-s slope alone is exceeded."""
     law = fsmc2_law(FSMC2_TABLE_LITERAL)
     lam, phi, rng = 50.0, 0.005, np.random.default_rng(3)
-    worst = 0.0
-    for _ in range(4000):
-        e, ed = rng.uniform(-2e-4, 2e-4), rng.uniform(-0.02, 0.02)
-        h = 1e-7  # a step in ė moves s by h: dy/d(s/φ) along s at fixed e
-        slope = abs(law(e, ed + h, lam, phi) - law(e, ed, lam, phi)) / (h / phi)
-        worst = max(worst, slope)
-    # along ė the d input moves too (the d-direction the figure leaves out), so allow its share
-    assert 2.5 < worst <= law.max_slope * 1.5
+    # e_N, ė_N over the table's inside: the steepest corners are reached only near them, hence many points
+    e_n, ed_n = rng.uniform(-1.2, 1.2, 20000), rng.uniform(-1.2, 1.2, 20000)
+    h = 1e-9  # a step in ė at fixed e
+    worst = max(abs(law(a * phi / lam, b * phi + h, lam, phi) - law(a * phi / lam, b * phi, lam, phi)) / (h / phi)
+                for a, b in zip(e_n, ed_n))
+    assert law.max_slope < worst <= law.max_ed_slope * (1 + 1e-6)
+    assert worst > 0.99 * law.max_ed_slope
+
+
+@pytest.mark.parametrize("table", [FSMC2_TABLE, FSMC2_TABLE_LITERAL])
+@pytest.mark.parametrize("d_gain", [0.5, 1.0, 2.0])
+def test_fsmc2_ed_slopes_are_the_directional_derivative_along_the_velocity_error(table, d_gain):
+    law = make_switching_law("fsmc2", cores_sp=FSMC2_DEFAULT["cores_sp"], cores_d=FSMC2_DEFAULT["cores_d"],
+                             table=resolve_table(table, FSMC2_DEFAULT["output_sets"]), d_gain=d_gain)
+    lam, phi, rng = 50.0, 0.005, np.random.default_rng(7)
+    e, ed = rng.uniform(-3e-4, 3e-4, 3000), rng.uniform(-0.03, 0.03, 3000)
+    h = 1e-9
+    numeric = np.array([-(law(a, b + h, lam, phi) - law(a, b - h, lam, phi)) * phi / (2 * h) for a, b in zip(e, ed)])
+    analytic = law.ed_slopes(e, ed, lam, phi)
+    # away from the cores' lines (kinks of the interpolation) the two agree to the finite difference's error
+    np.testing.assert_allclose(np.median(np.abs(analytic - numeric)), 0.0, atol=1e-6)
+    assert np.mean(np.abs(analytic - numeric) < 1e-5) > 0.99
+    assert analytic.max() <= law.max_ed_slope * (1 + 1e-9)
 
 
 @pytest.mark.parametrize(("name", "period", "above"), [("fsmc2", 0.5e-3, False), ("fsmc2", 1e-3, True),
@@ -221,11 +238,51 @@ def test_afcf_default_is_smooth_on_the_ellipse():
 
 @pytest.mark.slow
 def test_fsmc2_default_table_cuts_the_nyquist_torque_on_the_ellipse():
-    """On the ellipse the default table leaves a small Nyquist component (period-2 share ≈ 0.5-0.9 in
-    bursts, HF torque ≈ 2 N m): the d input also moves with ė there, a gain the along-s figure (1.67) leaves
-    out; d_gain = 0.5 or a 25 % wider φ removes it. The literal table's HF torque is 20× larger."""
-    default, literal = ellipse_run("fsmc2", 2.0), ellipse_run("fsmc2_literal", 2.0)
+    """The literal table's HF torque on the ellipse is > 10× the default table's."""
+    default, literal = ellipse_run("fsmc2", 2.0, d_gain=0.5), ellipse_run("fsmc2_literal", 2.0)
     assert literal.metrics["torque_period2_share"] > CHATTERING
     assert literal.metrics["torque_hf_rms"] > 10 * default.metrics["torque_hf_rms"]
-    wider = ellipse_run("fsmc2", 2.0, phi=[0.00625] * 3)
-    assert wider.metrics["torque_period2_share"] < SMOOTH
+
+
+@pytest.mark.slow
+def test_visited_state_figure_sees_the_ellipse_chattering_of_fsmc2_and_its_default_avoids_it():
+    """With G_d = 1 the tangent axis sits in the steep rows: at the visited states K_d T (both inputs moving
+    with ė) is above 2 for more than 1 % of the samples, the run is warned about and the torque oscillates
+    at the Nyquist frequency (period-2 share > 0.5); with the ellipse default G_d = 0.5 neither."""
+    literal_gain, default = ellipse_run("fsmc2", 3.0, d_gain=1.0), ellipse_run("fsmc2", 3.0, d_gain=0.5)
+    m, d = literal_gain.metrics, default.metrics
+    assert m["zoh_visited_above_limit_share"] > 0.01 and m["torque_period2_share"] > CHATTERING
+    assert any("at the visited states" in w for w in literal_gain.warnings)
+    assert d["zoh_visited_above_limit_share"] < 0.01 and d["torque_period2_share"] < SMOOTH
+    assert not any("at the visited states" in w for w in default.warnings)
+    assert d["torque_hf_rms"] < 0.75 * m["torque_hf_rms"]  # 0.71 against 1.13 N m in 3 s (0.77 against 2.22 in 12 s)
+
+
+@pytest.mark.slow
+def test_visited_state_figure_is_quiet_for_the_smooth_plane_run_and_warns_for_the_literal_table():
+    default = plane_run("fsmc2", uncertainty="mass30", duration=1.5)
+    literal = plane_run("fsmc2_literal", uncertainty="mass30", duration=1.5)
+    assert default.metrics["zoh_visited_above_limit_share"] < 0.01
+    assert literal.metrics["zoh_visited_above_limit_share"] > 0.03
+    assert any("at the visited states" in w for w in literal.warnings)
+    assert not any("at the visited states" in w for w in default.warnings)
+
+
+def test_fsmc2_on_the_ellipse_defaults_to_the_smaller_d_gain_and_the_command_line_wins():
+    from pathlib import Path
+
+    from hydra import compose, initialize_config_dir
+    from hydra.core.global_hydra import GlobalHydra
+
+    import fsmc_lab
+    from fsmc_lab.config import register_schemas
+
+    register_schemas()
+    GlobalHydra.instance().clear()
+    with initialize_config_dir(str(Path(fsmc_lab.__file__).parent / "conf"), version_base="1.3"):
+        ellipse = compose("config", overrides=["controller=fsmc2", "task=ellipse"])
+        plane = compose("config", overrides=["controller=fsmc2", "task=plane"])
+        literal = compose("config", overrides=["controller=fsmc2", "task=ellipse", "controller.d_gain=1.0"])
+    GlobalHydra.instance().clear()
+    assert ellipse.controller.d_gain == 0.5 and plane.controller.d_gain == 1.0 and literal.controller.d_gain == 1.0
+    assert "sweep" in ellipse.gains.chosen_after

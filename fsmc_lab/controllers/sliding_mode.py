@@ -32,10 +32,16 @@ class SaturationLaw:
     #: Largest local slope |dy/d(s/φ)| anywhere: what the sampling check uses.
     max_slope = 1.0
     slope_source = "sat(s/phi)"
+    #: Largest −φ ∂y/∂ė anywhere (the ė direction, what the sampled velocity loop sees): s/φ's slope here.
+    max_ed_slope = 1.0
 
     def __call__(self, e: float, ed: float, lam: float, phi: float) -> float:
         x = (ed + lam * e) / phi
         return -1.0 if x >= 1.0 else (1.0 if x <= -1.0 else -x)
+
+    def ed_slopes(self, e: np.ndarray, ed: np.ndarray, lam: float, phi: float) -> np.ndarray:
+        """−φ ∂y/∂ė at each (e, ė): 1 inside the boundary layer, 0 outside."""
+        return (np.abs((ed + lam * e) / phi) < 1.0).astype(float)
 
 
 class FuzzyLaw1:
@@ -53,9 +59,18 @@ class FuzzyLaw1:
         self.slope_at_origin = float(self.system.slope_at(0.0))
         self.max_slope = self.system.max_slope()
         self.slope_source = "F1, steepest piece"
+        self.max_ed_slope = self.max_slope
 
     def __call__(self, e: float, ed: float, lam: float, phi: float) -> float:
         return -self.system((ed + lam * e) / phi)
+
+    def ed_slopes(self, e: np.ndarray, ed: np.ndarray, lam: float, phi: float) -> np.ndarray:
+        """−φ ∂y/∂ė at each (e, ė): F1's slope on the piece holding s/φ (0 outside the universe)."""
+        x = (ed + lam * e) / phi
+        part = self.system.partition
+        i, _, inside = part.locate_many(x)
+        outputs, cores = self.system.outputs, part.cores
+        return np.where(inside, (outputs[i + 1] - outputs[i]) / (cores[i + 1] - cores[i]), 0.0)
 
 
 class FuzzyLaw2:
@@ -85,11 +100,23 @@ class FuzzyLaw2:
         self.slope_at_origin = float(abs(row[i + 1] - row[i]) / (cores[i + 1] - cores[i]) / SQRT2)
         # The largest slope along s over the whole table (every d row): a period-2 oscillation in ė drives d
         # up (d grows with |ė_N − e_N|), into the steeper rows, so the d = 0 row alone misjudges the loop.
-        # The d-direction (∂y/∂d · ∂d/∂ė) is left out: it changes sign with the quadrant and vanishes on s_p = 0.
         self.row_slopes = self.system.row_slopes() / SQRT2
         row_max = int(np.argmax(self.row_slopes))
         self.max_slope = float(self.row_slopes[row_max])
         self.slope_source = f"fsmc2 table row {row_max} (d = {self.system.partition_y.cores[row_max]:.2f})"
+        # A change of ė moves both inputs: ∂s_p/∂ė = 1/(φ√2) and ∂d/∂ė = ±G_d/(φ√2) (the sign is the side of
+        # the line ė_N = e_N). The bound over the whole table, either side: max |∂y/∂s_p| + G_d |∂y/∂d|.
+        self.max_ed_slope = self.system.max_directional_slope(1.0, self.d_gain) / SQRT2
+
+    def ed_slopes(self, e: np.ndarray, ed: np.ndarray, lam: float, phi: float) -> np.ndarray:
+        """−φ ∂y/∂ė at each (e, ė), both inputs moving: −(∂y/∂s_p + G_d σ ∂y/∂d)/√2, σ = sign(ė_N − e_N)
+        (on ė_N = e_N, where d has a kink, the steeper side)."""
+        e_n, ed_n = lam * np.asarray(e) / phi, np.asarray(ed) / phi
+        dy_sp, dy_d = self.system.gradient_many((e_n + ed_n) / SQRT2, self.d_gain * np.abs(ed_n - e_n) / SQRT2)
+        side = np.sign(ed_n - e_n)
+        along_s = -dy_sp / SQRT2
+        across = self.d_gain * dy_d / SQRT2
+        return np.where(side == 0.0, along_s + np.abs(across), along_s - side * across)
 
     def __call__(self, e: float, ed: float, lam: float, phi: float) -> float:
         e_n, ed_n = lam * e / phi, ed / phi
@@ -161,6 +188,25 @@ class SlidingModeController:
         (``docs/sampling.md``): zero-order hold is stable while < 2."""
         g = self.gains
         return b * g.g * (g.lam + self.law.max_slope * g.k / g.phi) * period
+
+    def visited_sampling_figure(self, series: dict, period: float, b: float = 1.0) -> np.ndarray:
+        """K_d T per control sample and axis (n, m) at the states the run visited: the law's local slope in
+        the ė direction (:meth:`FuzzyLaw2.ed_slopes`: for fsmc2 both table inputs move with ė) in place of the
+        largest one. ė is recovered from the logged s and e (ė = s − λe)."""
+        g, m = self.gains, self.model.task_dim
+        e = np.asarray(series["e_task"])[:, :m]
+        s = np.column_stack([series["ctrl"][f"s_{i}"] for i in range(m)])
+        figure = np.empty_like(e)
+        for i in range(m):
+            ed = s[:, i] - g.lam[i] * e[:, i]
+            slope = self.law.ed_slopes(e[:, i], ed, g.lam[i], g.phi[i])
+            figure[:, i] = b * g.g[i] * (g.lam[i] + slope * g.k[i] / g.phi[i]) * period
+        return figure
+
+    def table_sampling_bound(self, period: float, b: float = 1.0) -> np.ndarray:
+        """K_d T per axis with the law's largest ė-direction slope anywhere (fsmc2: ∂y/∂d included)."""
+        g = self.gains
+        return b * g.g * (g.lam + self.law.max_ed_slope * g.k / g.phi) * period
 
     @property
     def sampling_source(self) -> str:
