@@ -3,8 +3,8 @@
 # (reports/papers/<paper>.yaml, presentation.summary_metrics) chooses its summary columns by name; `summary`
 # below is the choice for runs of no registered paper. Adding a metric to the core needs no engine edit:
 # list it here for its unit, and in a paper's summary_metrics to show it.
-summary: [force_sse, force_error_rms, force_error_max, tangential_error_rms, chattering_index, peak_torque,
-          time_out_of_contact]
+summary: [force_sse, force_error_rms, force_error_max, tangential_error_rms, chattering_index, torque_hf_rms,
+          peak_torque, time_out_of_contact]
 units:
   force_sse: {unit: N², factor: 1.0}
   force_error_rms: {unit: N, factor: 1.0}
@@ -36,10 +36,13 @@ units:
   virtual_lag_per_lap: {unit: deg, factor: 57.29577951308232}
   # metrics added with the sampling and actuator checks
   torque_hf_rms: {unit: N·m, factor: 1.0}
+  torque_period2_share: {unit: '', factor: 1.0}
   peak_torque_demanded: {unit: N·m, factor: 1.0}
   saturated_fraction: {unit: '', factor: 1.0}
   zoh_figure_max: {unit: '', factor: 1.0}
   time_zoh_figure_above_limit: {unit: s, factor: 1.0}
+  zoh_visited_above_limit_share: {unit: '%', factor: 100.0}
+  zoh_visited_p99: {unit: '', factor: 1.0}
   max_penetration: {unit: mm, factor: 1000.0}
   tangential_error_max: {unit: mm, factor: 1000.0}
   position_error_rms_after_impact: {unit: mm, factor: 1000.0}

@@ -9,8 +9,8 @@ report: benchmark.md
 notes: notes/benchmark.md
 presentation:
   by: controller
-  summary_metrics: [force_error_rms, force_sse, tangential_error_rms, torque_hf_rms, saturated_fraction, time_out_of_contact,
-                    wall_time_s]
+  summary_metrics: [force_error_rms, force_sse, tangential_error_rms, torque_hf_rms, torque_period2_share,
+                    zoh_visited_above_limit_share, saturated_fraction, time_out_of_contact, wall_time_s]
   list_metrics: [contour_rms_per_lap, contour_max_per_lap]   # the ellipse's contour error (one lap)
   ratio_plots: false
   sse_scatter: false

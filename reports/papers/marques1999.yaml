@@ -286,6 +286,8 @@ rows:
   by_construction: the task starts in contact and every controller here that holds the force keeps it (SMC with the fuzzy
     term off too); a guarantee of the set-up, not evidence about the fuzzy laws
 presentation:
+  summary_metrics: [force_sse, force_error_rms, force_error_max, tangential_error_rms, chattering_index, torque_hf_rms,
+                    torque_period2_share, zoh_visited_above_limit_share, peak_torque, time_out_of_contact]
   selected_plots:
   - name: torques
     caption: joint torques of SMC, FSMC1 and FSMC2 (cf. M99 Figs. 4–6, torque panels), draw 0
