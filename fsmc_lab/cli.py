@@ -518,9 +518,13 @@ def reproduce(paths: list[Path] = typer.Argument(..., help="Run directories (or 
 def reproduce_papers_command(
         only: list[str] | None = typer.Option(None, "--only", help="Paper key(s): file stems of reports/papers/."),
         launcher: str = typer.Option("joblib", help="Hydra launcher for the sweeps."),
-        no_run: bool = typer.Option(False, "--no-run", help="Rewrite reports from existing sweeps only.")) -> None:
+        no_run: bool = typer.Option(False, "--no-run", help="Rewrite reports from existing sweeps only."),
+        sweeps_dir: Path | None = typer.Option(None, "--sweeps-dir", help="Where the sweeps go, one directory "
+                                               "per experiment (default: multirun/papers/)."),
+        out_dir: Path | None = typer.Option(None, "--out-dir", help="Where the reports and the index are written "
+                                            "(default: reports/, the committed ones).")) -> None:
     """Run every paper's experiments and regenerate every report in reports/ and the index reports/README.md."""
-    from fsmc_lab.papers import load_registry, reproduce_papers
+    from fsmc_lab.papers import in_process_invoke, load_registry, reproduce_papers
     from fsmc_lab.registry import REGISTRY_DIR
     from fsmc_lab.runs import PROJECT_ROOT
 
@@ -536,7 +540,6 @@ def reproduce_papers_command(
         if name not in registry:
             fail(f"--only {name}: unknown paper; allowed: {', '.join(registry)}")
     if no_run:
-        sweeps_root = PROJECT_ROOT / "multirun" / "papers"
         missing = [sweeps_root / experiment for name, entry in registry.items() if not only or name in only
                    for experiment in entry["experiments"] if not (sweeps_root / experiment / "multirun.yaml").is_file()]
         if missing:
@@ -555,7 +558,9 @@ def reproduce_papers_command(
                 except DamagedRunError as err:
                     fail(str(err))
     try:
-        index = reproduce_papers(only=only, launcher=launcher, run=not no_run)
+        index = reproduce_papers(only=only, launcher=launcher, run=not no_run, sweeps_root=sweeps_root,
+                                 out_dir=out_dir.resolve() if out_dir else None, invoke=in_process_invoke(app),
+                                 echo=lambda line: typer.echo(line, err=True))
     except RuntimeError as err:  # an experiment's sweep failed (its own errors were printed above)
         fail(str(err).splitlines()[0], code=1)
     except (FileNotFoundError, ValueError) as err:
@@ -616,6 +621,7 @@ def runs_command(
         typer.echo("no runs" + (f" matching {' '.join(where)}" if where else "") + " under "
                    + (", ".join(map(str, paths)) if paths else "outputs/ or multirun/"), err=True)
 
+    sweeps_root = sweeps_dir.resolve() if sweeps_dir else PROJECT_ROOT / "multirun" / "papers"
 
 @app.command("diff")
 def diff_command(run_a: Path = typer.Argument(..., help="A run (or a sweep) directory."),

@@ -25,6 +25,7 @@ from __future__ import annotations
 import atexit
 import json
 import os
+import re
 import signal
 import socket
 import sys
@@ -164,6 +165,55 @@ def move_aside(directory: Path) -> Path:
         if entry.name != LOCK_FILE:
             os.replace(entry, target / entry.name)
     return target
+
+
+#: ``DIR.old-<UTC time>`` (and ``-<n>`` when two fall in the same second), as :func:`move_aside` names them.
+_MOVED_ASIDE = re.compile(r"\.old-(\d{8}T\d{6}Z)(?:-(\d+))?")
+
+
+def moved_aside(directory: Path) -> list[Path]:
+    """The earlier results :func:`move_aside` moved out of ``directory``, oldest first."""
+    directory = Path(directory)
+    found = []
+    if directory.parent.is_dir():
+        for entry in directory.parent.iterdir():
+            match = _MOVED_ASIDE.fullmatch(entry.name[len(directory.name):]) \
+                if entry.name.startswith(directory.name) else None
+            if match and entry.is_dir():
+                found.append(((match.group(1), int(match.group(2) or 0)), entry))
+    return [entry for _, entry in sorted(found)]
+
+
+def in_use(directory: Path) -> bool:
+    """True when a live process holds the lock of ``directory`` (a run, a sweep or a resume into it)."""
+    import fcntl
+
+    try:
+        fd = os.open(Path(directory) / LOCK_FILE, os.O_RDONLY)
+    except FileNotFoundError:
+        return False
+    try:
+        fcntl.flock(fd, fcntl.LOCK_SH | fcntl.LOCK_NB)
+    except BlockingIOError:
+        return True
+    finally:
+        os.close(fd)  # drops our probe lock with it
+    return False
+
+
+def remove_moved_aside(directory: Path, keep: int = 0) -> list[Path]:
+    """Delete the results moved aside from ``directory`` except the ``keep`` newest; returns the deleted ones.
+
+    One still in use (``fsmc-lab resume`` into it) is left alone."""
+    import shutil
+
+    old = moved_aside(directory)
+    removed = []
+    for entry in old[:max(0, len(old) - keep)]:
+        if not in_use(entry):
+            shutil.rmtree(entry)
+            removed.append(entry)
+    return removed
 
 
 def claim(directory: Path, kind: str, *, move_existing: bool = False, reuse: bool = False,

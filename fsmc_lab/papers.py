@@ -2,8 +2,9 @@
 
 The registry (``reports/papers/<paper>.yaml``, one file per paper, read by :mod:`fsmc_lab.registry`) lists
 per paper the experiments to sweep, the report to write, its notes and its claim rows. :func:`reproduce_papers`
-runs each experiment as a Hydra multirun (through the joblib launcher, so jobs run in parallel), writes each
-report with :func:`fsmc_lab.report.write_report`, and writes the index: per paper its claims, the published
+runs each experiment once as a Hydra multirun (through the joblib launcher, so jobs run in parallel; from the
+command line every sweep in one process, so the launcher's workers stay warm from one experiment to the next),
+writes each report with :func:`fsmc_lab.report.write_report`, and writes the index: per paper its claims, the published
 figure or behaviour, ours, and one verdict per row (:mod:`fsmc_lab.report.checks`).
 
 This module sits above both the registry and the report engine; neither imports it.
@@ -14,6 +15,7 @@ from __future__ import annotations
 import re
 import subprocess
 import sys
+from collections.abc import Callable
 from pathlib import Path
 
 from fsmc_lab.registry import REPORTS_DIR, VERDICTS, load_registry
@@ -21,7 +23,8 @@ from fsmc_lab.report import load_runs, write_report
 from fsmc_lab.report.checks import claims_table, evaluate_rows, verdict_summary
 from fsmc_lab.runs import PROJECT_ROOT
 
-__all__ = ["index_section", "load_registry", "reproduce_papers", "run_experiment"]
+__all__ = ["index_section", "load_registry", "reproduce_papers", "run_experiment", "run_experiments",
+           "selected_experiments", "in_process_invoke", "subprocess_invoke"]
 
 INDEX_HEAD = [
     "# Reports", "",
@@ -34,17 +37,91 @@ INDEX_HEAD = [
 ]
 
 
-def run_experiment(experiment: str, sweep_dir: Path, launcher: str = "joblib") -> int:
-    """One experiment as a Hydra multirun in a fresh process (Hydra keeps global state per process).
+#: Moved-aside earlier sweeps (``multirun/papers/EXP.old-<time>``) kept after a new sweep of EXP: none once
+#: the new one completed (each is a full copy, ~4 GB for the suite, and the committed reports already carry the
+#: previous numbers: ``git diff reports/`` shows what changed); the latest one when the new sweep failed.
+KEEP_OLD_AFTER_SUCCESS = 0
+KEEP_OLD_AFTER_FAILURE = 1
+
+
+def subprocess_invoke(arguments: list[str]) -> int:
+    """``fsmc-lab ARGUMENTS`` in a fresh process (Hydra keeps global state per process); its exit code."""
+    return subprocess.run([sys.executable, "-m", "fsmc_lab.cli", *arguments], cwd=PROJECT_ROOT).returncode
+
+
+def in_process_invoke(app) -> Callable[[list[str]], int]:
+    """``fsmc-lab ARGUMENTS`` in this process through the typer ``app`` (the CLI passes its own).
+
+    Every sweep of a suite then has the same main process, so the joblib launcher's worker processes (loky's
+    reusable executor) stay up from one sweep to the next: each imports fsmc-lab, Pinocchio and numba and
+    loads the kernels once per suite, not once per experiment. The runs' ``run.json`` record this process's
+    command line (``fsmc-lab reproduce-papers ...``), the environment the workers started with.
+    """
+    def invoke(arguments: list[str]) -> int:
+        argv = list(sys.argv)  # `run` hands its own argv to Hydra
+        try:
+            code = app(arguments, prog_name="fsmc-lab", standalone_mode=False)
+        except SystemExit as stop:  # Hydra's own error exit, or a refusal from inside Hydra
+            code = stop.code if isinstance(stop.code, int) else 1
+        finally:
+            sys.argv = argv
+        return int(code or 0)
+    return invoke
+
+
+def run_experiment(experiment: str, sweep_dir: Path, launcher: str = "joblib",
+                   invoke: Callable[[list[str]], int] = subprocess_invoke) -> int:
+    """One experiment as a Hydra multirun (``fsmc-lab run -m`` through ``invoke``); returns its exit code.
 
     The previous sweep of the experiment, if any, is moved aside to ``SWEEP_DIR.old-<time>``
-    (``--move-existing``); the sweep path is quoted for Hydra's grammar (spaces, commas, non-ASCII).
+    (``--move-existing``), then deleted once the new sweep has completed (:data:`KEEP_OLD_AFTER_SUCCESS`;
+    a failed sweep leaves the latest earlier one, :data:`KEEP_OLD_AFTER_FAILURE`). The sweep path is quoted
+    for Hydra's grammar (spaces, commas, non-ASCII).
     """
+    from fsmc_lab.directories import remove_moved_aside
     from fsmc_lab.sweeps import quote_override_value
 
-    command = [sys.executable, "-m", "fsmc_lab.cli", "run", "-m", "--move-existing", f"+experiment={experiment}",
-               f"hydra/launcher={launcher}", f"hydra.sweep.dir={quote_override_value(str(sweep_dir))}"]
-    return subprocess.run(command, cwd=PROJECT_ROOT).returncode
+    code = invoke(["run", "-m", "--move-existing", f"+experiment={experiment}", f"hydra/launcher={launcher}",
+                   f"hydra.sweep.dir={quote_override_value(str(sweep_dir))}"])
+    remove_moved_aside(sweep_dir, keep=KEEP_OLD_AFTER_SUCCESS if code == 0 else KEEP_OLD_AFTER_FAILURE)
+    return code
+
+
+def selected_experiments(registry: dict, only: list[str] | None) -> list[str]:
+    """The experiments of the selected papers (all without ``only``), each once, in registry order.
+
+    Two papers may share an experiment (``marques1999_baselines`` reuses ``marques1999``'s sweeps): it is
+    swept once."""
+    return list(dict.fromkeys(experiment for name, entry in registry.items() if not only or name in only
+                              for experiment in entry["experiments"]))
+
+
+def run_experiments(experiments: list[str], sweeps_root: Path, launcher: str = "joblib",
+                    invoke: Callable[[list[str]], int] = subprocess_invoke, echo=None) -> list[dict]:
+    """Sweep ``experiments`` one after the other (:func:`run_experiment`); one timing row per experiment.
+
+    Each row: ``experiment``, ``jobs``, ``wall_s`` and ``cpu_s`` (this process and its workers, by
+    :func:`fsmc_lab.progress.tree_cpu_seconds`). Raises ``RuntimeError`` naming the first experiment that
+    failed, after printing its timing.
+    """
+    import time
+
+    from fsmc_lab.progress import tree_cpu_seconds
+
+    rows = []
+    for experiment in experiments:
+        sweep_dir = sweeps_root / experiment
+        wall, cpu = time.perf_counter(), tree_cpu_seconds()
+        code = run_experiment(experiment, sweep_dir, launcher, invoke)
+        row = {"experiment": experiment, "jobs": sum(1 for p in sweep_dir.glob("[0-9]*") if p.is_dir()),
+               "wall_s": time.perf_counter() - wall, "cpu_s": tree_cpu_seconds() - cpu}
+        rows.append(row)
+        if echo is not None:
+            echo(f"experiment {experiment}: {row['jobs']} jobs, {row['wall_s']:.1f} s wall, "
+                 f"{row['cpu_s']:.1f} s CPU (this process and its workers)")
+        if code != 0:
+            raise RuntimeError(f"experiment {experiment} failed with exit code {code}")
+    return rows
 
 
 def _committed_section(name: str, entry: dict, index: Path) -> list[str]:
@@ -94,37 +171,53 @@ def index_section(entry: dict, df) -> list[str]:
 
 
 def reproduce_papers(only: list[str] | None = None, launcher: str = "joblib", sweeps_root: Path | None = None,
-                     run: bool = True, reports_dir: Path = REPORTS_DIR) -> Path:
+                     run: bool = True, reports_dir: Path = REPORTS_DIR, out_dir: Path | None = None,
+                     invoke: Callable[[list[str]], int] = subprocess_invoke, echo=None,
+                     timings: list | None = None) -> Path:
     """Run the registered experiments, rewrite their reports and the index; returns the index path.
 
     only : list of paper keys, optional
-        Papers to run (and rewrite); the others keep their committed index section unless their sweeps are
-        all on this machine, in which case they are rewritten from them.
+        Papers to run and rewrite; every other paper keeps its section of the committed index as it is,
+        and its report is not touched. Default: every paper.
     run : bool
         False: rewrite from the sweeps already under ``sweeps_root`` (``--no-run``).
+    sweeps_root : Path, optional
+        Where each experiment's sweep goes (``SWEEPS_ROOT/EXPERIMENT``); default ``multirun/papers``.
+    reports_dir : Path
+        The committed reports: the notes (``notes/<paper>.md``) and the index whose sections the papers
+        not selected keep.
+    out_dir : Path, optional
+        Where the reports, their plots and the index are written; default ``reports_dir``.
+    invoke : callable
+        Runs ``fsmc-lab ARGUMENTS`` and returns the exit code: :func:`subprocess_invoke` (default) or
+        :func:`in_process_invoke`, which keeps the launcher's workers warm across experiments (the CLI's).
+    echo : callable, optional
+        Called with one line per experiment swept (its jobs, wall and CPU time).
+    timings : list, optional
+        Receives the rows of :func:`run_experiments`.
     """
     registry = load_registry()
     sweeps_root = sweeps_root or PROJECT_ROOT / "multirun" / "papers"
-    index = reports_dir / "README.md"
+    out_dir = out_dir or reports_dir
+    committed_index = reports_dir / "README.md"
+    if run:
+        rows = run_experiments(selected_experiments(registry, only), sweeps_root, launcher, invoke, echo)
+        if timings is not None:
+            timings.extend(rows)
     sections: list[list[str]] = []
     for name, entry in registry.items():
-        sweep_dirs = [sweeps_root / experiment for experiment in entry["experiments"]]
-        selected = not only or name in only
-        if not selected and not all(d.is_dir() for d in sweep_dirs):
-            section = _committed_section(name, entry, index)  # not asked for and never run here
-            if section:
-                sections.append(section)
+        if only and name not in only:
+            sections.append(_committed_section(name, entry, committed_index))  # not asked for: as committed
             continue
-        if run and selected:
-            for experiment, sweep_dir in zip(entry["experiments"], sweep_dirs, strict=True):
-                code = run_experiment(experiment, sweep_dir, launcher)
-                if code != 0:
-                    raise RuntimeError(f"experiment {experiment} failed with exit code {code}")
+        sweep_dirs = [sweeps_root / experiment for experiment in entry["experiments"]]
         notes_file = reports_dir / entry["notes"] if entry.get("notes") else None
         notes = notes_file.read_text(encoding="utf-8") if notes_file and notes_file.exists() else None
         df = load_runs(sweep_dirs)
-        write_report(df, reports_dir / entry["report"], title=entry["title"], paper=entry, notes=notes)
+        write_report(df, out_dir / entry["report"], title=entry["title"], paper=entry, notes=notes)
         sections.append(index_section(entry, df))
+    sections = [section for section in sections if section]
     lines = [*INDEX_HEAD, *overview(sections), *(line for section in sections for line in section)]
+    index = out_dir / "README.md"
+    index.parent.mkdir(parents=True, exist_ok=True)
     index.write_text("\n".join(lines).rstrip() + "\n", encoding="utf-8")
     return index

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import json
 import os
+import resource
 import threading
 from pathlib import Path
 
@@ -129,3 +130,34 @@ class SweepProgress(Callback):
             rows.append((run_dir, overrides, metrics))
         print_summary(rows)
         typer.echo(f"sweep directory: {self.sweep_dir}")
+
+
+def tree_cpu_seconds() -> float:
+    """CPU time (user + system) of this process and all its descendants so far, live ones included.
+
+    ``getrusage`` counts children only once they have been waited for, and a sweep's joblib workers live on
+    between sweeps of one process: their time, and that of the children they reaped, is read from
+    ``/proc/<pid>/stat`` (Linux; elsewhere only the finished children count).
+    """
+    total = sum(getattr(resource.getrusage(who), field) for who in (resource.RUSAGE_SELF, resource.RUSAGE_CHILDREN)
+                for field in ("ru_utime", "ru_stime"))
+    proc = Path("/proc")
+    if not (proc / "self" / "stat").exists():
+        return total
+    children: dict[int, list[tuple[int, float]]] = {}
+    ticks = os.sysconf("SC_CLK_TCK")
+    for entry in proc.iterdir():
+        if not entry.name.isdigit():
+            continue
+        try:
+            fields = (entry / "stat").read_text().rsplit(")", 1)[1].split()
+        except OSError:  # ended meanwhile
+            continue
+        # fields[1] is the parent pid; [11:15] utime, stime, cutime, cstime (proc(5), counted from field 3)
+        children.setdefault(int(fields[1]), []).append((int(entry.name), sum(map(int, fields[11:15])) / ticks))
+    todo = [os.getpid()]
+    while todo:
+        for pid, seconds in children.get(todo.pop(), []):
+            total += seconds
+            todo.append(pid)
+    return total

@@ -1,0 +1,177 @@
+"""`fsmc-lab reproduce-papers`: `--only` rewrites the selected papers and nothing else, each experiment is swept
+once even when two papers share it, moved-aside sweeps do not pile up, and the sweeps of a suite share one set
+of warm joblib workers."""
+
+from __future__ import annotations
+
+import json
+import os
+import sys
+from pathlib import Path
+
+import pytest
+
+import fsmc_lab.papers as papers
+from fsmc_lab.directories import LOCK_FILE, DirectoryLock, moved_aside, remove_moved_aside
+from fsmc_lab.registry import REPORTS_DIR, load_registry
+
+
+# ------------------------------------------------------------------------------- moved-aside sweeps
+def _old(root: Path, name: str) -> Path:
+    path = root / name
+    path.mkdir(parents=True)
+    (path / "multirun.yaml").write_text("{}\n")
+    return path
+
+
+def test_moved_aside_lists_only_this_directorys_old_results_oldest_first(tmp_path):
+    for name in ("exp.old-20261215T150415Z", "exp.old-20261215T150321Z", "exp.old-20261215T150321Z-1",
+                 "exp_dgain.old-20261215T150000Z", "exp.old-yesterday", "exp.older-20261215T150000Z"):
+        _old(tmp_path, name)
+    (tmp_path / "exp.old-20261215T140000Z").write_text("a file, not a sweep")
+    assert [p.name for p in moved_aside(tmp_path / "exp")] == [
+        "exp.old-20261215T150321Z", "exp.old-20261215T150321Z-1", "exp.old-20261215T150415Z"]
+
+
+def test_remove_moved_aside_keeps_the_newest_and_one_in_use(tmp_path):
+    for stamp in ("20261215T150321Z", "20261215T150415Z", "20261215T160000Z", "20261215T170000Z"):
+        _old(tmp_path, f"exp.old-{stamp}")
+    other = _old(tmp_path, "exp_dgain.old-20261215T150000Z")
+    lock = DirectoryLock(tmp_path / "exp.old-20261215T150321Z")  # a resume into an old sweep, still running
+    lock.acquire()
+    try:
+        removed = remove_moved_aside(tmp_path / "exp", keep=1)
+    finally:
+        lock.release()
+    assert [p.name for p in removed] == ["exp.old-20261215T150415Z", "exp.old-20261215T160000Z"]
+    assert [p.name for p in moved_aside(tmp_path / "exp")] == ["exp.old-20261215T150321Z",
+                                                              "exp.old-20261215T170000Z"]
+    assert other.is_dir()  # another experiment's (its name starts with this one's)
+    assert remove_moved_aside(tmp_path / "exp", keep=0) == [tmp_path / "exp.old-20261215T150321Z",
+                                                           tmp_path / "exp.old-20261215T170000Z"]
+    assert not (tmp_path / "exp.old-20261215T150321Z" / LOCK_FILE).exists()
+
+
+def _fake_sweep(moved: list[str], code: int):
+    """An `invoke` that does what `run -m --move-existing` does to the directories, and exits with ``code``."""
+    def invoke(arguments: list[str]) -> int:
+        moved.append(arguments)
+        sweep_dir = Path(next(a for a in arguments if a.startswith("hydra.sweep.dir=")).split("=", 1)[1].strip("'"))
+        if sweep_dir.exists():
+            from fsmc_lab.directories import move_aside
+
+            move_aside(sweep_dir)  # its contents: the directory stays
+        sweep_dir.mkdir(exist_ok=True)
+        (sweep_dir / "multirun.yaml").write_text("{}\n")
+        return code
+    return invoke
+
+
+@pytest.mark.parametrize(("code", "left"), [(0, 0), (1, 1)])
+def test_a_completed_sweep_removes_the_moved_aside_ones_a_failed_one_keeps_the_latest(tmp_path, code, left):
+    sweep = tmp_path / "marques1999"
+    for stamp in ("20261215T150321Z", "20261215T150415Z"):  # two earlier sessions
+        _old(tmp_path, f"marques1999.old-{stamp}")
+    _old(tmp_path, "marques1999")  # the last sweep
+    calls: list = []
+    assert papers.run_experiment("marques1999", sweep, invoke=_fake_sweep(calls, code)) == code
+    assert calls[0][:4] == ["run", "-m", "--move-existing", "+experiment=marques1999"]
+    kept = moved_aside(sweep)
+    assert len(kept) == left
+    if left:  # the previous sweep (moved aside just now), not the ones of the earlier sessions
+        assert kept[0].name > "marques1999.old-20261215T150415Z"
+    assert (sweep / "multirun.yaml").is_file()
+
+
+# ------------------------------------------------------------------------------- selection
+def test_an_experiment_two_papers_share_is_swept_once():
+    registry = load_registry()
+    shared = set(registry["marques1999"]["experiments"]) & set(registry["marques1999_baselines"]["experiments"])
+    assert shared  # the baselines report reuses the M99 sweeps
+    both = papers.selected_experiments(registry, ["marques1999", "marques1999_baselines"])
+    assert len(both) == len(set(both)) == len(set(registry["marques1999"]["experiments"])
+                                               | set(registry["marques1999_baselines"]["experiments"]))
+    everything = papers.selected_experiments(registry, None)
+    assert len(everything) == len(set(everything))
+    assert set(everything) == {e for entry in registry.values() for e in entry["experiments"]}
+
+
+def test_only_rewrites_the_selected_paper_and_keeps_every_other_section_as_committed(tmp_path, monkeypatch):
+    """Every paper's sweeps are on this machine; `--only marques1999_baselines` writes its report and its index
+    section only, and the other sections are the committed index's, byte for byte."""
+    registry = load_registry()
+    sweeps = tmp_path / "sweeps"
+    for experiment in papers.selected_experiments(registry, None):
+        (sweeps / experiment).mkdir(parents=True)
+    written, swept = [], []
+    monkeypatch.setattr(papers, "load_runs", lambda dirs: [Path(d).name for d in dirs])
+    monkeypatch.setattr(papers, "write_report", lambda df, out, **kw: written.append(Path(out).name))
+    monkeypatch.setattr(papers, "index_section", lambda entry, df: [f"## [{entry['title']}](new)", "", "fresh", ""])
+
+    def invoke(arguments):
+        swept.append(arguments[3].removeprefix("+experiment="))
+        return 0
+    out = tmp_path / "out"
+    timings: list = []
+    index = papers.reproduce_papers(only=["marques1999_baselines"], sweeps_root=sweeps, out_dir=out,
+                                    invoke=invoke, timings=timings)
+    assert swept == registry["marques1999_baselines"]["experiments"]
+    assert [row["experiment"] for row in timings] == swept
+    assert written == [registry["marques1999_baselines"]["report"]]
+    assert sorted(p.name for p in out.iterdir()) == ["README.md"]  # (the report itself was stubbed)
+    text = index.read_text(encoding="utf-8")
+    assert text.count("fresh") == 1
+    committed = (REPORTS_DIR / "README.md").read_text(encoding="utf-8")
+    for name, entry in registry.items():
+        section = papers._committed_section(name, entry, REPORTS_DIR / "README.md")
+        if name != "marques1999_baselines" and section:
+            assert "\n".join(section).rstrip() in text
+            assert "\n".join(section).rstrip() in committed
+
+
+# ------------------------------------------------------------------------------- in one process
+def test_in_process_invoke_returns_the_exit_code_and_restores_argv():
+    import typer
+
+    app = typer.Typer()
+
+    @app.command()
+    def go(code: int) -> None:
+        sys.argv = ["changed"]
+        if code == 3:
+            raise SystemExit(3)  # Hydra's way
+        if code:
+            raise typer.Exit(code)
+
+    invoke = papers.in_process_invoke(app)
+    argv = list(sys.argv)
+    assert [invoke([str(code)]) for code in (0, 1, 3)] == [0, 1, 3]
+    assert sys.argv == argv
+
+
+@pytest.mark.slow
+def test_two_sweeps_in_one_process_share_the_joblib_workers(tmp_path):
+    """The second experiment's sweep runs on the worker processes the first one started."""
+    import subprocess
+
+    script = f"""
+import json, sys
+from joblib.externals.loky import reusable_executor as loky
+from fsmc_lab.cli import app
+from fsmc_lab.papers import in_process_invoke
+invoke, workers = in_process_invoke(app), []
+for k in range(2):
+    code = invoke(["run", "-m", "controller=smc,fsmc2", "sim.duration=0.05", "record=false",
+                   "hydra/launcher=joblib", "hydra.launcher.n_jobs=2", "hydra.sweep.dir={tmp_path}/" + str(k)])
+    assert code == 0, code
+    workers.append(sorted(loky._executor._processes))
+print(json.dumps(workers))
+"""
+    proc = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=300,
+                          env={**os.environ, "PYTHONHASHSEED": "0"})
+    assert proc.returncode == 0, proc.stderr
+    first, second = json.loads(proc.stdout.strip().splitlines()[-1])
+    assert len(first) == 2 and first == second
+    for k in range(2):
+        for job in range(2):
+            assert json.loads((tmp_path / str(k) / str(job) / "metrics.json").read_text())["status"] == "ok"
