@@ -106,6 +106,8 @@ def pack_baseline(controller) -> np.ndarray:
     """The gains and settings of a HybridPIController or ImpedanceController in one array (rows above)."""
     from fsmc_lab.controllers.baselines import HybridPIController, ImpedanceController
 
+    if type(controller) not in (HybridPIController, ImpedanceController):
+        raise TypeError(f"no baseline kernel for {type(controller).__name__}")
     m = controller.m
     packed = np.zeros((ROWS, max(m, 6)))
     if type(controller) is HybridPIController:
@@ -115,11 +117,9 @@ def pack_baseline(controller) -> np.ndarray:
                                 controller.kfv, controller.integral_limit)
         packed[PERIOD, 0] = controller.period
         packed[STATE, 0] = controller.integral
-    elif type(controller) is ImpedanceController:
+    else:
         packed[STIFFNESS, :m], packed[DAMPING, :m] = controller.k, controller.b
         packed[SETTINGS, :2] = IMPEDANCE, float(controller.equilibrium == "series")
-    else:
-        raise TypeError(f"no baseline kernel for {type(controller).__name__}")
     return packed
 
 
