@@ -539,6 +539,7 @@ def reproduce_papers_command(
     for name in only or []:
         if name not in registry:
             fail(f"--only {name}: unknown paper; allowed: {', '.join(registry)}")
+    sweeps_root = sweeps_dir.resolve() if sweeps_dir else PROJECT_ROOT / "multirun" / "papers"
     if no_run:
         missing = [sweeps_root / experiment for name, entry in registry.items() if not only or name in only
                    for experiment in entry["experiments"] if not (sweeps_root / experiment / "multirun.yaml").is_file()]
@@ -621,7 +622,6 @@ def runs_command(
         typer.echo("no runs" + (f" matching {' '.join(where)}" if where else "") + " under "
                    + (", ".join(map(str, paths)) if paths else "outputs/ or multirun/"), err=True)
 
-    sweeps_root = sweeps_dir.resolve() if sweeps_dir else PROJECT_ROOT / "multirun" / "papers"
 
 @app.command("diff")
 def diff_command(run_a: Path = typer.Argument(..., help="A run (or a sweep) directory."),
