@@ -1,17 +1,33 @@
-"""Sweep throughput: runs per minute with 1 and 2 joblib workers, and the parallel efficiency.
+"""Sweep throughput: runs per minute with 1 and 2 joblib workers, the parallel efficiency, and CPU time.
 
-    python benchmarks/bench_sweep.py [--jobs 8] [--duration 1.0] [--suite]
+    python benchmarks/bench_sweep.py [--jobs 8] [--duration 1.0] [--controller smc] [--task plane] [--suite]
 
-Each job is the M99 plane task (3-link arm, RK4 0.5 ms, 2 kHz) for ``--duration`` seconds of simulated
-time, recordings off; the sweep is a real ``fsmc-lab run -m`` through the joblib launcher, timed from
-the command's start to its end (Hydra start-up and validation included). Efficiency =
-(time with 1 worker) / (2 × time with 2 workers); target ≥ 0.85. ``--suite`` also times
-``fsmc-lab reproduce-papers`` (every paper's experiments and reports).
+Each job is ``--controller`` on ``--task`` (default: SMC on the M99 plane, 3-link arm, RK4 0.5 ms) for
+``--duration`` seconds of simulated time, recordings off; the sweep is a real ``fsmc-lab run -m`` through
+the joblib launcher, timed from the command's start to its end (start-up, validation and Hydra included).
+Efficiency = (time with 1 worker) / (2 × time with 2 workers); target ≥ 0.9 (issue 12). joblib runs a
+1-worker sweep in the main process (no worker process to start), so the 1-worker time is the serial one.
+
+Each sweep is run with ``--jobs`` and with twice as many jobs, which splits its time into a fixed part (the
+command's start-up, validation, Hydra, starting the workers) and a per-job part: the **per-job efficiency**
+(per-job time with 1 worker / (2 × with 2 workers)) is what a long sweep tends to; the command's efficiency
+is lower by the fixed part, which a short sweep cannot hide.
+
+Every figure comes with its **CPU time** (user + system of the whole process tree: the command, its
+workers and their git children, from ``getrusage(RUSAGE_CHILDREN)``) and the load average before and
+after: on a machine others load, wall times and so the wall efficiency move, CPU times much less. CPU
+(1 worker) / CPU (2 workers) is the work the parallel sweep adds (its second worker's start-up); on an
+otherwise idle machine the wall efficiency cannot exceed it.
+
+``--suite`` also times ``fsmc-lab reproduce-papers`` (every paper's experiments; reports and sweeps go to
+a temporary directory, the committed ones are not touched).
 """
 
 from __future__ import annotations
 
 import argparse
+import os
+import resource
 import subprocess
 import sys
 import tempfile
@@ -21,34 +37,68 @@ from pathlib import Path
 CLI = [sys.executable, "-m", "fsmc_lab.cli"]
 
 
-def timed_sweep(n_jobs: int, workers: int, duration: float, root: Path) -> float:
+def children_cpu() -> float:
+    usage = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return usage.ru_utime + usage.ru_stime
+
+
+def load() -> str:
+    return "/".join(f"{x:.2f}" for x in os.getloadavg())
+
+
+def timed(command: list[str]) -> tuple[float, float]:
+    """(wall s, CPU s of the whole process tree) of ``command``, which must succeed."""
+    cpu, start = children_cpu(), time.perf_counter()
+    proc = subprocess.run(command, capture_output=True, text=True)
+    wall, cpu = time.perf_counter() - start, children_cpu() - cpu
+    if proc.returncode != 0:
+        sys.exit(f"error: {' '.join(command)} exited {proc.returncode}:\n{proc.stderr[-2000:]}")
+    return wall, cpu
+
+
+def timed_sweep(n_jobs: int, workers: int, args, root: Path) -> tuple[float, float]:
     seeds = ",".join(str(i) for i in range(n_jobs))
-    command = [*CLI, "run", "-m", "controller=smc", f"uncertainty.seed={seeds}", f"sim.duration={duration}",
-               "record=false", "hydra/launcher=joblib", f"hydra.launcher.n_jobs={workers}",
-               f"hydra.sweep.dir={root / f'w{workers}'}"]
-    start = time.perf_counter()
-    subprocess.run(command, check=True, capture_output=True)
-    return time.perf_counter() - start
+    sweep_dir = root / f"j{n_jobs}-w{workers}-{time.monotonic_ns()}"
+    return timed([*CLI, "run", "-m", f"controller={args.controller}", f"task={args.task}",
+                  f"uncertainty.seed={seeds}", f"sim.duration={args.duration}", "record=false",
+                  "hydra/launcher=joblib", f"hydra.launcher.n_jobs={workers}", f"hydra.sweep.dir={sweep_dir}"])
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--jobs", type=int, default=8)
-    parser.add_argument("--duration", type=float, default=1.0)
+    parser.add_argument("--duration", type=float, default=1.0, help="simulated seconds per job")
+    parser.add_argument("--controller", default="smc")
+    parser.add_argument("--task", default="plane")
     parser.add_argument("--suite", action="store_true")
     args = parser.parse_args()
+    n = args.jobs
+    print(f"load average (1/5/15 min) before: {load()} on {os.cpu_count()} CPUs")
     with tempfile.TemporaryDirectory() as tmp:
         root = Path(tmp)
-        one = timed_sweep(args.jobs, 1, args.duration, root)
-        two = timed_sweep(args.jobs, 2, args.duration, root)
-    print(f"{args.jobs} jobs × {args.duration} s plane task, joblib launcher")
-    print(f"  1 worker : {one:7.2f} s  {args.jobs / one * 60:7.1f} runs/min")
-    print(f"  2 workers: {two:7.2f} s  {args.jobs / two * 60:7.1f} runs/min")
-    print(f"  parallel efficiency on 2 workers: {one / (2 * two):.2f} (target ≥ 0.85)")
+        timed_sweep(1, 1, args, root)  # fills the kernel cache and the OS file cache; not counted
+        t = {(jobs, workers): timed_sweep(jobs, workers, args, root) for jobs in (n, 2 * n) for workers in (1, 2)}
+    print(f"{args.controller} on {args.task}, {args.duration} s simulated per job, joblib launcher; "
+          f"load average after: {load()}")
+    print(f"{'':10s} {'jobs':>5s} {'wall s':>8s} {'CPU s':>8s} {'runs/min':>9s}")
+    for (jobs, workers), (wall, cpu) in t.items():
+        print(f"{workers} worker{'s' if workers > 1 else ' '} {jobs:5d} {wall:8.2f} {cpu:8.2f} {jobs / wall * 60:9.1f}")
+    for jobs in (n, 2 * n):
+        (w1, c1), (w2, c2) = t[jobs, 1], t[jobs, 2]
+        print(f"{jobs} jobs: efficiency on 2 workers {w1 / (2 * w2):.2f} (wall; target ≥ 0.9), "
+              f"CPU 1 worker / CPU 2 workers {c1 / c2:.2f}")
+    per_job = {w: ((t[2 * n, w][0] - t[n, w][0]) / n, (t[2 * n, w][1] - t[n, w][1]) / n) for w in (1, 2)}
+    fixed = {w: (t[n, w][0] - n * per_job[w][0], t[n, w][1] - n * per_job[w][1]) for w in (1, 2)}
+    for w in (1, 2):
+        print(f"{w} worker{'s' if w > 1 else ' '}: per job {per_job[w][0]:.3f} s wall, {per_job[w][1]:.3f} s CPU; "
+              f"fixed {fixed[w][0]:.2f} s wall, {fixed[w][1]:.2f} s CPU")
+    print(f"per-job efficiency on 2 workers: {per_job[1][0] / (2 * per_job[2][0]):.2f} (wall), "
+          f"per-job CPU 1 worker / 2 workers {per_job[1][1] / per_job[2][1]:.2f}")
     if args.suite:
-        start = time.perf_counter()
-        subprocess.run([*CLI, "reproduce-papers"], check=True)
-        print(f"full paper suite (fsmc-lab reproduce-papers): {time.perf_counter() - start:.1f} s")
+        with tempfile.TemporaryDirectory() as tmp:
+            wall, cpu = timed([*CLI, "reproduce-papers", "--sweeps-dir", f"{tmp}/sweeps", "--out-dir", f"{tmp}/reports"])
+        print(f"full paper suite (fsmc-lab reproduce-papers): {wall:.1f} s wall, {cpu:.1f} s CPU; "
+              f"load average after: {load()}")
 
 
 if __name__ == "__main__":
