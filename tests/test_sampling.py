@@ -286,3 +286,12 @@ def test_fsmc2_on_the_ellipse_defaults_to_the_smaller_d_gain_and_the_command_lin
     GlobalHydra.instance().clear()
     assert ellipse.controller.d_gain == 0.5 and plane.controller.d_gain == 1.0 and literal.controller.d_gain == 1.0
     assert "sweep" in ellipse.gains.chosen_after
+
+
+@pytest.mark.slow
+def test_afhc_default_has_no_nyquist_component_on_the_ellipse():
+    """afhc on HF96's task: its high-frequency torque is broadband (period-2 share ≈ 0.03 over 12 s), not a
+    sampled-loop limit cycle, and its learned-slope figure stays below the limit."""
+    result = ellipse_run("afhc", 4.0)
+    assert result.metrics["zoh_figure_max"] < 2.0
+    assert result.metrics["torque_period2_share"] < SMOOTH
