@@ -96,7 +96,8 @@ def main() -> None:
           f"per-job CPU 1 worker / 2 workers {per_job[1][1] / per_job[2][1]:.2f}")
     if args.suite:
         with tempfile.TemporaryDirectory() as tmp:
-            wall, cpu = timed([*CLI, "reproduce-papers", "--sweeps-dir", f"{tmp}/sweeps", "--out-dir", f"{tmp}/reports"])
+            wall, cpu = timed([*CLI, "reproduce-papers", "--sweeps-dir", f"{tmp}/sweeps",
+                               "--out-dir", f"{tmp}/reports"])
         print(f"full paper suite (fsmc-lab reproduce-papers): {wall:.1f} s wall, {cpu:.1f} s CPU; "
               f"load average after: {load()}")
 

@@ -241,6 +241,10 @@ def run(ctx: typer.Context,
     overrides, flags = split_arguments(list(ctx.args))
     overrides = [*overrides, *sweeper_override(overrides)]
     if not {"--config-name", "-cn", *SHELL_COMPLETION_FLAGS} & set(flags):
+        if multirun:  # the launcher's workers import while the jobs are validated
+            from fsmc_lab.sweeps import start_workers
+
+            start_workers(overrides)
         overrides, n_jobs = check_jobs(overrides, multirun)
         os.environ["FSMC_LAB_SWEEP_JOBS"] = str(n_jobs)
     os.environ["FSMC_LAB_COMMAND"] = json.dumps(["fsmc-lab", *sys.argv[1:]])

@@ -108,8 +108,118 @@ def failure_message() -> str | None:
             f"the reason is in each metrics.json)")
 
 
+#: Modules every job of a sweep imports (the CLI's job, the builders, the simulator and its kernels, the
+#: run files): imported by :func:`start_workers` in each worker ahead of its first job.
+WORKER_MODULES = ("hydra_plugins.hydra_joblib_launcher._core", "fsmc_lab.cli", "fsmc_lab.config", "fsmc_lab.sim",
+                  "fsmc_lab.kernels", "fsmc_lab.runs", "fsmc_lab.progress", "fsmc_lab.directories", "pandas",
+                  "pyarrow.parquet")
+#: Settings of the joblib launcher that :func:`start_workers` can match (any other: no early start).
+_WARM_KEYS = {"n_jobs"}
+_WARMING: list = []
+
+
+def warm_worker() -> int:
+    """In a worker: import :data:`WORKER_MODULES` and run the first case of :mod:`fsmc_lab.kernels.warm`
+    for 5 ms simulated (nothing written): that loads numba's own registries and the plant kernels from the
+    cache, about half a second of CPU a process pays on its first fast run whatever the controller (each
+    law's kernel then loads in a few tens of milliseconds). Returns the worker's pid."""
+    import importlib
+    import os
+
+    for name in WORKER_MODULES:
+        importlib.import_module(name)
+    from fsmc_lab.controllers import make_controller
+    from fsmc_lab.kernels.warm import CASES
+    from fsmc_lab.robots import load_robot
+    from fsmc_lab.sim import SimConfig, simulate
+    from fsmc_lab.tasks import make_task
+    from fsmc_lab.uncertainty import make_uncertainty
+
+    controller, task_name = CASES[0]
+    task, uncertainty = make_task(task_name, duration=0.005), make_uncertainty("mass30")
+    robot = load_robot(task.default_robot)
+    simulate(robot, task, make_controller(controller, robot, uncertainty, task=task), uncertainty,
+             SimConfig(backend="fast"))
+    return os.getpid()
+
+
+def start_workers(overrides: list[str]) -> None:
+    """Start the joblib launcher's workers now, in the background, and have them import what jobs need.
+
+    A sweep's main process spends a second or two validating every job and starting Hydra before the
+    launcher starts its workers, and each worker then spends about as long importing fsmc-lab, Hydra,
+    Pinocchio, numba and pandas before its first job. Started here, before the validation, the workers
+    import while the main process validates. They are loky's reusable executor, the one the launcher's
+    ``joblib.Parallel`` then finds and reuses: this is done only for ``hydra/launcher=joblib`` with at most
+    ``hydra.launcher.n_jobs`` set on the command line (other settings would make joblib start new workers),
+    and not for one worker (joblib runs those jobs in the main process). :func:`wait_for_workers` joins it.
+    """
+    import threading
+
+    if "hydra/launcher=joblib" not in overrides or _WARMING:
+        return
+    n_jobs = -1
+    for override in overrides:
+        key, _, value = override.partition("=")
+        if key.startswith("hydra.launcher."):
+            if key.removeprefix("hydra.launcher.") not in _WARM_KEYS:
+                return
+            try:
+                n_jobs = int(value)
+            except ValueError:
+                return  # the validation names the problem
+    from joblib import cpu_count
+
+    workers = cpu_count() + 1 + n_jobs if n_jobs < 0 else n_jobs
+    if workers < 2:
+        return
+
+    def warm() -> None:
+        import os
+
+        from hydra_plugins.hydra_joblib_launcher.config import JobLibLauncherConf
+        from joblib import Parallel, delayed
+
+        conf = JobLibLauncherConf()  # the launcher's own defaults, for the same executor
+        parallel = Parallel(n_jobs=n_jobs, backend="loky", prefer=conf.prefer, timeout=conf.timeout,
+                            pre_dispatch=conf.pre_dispatch, batch_size=1, temp_folder=conf.temp_folder,
+                            max_nbytes=conf.max_nbytes, mmap_mode=conf.mmap_mode)
+        try:
+            parallel(delayed(os.getpid)() for _ in range(workers))  # the workers are up, loky's exit hook set
+            threading._register_atexit(_stop_unclaimed_workers)  # noqa: SLF001 — runs before loky's (LIFO)
+            parallel(delayed(warm_worker)() for _ in range(workers))
+        except Exception:  # noqa: BLE001 — an early start that fails only loses its head start
+            pass
+
+    thread = threading.Thread(target=warm, name="fsmc-lab-start-workers", daemon=True)
+    thread.start()
+    _WARMING.append(thread)
+
+
+def wait_for_workers() -> None:
+    """Join :func:`start_workers` (the launcher then reuses its workers; one ``Parallel`` at a time)."""
+    while _WARMING:
+        _WARMING.pop().join()
+
+
+def _stop_unclaimed_workers() -> None:
+    """At exit, before loky waits for its workers: kill those no sweep took (bad input refused, exit 2),
+    instead of waiting for their imports to end."""
+    if not _WARMING:
+        return
+    from joblib.externals.loky import reusable_executor
+
+    executor = reusable_executor._executor  # noqa: SLF001
+    if executor is not None:
+        executor.shutdown(wait=False, kill_workers=True)
+
+
 class SweepOutcome(Callback):
-    """Hydra callback (main process): records which jobs of the sweep failed, for the exit code."""
+    """Hydra callback (main process): records which jobs of the sweep failed, for the exit code, and lets
+    the workers :func:`start_workers` started finish their imports before the launcher takes them."""
+
+    def on_multirun_start(self, config, **kwargs) -> None:
+        wait_for_workers()
 
     def on_multirun_end(self, config, **kwargs) -> None:
         sweep_dir = Path(config.hydra.sweep.dir)

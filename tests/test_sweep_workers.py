@@ -1,0 +1,45 @@
+"""The joblib launcher's workers start while `fsmc-lab run -m` validates, and the launcher reuses them."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+import pytest
+
+import fsmc_lab.sweeps as sweeps
+
+
+@pytest.mark.parametrize("overrides", [
+    ["controller=smc,fsmc2"],  # the basic launcher: jobs in the main process
+    ["controller=smc,fsmc2", "hydra/launcher=joblib", "hydra.launcher.n_jobs=1"],  # joblib runs them in-process
+    ["controller=smc,fsmc2", "hydra/launcher=joblib", "hydra.launcher.n_jobs=two"],  # validation refuses it
+    ["controller=smc,fsmc2", "hydra/launcher=joblib", "hydra.launcher.max_nbytes=1M"],  # another executor
+])
+def test_no_early_workers_when_the_launcher_would_not_reuse_them(overrides, monkeypatch):
+    monkeypatch.setattr(sweeps, "_WARMING", [])
+    sweeps.start_workers(overrides)
+    assert sweeps._WARMING == []
+
+
+@pytest.mark.slow
+def test_the_sweep_runs_on_the_workers_started_before_validation(tmp_path):
+    script = f"""
+import json
+from joblib.externals.loky import reusable_executor as loky
+import fsmc_lab.sweeps as sweeps
+from fsmc_lab.cli import app
+sweeps.start_workers(["hydra/launcher=joblib", "hydra.launcher.n_jobs=2"])
+sweeps.wait_for_workers()
+early = sorted(loky._executor._processes)
+code = app(["run", "-m", "controller=smc,fsmc2,fsmc1", "sim.duration=0.05", "record=false", "hydra/launcher=joblib",
+            "hydra.launcher.n_jobs=2", "hydra.sweep.dir={tmp_path}/sweep"], prog_name="fsmc-lab", standalone_mode=False)
+print(json.dumps([code, early, sorted(loky._executor._processes)]))
+"""
+    proc = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=300)
+    assert proc.returncode == 0, proc.stderr
+    code, early, used = json.loads(proc.stdout.strip().splitlines()[-1])
+    assert code in (0, None) and len(early) == 2 and used == early
+    for job in range(3):
+        assert json.loads((tmp_path / "sweep" / str(job) / "metrics.json").read_text())["status"] == "ok"
