@@ -10,7 +10,9 @@ topic, each kernel beside the name of the readable Python it reproduces (the ref
 - :mod:`~fsmc_lab.kernels.plant`: torque sum, RK4 stage arithmetic and the plant that
   drives them around ``pinocchio.aba`` — :class:`fsmc_lab.sim.Plant`, :func:`fsmc_lab.sim.rk4_step`;
 - :mod:`~fsmc_lab.kernels.laws`: the sliding-mode family's law per sample (smc, fsmc1, fsmc2) —
-  :mod:`fsmc_lab.controllers.sliding_mode`, :mod:`fsmc_lab.fuzzy`.
+  :mod:`fsmc_lab.controllers.sliding_mode`, :mod:`fsmc_lab.fuzzy`;
+- :mod:`~fsmc_lab.kernels.references`: every task's reference per sample (plane, circle, tilted plane, the
+  ellipse's contour tracking) — the tasks' ``update_reference`` (:mod:`fsmc_lab.tasks`).
 
 Importing this package imports numba (≈ 0.2 s), so the simulator imports it only when the fast backend runs.
 The compiled code is cached per CPU in a user cache directory, never in the checkout: ``NUMBA_CACHE_DIR``
