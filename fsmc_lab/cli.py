@@ -88,13 +88,12 @@ def run_job(cfg: DictConfig) -> dict:
     overrides = list(hc.overrides.task)
     multirun = hc.mode.name == "MULTIRUN"
     experiment = build(cfg)
-    runs.write_run_start(run_dir, runs.provenance(
-        cfg.uncertainty.seed, overrides,
+    runs.start_run(run_dir, cfg.uncertainty.seed, overrides,
         {"experiment": cfg.experiment,
          "backend": cfg.sim.backend,
          "job": {"num": OmegaConf.select(hc, "job.num", default=None), "name": hc.job.name},
          "uncertainty_draw": experiment.uncertainty.record(),
-         "config": OmegaConf.to_container(cfg, resolve=True)}))
+         "config": OmegaConf.to_container(cfg, resolve=True)})
     progress = None if multirun else ProgressBar(cfg.sim.duration)
     try:
         result = simulate(experiment.robot, experiment.task, experiment.controller, experiment.uncertainty,
@@ -192,6 +191,81 @@ def hydra_entry() -> None:
     hydra.main(config_path=str(CONF_DIR), config_name="config", version_base="1.3")(hydra_job)()
 
 
+class SingleRun:
+    """One ``fsmc-lab run`` without ``-m``: what :func:`hydra_entry` does for it, with the config composed once.
+
+    Hydra's ``@hydra.main`` composes a run's config twice (``Hydra.get_mode``, then ``Hydra.run``) after the
+    CLI has composed it to validate it. Here :meth:`compose` composes it once, as ``Hydra.run`` does (the
+    same search path, task name and overrides, ``hydra.mode=RUN`` added as Hydra adds it), the CLI validates
+    that config, and :meth:`launch` runs it with the rest of ``Hydra.run``: the callbacks of
+    ``conf/config.yaml`` (the directory guard), ``hydra.core.utils.run_job`` (run directory, ``.hydra/``,
+    logging) and :func:`hydra_job`. Sweeps and Hydra's flags (``--cfg``, ``-cn`` …) go through
+    :func:`hydra_entry`.
+    """
+
+    def __init__(self) -> None:
+        self.hydra = None
+        self.overrides: list[str] = []
+
+    def compose(self, overrides: list[str]) -> DictConfig:
+        """The run's config, hydra node included (Hydra's errors are raised as they are)."""
+        from hydra import version
+        from hydra._internal.hydra import Hydra
+        from hydra._internal.utils import (
+            create_automatic_config_search_path,
+            detect_calling_file_or_module_from_task_function,
+            detect_task_name,
+        )
+        from hydra.core.global_hydra import GlobalHydra
+        from hydra.types import RunMode
+
+        from fsmc_lab.config import register_schemas
+
+        version.setbase("1.3")  # as hydra_entry's @hydra.main(version_base="1.3")
+        register_schemas()
+        calling_file, calling_module = detect_calling_file_or_module_from_task_function(hydra_job)
+        GlobalHydra.instance().clear()
+        self.hydra = Hydra.create_main_hydra2(
+            task_name=detect_task_name(calling_file, calling_module),
+            config_search_path=create_automatic_config_search_path(calling_file, calling_module, str(CONF_DIR)))
+        self.overrides = [*overrides, "hydra.mode=RUN"]
+        return self.hydra.compose_config("config", list(self.overrides), run_mode=RunMode.RUN,
+                                         with_log_configuration=True)
+
+    def launch(self, cfg: DictConfig) -> None:
+        """``Hydra.run`` on the composed ``cfg`` (Hydra's error reporting around it, as ``@hydra.main`` has)."""
+        from hydra._internal.callbacks import Callbacks
+        from hydra._internal.utils import run_and_report
+        from hydra.core.global_hydra import GlobalHydra
+        from hydra.core.utils import run_job as hydra_run_job
+        from hydra.types import HydraContext
+
+        def run() -> None:
+            callbacks = Callbacks(cfg)
+            callbacks.on_run_start(config=cfg, config_name="config")
+            ret = hydra_run_job(hydra_context=HydraContext(config_loader=self.hydra.config_loader, callbacks=callbacks),
+                                task_function=hydra_job, config=cfg, job_dir_key="hydra.run.dir",
+                                job_subdir_key=None, configure_logging=True)
+            callbacks.on_run_end(config=cfg, config_name="config", job_return=ret)
+            _ = ret.return_value  # raises the job's exception, as Hydra.run does
+
+        try:
+            run_and_report(run)
+        finally:
+            GlobalHydra.instance().clear()
+
+
+def check_single(overrides: list[str], single: SingleRun) -> tuple[list[str], DictConfig]:
+    """Compose (once) and validate a run's one job (:func:`fsmc_lab.validation.check_composed`): the overrides
+    and the config to launch. Exits 2 with one line on bad input."""
+    from fsmc_lab.validation import UsageError, check_composed
+
+    try:
+        return check_composed(overrides, single.compose)
+    except UsageError as err:
+        fail(str(err))
+
+
 def hydra_job(cfg: DictConfig) -> float | None:
     """One job. Errors become ``status: failed`` in metrics.json so a sweep goes on.
 
@@ -240,7 +314,14 @@ def run(ctx: typer.Context,
     """
     overrides, flags = split_arguments(list(ctx.args))
     overrides = [*overrides, *sweeper_override(overrides)]
-    if not {"--config-name", "-cn", *SHELL_COMPLETION_FLAGS} & set(flags):
+    # One run, no Hydra flag: composed once, validated, and launched with that config (SingleRun).
+    single = SingleRun() if not multirun and not flags and not any(
+        o.lstrip("+~").startswith("hydra.mode") for o in overrides) else None
+    cfg = None
+    if single is not None:
+        overrides, cfg = check_single(overrides, single)
+        os.environ["FSMC_LAB_SWEEP_JOBS"] = "1"
+    elif not {"--config-name", "-cn", *SHELL_COMPLETION_FLAGS} & set(flags):
         if multirun:  # the launcher's workers import while the jobs are validated
             from fsmc_lab.sweeps import start_workers
 
@@ -252,7 +333,10 @@ def run(ctx: typer.Context,
     sys.argv = ["fsmc-lab", *(["--multirun"] if multirun else []), *flags, *overrides]
     _LAST_RUN.clear()
     try:
-        hydra_entry()
+        if single is not None:
+            single.launch(cfg)
+        else:
+            hydra_entry()
     except ValueError as err:  # Hydra's own argument checks (e.g. --cfg with -m)
         fail(str(err).splitlines()[0])
     finally:

@@ -140,12 +140,18 @@ def schema_fields(class_name: str) -> list[str]:
 
 
 def register_schemas() -> None:
-    """Store the schemas in Hydra's ConfigStore (idempotent)."""
+    """Store the schemas in Hydra's ConfigStore (idempotent: a schema stored already is not converted again;
+    ``OmegaConf.structured`` costs ≈ 3 ms per schema)."""
     from hydra.core.config_store import ConfigStore
 
     store = ConfigStore.instance()
     for name, (group, node) in all_schemas().items():
-        store.store(name=name, group=group, node=node)
+        folder = store.repo
+        for part in group.split("/") if group else ():
+            folder = folder.get(part, {})
+        stored = folder.get(f"{name}.yaml")
+        if stored is None or OmegaConf.get_type(stored.node) is not node:
+            store.store(name=name, group=group, node=node)
 
 
 def group_schema(group: str, node: dict) -> type | None:

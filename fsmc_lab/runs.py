@@ -51,17 +51,22 @@ def git_diff(root: Path = PROJECT_ROOT) -> bytes | None:
 
 def git_state(root: Path = PROJECT_ROOT) -> dict:
     """Commit, dirty flag, hash of the uncommitted diff and the untracked files of the project's checkout."""
+    return git_snapshot(root)[0]
+
+
+def git_snapshot(root: Path = PROJECT_ROOT) -> tuple[dict, bytes | None]:
+    """:func:`git_state` and the diff it hashed (``git diff HEAD --binary``; None outside a checkout)."""
     try:
         commit = _git(root, "rev-parse", "HEAD").decode().strip()
         diff = _git(root, "diff", "HEAD", "--binary")
         status = _git(root, "status", "--porcelain", "--untracked-files=normal").decode(errors="replace")
     except (OSError, subprocess.CalledProcessError):
-        return {"commit": None, "dirty": None, "diff_sha256": None, "untracked": []}
+        return {"commit": None, "dirty": None, "diff_sha256": None, "untracked": []}, None
     lines = status.splitlines()
     untracked = [line[3:] for line in lines if line.startswith("?? ")]
     return {"commit": commit, "dirty": any(not line.startswith("?? ") for line in lines),
             "diff_sha256": hashlib.sha256(diff).hexdigest() if diff else None,
-            "untracked": untracked[:MAX_UNTRACKED]}
+            "untracked": untracked[:MAX_UNTRACKED]}, diff
 
 
 def _canonical(name: str) -> str:
@@ -126,12 +131,17 @@ def blas_kernel() -> dict:
             "architecture": blas.get("openblas configuration"), "num_threads": None}
 
 
-def provenance(seed: int, overrides: list[str], extra: dict | None = None) -> dict:
-    """Everything needed to say where a result came from."""
+def provenance(seed: int, overrides: list[str], extra: dict | None = None, *, git: dict | None = None,
+               packages: dict[str, str] | None = None) -> dict:
+    """Everything needed to say where a result came from.
+
+    ``git`` (:func:`git_state`) and ``packages`` (:func:`environment_packages`) are taken here unless given
+    (:func:`start_run` takes each once for run.json and the files beside it).
+    """
     command = os.environ.get("FSMC_LAB_COMMAND")
-    packages = environment_packages()
+    packages = environment_packages() if packages is None else packages
     return {
-        "git": git_state(),
+        "git": git_state() if git is None else git,
         "python": sys.version,
         "packages": package_versions(packages),
         "packages_file": PACKAGES_FILE,
@@ -180,21 +190,38 @@ def write_json_atomic(path: Path, data: dict) -> None:
         raise
 
 
-def write_run_start(run_dir: Path, info: dict) -> None:
+_TAKE = object()  # "take it here" (a diff of None means a clean checkout)
+
+
+def write_run_start(run_dir: Path, info: dict, *, diff: bytes | None | object = _TAKE,
+                    packages: dict[str, str] | None = None) -> None:
     """``run.json``, with ``packages.txt`` and (for a dirty checkout) ``diff.patch`` beside it.
 
-    The diff is taken again here and its hash written to ``run.json``, so the two always agree.
+    The diff written is the one whose hash goes to ``run.json``, so the two always agree: ``diff`` (the bytes
+    ``info["git"]`` was taken with, :func:`git_snapshot`) or, when not given, the diff taken again here.
+    ``packages``: the installed distributions (default: listed here).
     """
     run_dir = Path(run_dir)
     git = info.get("git") or {}
     if git.get("commit"):
-        diff = git_diff()
+        diff = git_diff() if diff is _TAKE else diff
         git["diff_sha256"] = hashlib.sha256(diff).hexdigest() if diff else None
         if diff:
             (run_dir / DIFF_FILE).write_bytes(diff)
             git["diff_file"] = DIFF_FILE
-    (run_dir / PACKAGES_FILE).write_text(packages_text(environment_packages()), encoding="utf-8")
+    packages = environment_packages() if packages is None else packages
+    (run_dir / PACKAGES_FILE).write_text(packages_text(packages), encoding="utf-8")
     write_json_atomic(run_dir / RUN_FILE, info)
+
+
+def start_run(run_dir: Path, seed: int, overrides: list[str], extra: dict | None = None) -> dict:
+    """:func:`provenance` written by :func:`write_run_start`, with one ``git diff`` and one scan of the
+    installed packages for both (the run's start). Returns what went to ``run.json``."""
+    git, diff = git_snapshot()
+    packages = environment_packages()
+    info = provenance(seed, overrides, extra, git=git, packages=packages)
+    write_run_start(run_dir, info, diff=diff, packages=packages)
+    return info
 
 
 def write_results(run_dir: Path, result, *, recording=None) -> dict:

@@ -25,12 +25,15 @@ import math
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
-import pandas as pd
 import pinocchio as pin
 
 from fsmc_lab.metrics import compute_metrics
+
+if TYPE_CHECKING:  # pandas (≈ 0.2 s to import) only where the time series table is made
+    import pandas as pd
 
 
 @dataclass
@@ -322,6 +325,8 @@ class RunLog:
 
     def table(self, saturating: bool) -> pd.DataFrame:
         """The run's time series (``timeseries.parquet``); ``tau_demanded_*`` only when the robot has torque limits."""
+        import pandas as pd
+
         block = self.blocks()
         t, f_n, f_d, depth = (self.scalars[: self.rows, j] for j in range(4))
         n, m = self.n, self.e_width

@@ -7,6 +7,7 @@ distinct override), and validates every job with :func:`fsmc_lab.config.validate
 a one-job run and a 100 000-job sweep. Objects are built (:func:`fsmc_lab.config.build`, which adds the
 core's own checks) once per distinct value of each override, except for keys declared ``rebuild=False``
 (a seed: any value in range builds). A scalar given for a per-axis list key is broadcast to every axis.
+A single run (no ``-m``) is checked by :func:`check_composed` on the config the CLI composed to run it.
 """
 
 from __future__ import annotations
@@ -446,6 +447,8 @@ def check_run(overrides: list[str], multirun: bool, *, progress: bool = True) ->
             finally:
                 if bar:
                     bar.close(ok)
+    except UsageError:
+        raise  # already the one line (a sweep given without -m)
     except ConfigError as err:
         raise UsageError(str(err)) from err
     except (HydraException, OmegaConfBaseException, ValueError) as err:
@@ -457,9 +460,53 @@ def check_run(overrides: list[str], multirun: bool, *, progress: bool = True) ->
     return overrides, n_jobs
 
 
+def check_composed(overrides: list[str], compose) -> tuple[list[str], object]:
+    """Validate the one job of ``fsmc-lab run OVERRIDES`` (no ``-m``) on the config it will run with.
+
+    ``compose(overrides)`` composes that config (the CLI's: Hydra's own composition, hydra node included,
+    which the job is then launched with), once when nothing needs rewriting. Returns the overrides (per-axis
+    scalars broadcast, :func:`broadcast_scalars`) and the composed config. On any problem the job is checked
+    again by :func:`check_run`, which raises the :class:`UsageError` a sweep of that job would (the same one
+    line, with its hints); a scalar for a per-axis key, which OmegaConf refuses to compose, is broadcast there
+    and the job composed again.
+    """
+    from hydra.core.global_hydra import GlobalHydra
+    from hydra.errors import HydraException
+    from omegaconf.errors import OmegaConfBaseException
+
+    from fsmc_lab.config import ConfigError, build, plain
+
+    parser = _Parser()
+    try:
+        parser.many(overrides)
+        sweep_hint(overrides, parser)
+        cfg = compose(overrides)
+        broadcast = broadcast_scalars(overrides, cfg, parser)
+        if broadcast != overrides:
+            overrides, cfg = broadcast, compose(broadcast)
+        build(plain(cfg))
+        return overrides, cfg
+    except UsageError:
+        raise
+    except Exception as err:  # noqa: BLE001 — named below by the sweep's check, or as it is
+        problem = err
+    GlobalHydra.instance().clear()  # check_run composes through its own Hydra instance
+    checked, _ = check_run(overrides, False, progress=False)
+    if checked != overrides:  # broadcast: composes now
+        return check_composed(checked, compose)
+    if isinstance(problem, ConfigError):
+        raise UsageError(str(problem)) from problem
+    if isinstance(problem, (HydraException, OmegaConfBaseException, ValueError)):
+        raise UsageError(explain(problem)) from problem
+    detail = str(problem).splitlines()[0] if str(problem) else ""
+    raise UsageError(f"could not validate the overrides {' '.join(overrides)}: {type(problem).__name__}: "
+                     f"{detail}") from problem
+
+
 def _rebuilds(cfg, key: str) -> bool:
     spec = key_spec(cfg, key)
     return spec is None or spec.rebuild
 
 
-__all__ = ["CONF_DIR", "UsageError", "broadcast_scalars", "check_run", "explain", "group_options", "key_spec"]
+__all__ = ["CONF_DIR", "UsageError", "broadcast_scalars", "check_composed", "check_run", "explain", "group_options",
+           "key_spec"]
