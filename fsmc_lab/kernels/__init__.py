@@ -11,6 +11,9 @@ topic, each kernel beside the name of the readable Python it reproduces (the ref
   drives them around ``pinocchio.aba`` — :class:`fsmc_lab.sim.Plant`, :func:`fsmc_lab.sim.rk4_step`;
 - :mod:`~fsmc_lab.kernels.laws`: the sliding-mode family's law per sample (smc, fsmc1, fsmc2) —
   :mod:`fsmc_lab.controllers.sliding_mode`, :mod:`fsmc_lab.fuzzy`;
+- :mod:`~fsmc_lab.kernels.adaptive`: the decentralized adaptive fuzzy compensator and the afhc / afcf laws per
+  sample — :mod:`fsmc_lab.controllers.fuzzy_compensator`, :mod:`fsmc_lab.controllers.afhc`,
+  :mod:`fsmc_lab.controllers.afcf`;
 - :mod:`~fsmc_lab.kernels.references`: every task's reference per sample (plane, circle, tilted plane, the
   ellipse's contour tracking) — the tasks' ``update_reference`` (:mod:`fsmc_lab.tasks`).
 
