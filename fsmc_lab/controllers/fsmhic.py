@@ -382,6 +382,12 @@ class FsmhicController:
             self.sliding_damping = None
 
     # ------------------------------------------------------------------ the law
+    def compiled_step(self):
+        """This law on the kernels (:mod:`fsmc_lab.kernels.fsmhic`, same signature as :meth:`step`), or None."""
+        from fsmc_lab.kernels.fsmhic import compiled_law
+
+        return compiled_law(self)
+
     def step(self, t, q, qd, force, ref) -> np.ndarray:
         task, g, m = self.task, self.gains, self.m
         task.evaluate(q, qd, ref)
