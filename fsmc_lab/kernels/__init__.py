@@ -9,8 +9,12 @@ topic, each kernel beside the name of the readable Python it reproduces (the ref
 - :mod:`~fsmc_lab.kernels.friction`: joint friction — :meth:`fsmc_lab.robots.robot.Robot.friction_torque`;
 - :mod:`~fsmc_lab.kernels.plant`: torque sum, RK4 stage arithmetic and the plant that
   drives them around ``pinocchio.aba`` — :class:`fsmc_lab.sim.Plant`, :func:`fsmc_lab.sim.rk4_step`;
-- :mod:`~fsmc_lab.kernels.laws`: the sliding-mode family's law per sample (smc, fsmc1, fsmc2) —
+- :mod:`~fsmc_lab.kernels.task_space`: the nominal model's task coordinates (position, tilt, rotation vector)
+  and torque map every task-space law shares — :class:`fsmc_lab.controllers.base.TaskSpaceModel`;
+- :mod:`~fsmc_lab.kernels.laws`: the sliding-mode family's law per sample (smc, fsmc1, fsmc2) on every robot —
   :mod:`fsmc_lab.controllers.sliding_mode`, :mod:`fsmc_lab.fuzzy`;
+- :mod:`~fsmc_lab.kernels.baselines`: the ``hybrid_pi`` and ``impedance`` laws per sample —
+  :mod:`fsmc_lab.controllers.baselines`;
 - :mod:`~fsmc_lab.kernels.adaptive`: the decentralized adaptive fuzzy compensator and the afhc / afcf laws per
   sample — :mod:`fsmc_lab.controllers.fuzzy_compensator`, :mod:`fsmc_lab.controllers.afhc`,
   :mod:`fsmc_lab.controllers.afcf`;
