@@ -5,6 +5,9 @@ Bit for bit where the kernel does the reference's scalar arithmetic in the same 
 products f_s = Θᵀξ, the dead zone, the update Θ += Tγ s_Δ ξ, the slope projection and ∂f_s/∂s. The laws agree
 to rounding only: the reference's 3-vector dot products, frame rotations, J q̇, the tilt rows UᵀJ_ω and Jᵀf go
 through BLAS (fused multiply-adds, reordered sums), the kernels' through hand loops — a few ulps per sample.
+The 10 ms slope bounds and loop figure use another algorithm than numpy's (Ĥ⁻¹ from a Cholesky factor of M̂,
+the eigenvalue of a symmetric similar matrix by Jacobi rotations, against numpy's inv, solve and eig):
+equal to ~1e-11 relative or better.
 Whole runs: afhc on the circle and afcf on the ellipse do not chatter in their first 0.25 s (loop figure
 below 1, under the zero-order-hold limit 2), so those ulps stay ulps through the adaptation (Θ, k̂_e integrate
 them): force and torque series and the learned Θ within 1e-9 relative to their largest value. afhc on the
@@ -139,6 +142,75 @@ def test_compensator_s_slopes_kernel_equals_python_bit_for_bit():
         assert np.array_equal(out, expected)
         flat += int(np.count_nonzero(expected == 0.0))
     assert flat > 100  # inputs beyond the s universe: flat
+
+
+# ------------------------------------------------------------------------------------------- 10 ms sampling
+def _spd(rng, m: int) -> np.ndarray:
+    a = rng.normal(size=(m, m)) * rng.uniform(0.1, 10.0, m)
+    return a @ a.T + 0.1 * np.eye(m)
+
+
+def _rotation(rng) -> np.ndarray:
+    q, r = np.linalg.qr(rng.normal(size=(3, 3)))
+    return q * np.sign(np.diag(r))
+
+
+def test_largest_mode_equals_numpy_eig_of_the_loop_matrix():
+    """λ_max(Ĥ⁻¹D) and its eigenvector's largest component, Ĥ⁻¹ positive definite, D symmetric (negative
+    learned slopes included): to ~1e-14, where numpy's eig (LAPACK dgeev) is the reference."""
+    rng = np.random.default_rng(15)
+    for _ in range(300):
+        inverse, damping = _spd(rng, 5), rng.normal(0.0, 1.0, (5, 5))
+        damping = damping + damping.T
+        values, vectors = np.linalg.eig(inverse @ damping)
+        worst = int(np.argmax(values.real))
+        vec = np.empty(5)
+        got = ka.largest_mode(inverse, damping, vec)
+        assert abs(values[worst].imag) <= 1e-9 * abs(values).max()  # real, as the similarity says
+        assert got == pytest.approx(values[worst].real, rel=1e-11, abs=1e-12 * abs(values).max())
+        assert int(np.argmax(np.abs(vec))) == int(np.argmax(np.abs(vectors[:, worst])))
+
+
+def test_task_inertia_inverse_equals_inverse_of_the_controllers_task_inertia():
+    rng = np.random.default_rng(16)
+    robot, task, uncertainty, controller, _ = _pair("afhc", "circle")
+    space = ka.CompiledTaskSpace(controller.model)
+    ref = task.new_reference(uncertainty)
+    q0, _ = task.initial_state(robot)
+    for k in range(50):
+        q, qd = q0 + rng.normal(0.0, 0.05, 5), rng.normal(0.0, 0.1, 5)
+        task.update_reference(ref, 0.01 * k)
+        space.evaluate(q, qd, ref)
+        mass = ka.pin.crba(space.model, space.data, q)
+        got = np.empty((5, 5))
+        ka.task_inertia_inverse(space.state, mass, ref.frame, got)
+        expected = np.linalg.inv(controller._sampling_inertia(q, qd, ref.frame))
+        np.testing.assert_allclose(got, expected, rtol=0, atol=1e-12 * np.abs(expected).max())
+
+
+@pytest.mark.parametrize("mode", ["axis", "coupled"])
+@pytest.mark.parametrize("world", [False, True], ids=["task_axes", "world_axes"])
+def test_slope_bounds_kernel_equals_sampling_slope_bounds(mode, world):
+    """The bounds in the compensator's axes P (afcf world: R_t on the position block), against
+    sampling_slope_bounds(P Ĥ_t Pᵀ, diag(P diag(base) Pᵀ)) as afcf calls it."""
+    from fsmc_lab.controllers.fuzzy_compensator import sampling_slope_bounds
+
+    rng = np.random.default_rng(17)
+    work = np.zeros((ka.ROWS, 20))
+    work[ka.SETTINGS, ka.PERIOD], work[ka.SETTINGS, ka.FRACTION] = PERIOD, 0.7
+    work[ka.SETTINGS, ka.SLOPE_BOUND], work[ka.SETTINGS, ka.WORLD] = ka.SLOPE_BOUND_MODES[mode], world
+    tables = np.zeros((5, 4, 21))
+    for _ in range(100):
+        inertia, frame = _spd(rng, 5), _rotation(rng)
+        base = rng.uniform(0.0, 3000.0, 5)
+        axes = ka.compensator_axes(work, frame, 5)
+        assert np.array_equal(axes[:3, :3], frame if world else np.eye(3))
+        ka.slope_bounds_at(work, tables, np.linalg.inv(inertia), axes, base)
+        expected = sampling_slope_bounds(axes @ inertia @ axes.T, np.diag(axes @ np.diag(base) @ axes.T), PERIOD, 0.7,
+                                         coupled=mode == "coupled")
+        np.testing.assert_allclose(tables[:, ka.AXIS, ka.SLOPE_MAX], expected, rtol=1e-10,
+                                   atol=1e-10 * np.abs(expected).max())
+        assert (tables[:, ka.AXIS, ka.BOUNDED] == 1.0).all()
 
 
 # ------------------------------------------------------------------------------------------- the laws

@@ -16,12 +16,17 @@ The compensator is packed in two arrays: ``theta`` (m, n_s, n_x) — the compens
 CORES_X, CORES_S, STEPS_S (the cores' differences, as the tables keep them) and AXIS (γ_j, α_j, β_j, the slope
 bound and whether it is in force). The task coordinates are :mod:`fsmc_lab.kernels.task_space`'s.
 
-What stays in Python (:class:`CompiledAdaptiveLaw`): every 10 ms, the slope bounds and the loop figure
-(eigenvalues of T Ĥ_t⁻¹ D, numpy's LAPACK; computed once per such sample and shared by both) and ‖Θ_j‖.
+Every 10 ms the kernel also bounds the learned slopes (before the update) and computes the loop figure
+T λ_max(Ĥ_t⁻¹ D) and ‖Θ_j‖ (after it), as the controllers' ``_slope_bounds`` / ``_log_sampling`` do with
+numpy: Ĥ_t⁻¹ = R_tᵀ J M̂⁻¹ Jᵀ R_t from Pinocchio's ``crba`` (the one Pinocchio call of such a sample), and,
+because Ĥ_t⁻¹ = C Cᵀ is positive definite and D symmetric, λ_max(Ĥ⁻¹ D) is the largest eigenvalue of the
+symmetric Cᵀ D C (:func:`largest_mode`, cyclic Jacobi) — numba's ``np.linalg`` would need SciPy.
 
 Equal to the reference to rounding: the compensator (locate, basis products, dead zone, update,
 projection, ∂f_s/∂s) and the estimation are the reference's scalar arithmetic in the same order, bit for
-bit; the 3-vector dot products, the frame rotations and Jᵀ f are hand loops where numpy calls BLAS.
+bit; the 3-vector dot products, the frame rotations and Jᵀ f are hand loops where numpy calls BLAS; the
+10 ms inertia, bounds and figure are computed another way than numpy's inv/solve/eig (LAPACK), equal to
+~1e-14 relative (``tests/test_kernels_adaptive.py``).
 """
 
 from __future__ import annotations
@@ -29,11 +34,13 @@ from __future__ import annotations
 import math
 
 import numpy as np
+import pinocchio as pin
 from numba import njit
 
 from fsmc_lab.kernels.laws import fuzzy_locate
 from fsmc_lab.kernels.task_space import (
     ED,
+    JAC,
     XDOT,
     CompiledTaskSpace,
     jacobian_transpose_wrench,
@@ -53,8 +60,11 @@ S, F, XC, SC, FS, SLOPES = 5, 6, 7, 8, 9, 10
 LOCATED = 11  # four rows: i, k, w_x, w_s of the last evaluation per axis
 TAU, SIGNALS, ZEROS = 15, 16, 17
 ROWS = 18
-#: Columns of the SETTINGS row.
-PERIOD, GAMMA_KE, GAMMA_XI, KE_MIN, XD_RATE_ADAPTIVE, STIFFNESS_DAMPING, HAS_COMPENSATOR, GRAVITY, WORLD = range(9)
+#: Columns of the SETTINGS row (SLOPE_BOUND: 0 none, 1 axis, 2 coupled; THETA_NORMS: where ‖Θ_j‖ start in the
+#: signals).
+(PERIOD, GAMMA_KE, GAMMA_XI, KE_MIN, XD_RATE_ADAPTIVE, STIFFNESS_DAMPING, HAS_COMPENSATOR, GRAVITY, WORLD,
+ SLOPE_BOUND, FRACTION, THETA_NORMS) = range(12)
+SLOPE_BOUND_MODES = {"none": 0, "axis": 1, "coupled": 2}
 #: Columns of the ESTIMATES row (afhc): k̂_e, ξ̂.
 KE_HAT, XI_HAT = 0, 1
 
@@ -182,6 +192,208 @@ def load_slope_bounds(tables: np.ndarray, bounds) -> None:
         tables[:, AXIS, SLOPE_MAX] = bounds
 
 
+# ---------------------------------------------------------------------------------------------- sampling
+@njit(cache=True)
+def cholesky_lower(a, out):
+    """L with L Lᵀ = a (a symmetric positive definite) into ``out``."""
+    n = a.shape[0]
+    for i in range(n):
+        for j in range(i + 1):
+            acc = a[i, j]
+            for k in range(j):
+                acc -= out[i, k] * out[j, k]
+            out[i, j] = math.sqrt(acc) if i == j else acc / out[j, j]
+        for j in range(i + 1, n):
+            out[i, j] = 0.0
+
+
+@njit(cache=True)
+def symmetric_largest_eigenpair(a, vec):
+    """λ_max of a small symmetric matrix and a unit eigenvector into ``vec`` (cyclic Jacobi rotations)."""
+    n = a.shape[0]
+    s = a.copy()
+    v = np.eye(n)
+    for _ in range(60):
+        off, scale = 0.0, 0.0
+        for p in range(n):
+            scale += s[p, p] * s[p, p]
+            for q in range(p + 1, n):
+                off += s[p, q] * s[p, q]
+        if off <= 1e-36 * scale:
+            break
+        for p in range(n - 1):
+            for q in range(p + 1, n):
+                if s[p, q] == 0.0:
+                    continue
+                theta = (s[q, q] - s[p, p]) / (2.0 * s[p, q])
+                t = 1.0 / (abs(theta) + math.sqrt(theta * theta + 1.0))
+                t = t if theta >= 0.0 else -t
+                c = 1.0 / math.sqrt(t * t + 1.0)
+                sn = t * c
+                for k in range(n):  # s ← s G, v ← v G, then s ← Gᵀ s (G the rotation in the (p, q) plane)
+                    skp, skq = s[k, p], s[k, q]
+                    s[k, p], s[k, q] = c * skp - sn * skq, sn * skp + c * skq
+                    vkp, vkq = v[k, p], v[k, q]
+                    v[k, p], v[k, q] = c * vkp - sn * vkq, sn * vkp + c * vkq
+                for k in range(n):
+                    spk, sqk = s[p, k], s[q, k]
+                    s[p, k], s[q, k] = c * spk - sn * sqk, sn * spk + c * sqk
+    best = 0
+    for k in range(1, n):
+        if s[k, k] > s[best, best]:
+            best = k
+    for k in range(n):
+        vec[k] = v[k, best]
+    return s[best, best]
+
+
+@njit(cache=True)
+def largest_mode(inverse_inertia, damping, vec):
+    """λ_max of Ĥ⁻¹ D and its eigenvector into ``vec``, for Ĥ⁻¹ = C Cᵀ positive definite and D symmetric:
+    Ĥ⁻¹ D is similar to the symmetric Cᵀ D C (so its eigenvalues are real), v = C w."""
+    m = damping.shape[0]
+    chol = np.empty((m, m))
+    cholesky_lower(inverse_inertia, chol)
+    sym = np.zeros((m, m))
+    for i in range(m):
+        for k in range(m):
+            acc = 0.0
+            for a in range(m):
+                for b in range(m):
+                    acc += chol[a, i] * damping[a, b] * chol[b, k]
+            sym[i, k] = acc
+    w = np.empty(m)
+    value = symmetric_largest_eigenpair(sym, w)
+    for i in range(m):
+        acc = 0.0
+        for k in range(m):
+            acc += chol[i, k] * w[k]
+        vec[i] = acc
+    return value
+
+
+@njit(cache=True)
+def task_inertia_inverse(ts, mass, frame, out):
+    """Ĥ_t⁻¹ = R_tᵀ J M̂⁻¹ Jᵀ R_t (R_t on the position rows): the inverse of the task-frame inertia
+    (AdaptiveFuzzyHybridController._sampling_inertia inverted) from crba's upper triangle and the task
+    Jacobian in ``ts``, with M̂ = L Lᵀ and A = J L⁻ᵀ, Ĥ⁻¹ = A Aᵀ."""
+    m, n = ts.shape[1], mass.shape[0]
+    sym = np.empty((n, n))
+    for i in range(n):
+        for j in range(n):
+            sym[i, j] = mass[min(i, j), max(i, j)]
+    low = np.empty((n, n))
+    cholesky_lower(sym, low)
+    a = np.empty((m, n))
+    for r in range(m):  # L a_rᵀ = J_rᵀ
+        for j in range(n):
+            acc = ts[JAC + r, j]
+            for k in range(j):
+                acc -= low[j, k] * a[r, k]
+            a[r, j] = acc / low[j, j]
+    b = a.copy()
+    for i in range(3):
+        for j in range(n):
+            b[i, j] = frame[0, i] * a[0, j] + frame[1, i] * a[1, j] + frame[2, i] * a[2, j]
+    for i in range(m):
+        for k in range(m):
+            acc = 0.0
+            for j in range(n):
+                acc += b[i, j] * b[k, j]
+            out[i, k] = acc
+
+
+@njit(cache=True)
+def congruence(axes, a, transpose):
+    """P a Pᵀ, or Pᵀ a P with ``transpose`` (hand loops: numba's ``@`` would need SciPy's BLAS)."""
+    m = a.shape[0]
+    out = np.zeros((m, m))
+    for i in range(m):
+        for k in range(m):
+            acc = 0.0
+            for r in range(m):
+                for c in range(m):
+                    if transpose:
+                        acc += axes[r, i] * a[r, c] * axes[c, k]
+                    else:
+                        acc += axes[i, r] * a[r, c] * axes[k, c]
+            out[i, k] = acc
+    return out
+
+
+@njit(cache=True)
+def compensator_axes(work, frame, m):
+    """P: task axes → compensator axes (afcf's world axes: R_t on the position block; else the identity)."""
+    axes = np.eye(m)
+    if work[SETTINGS, WORLD] != 0.0:
+        for r in range(3):
+            for c in range(3):
+                axes[r, c] = frame[r, c]
+    return axes
+
+
+@njit(cache=True)
+def slope_bounds_at(work, tables, inverse_inertia, axes, base):
+    """The slope bounds at this pose into the packed tables (:func:`fsmc_lab.controllers.fuzzy_compensator.
+    sampling_slope_bounds` in the compensator's axes, Ĥ_c⁻¹ = P Ĥ_t⁻¹ Pᵀ, base_c = diag(P diag(base) Pᵀ)):
+    m_j = 1/(Ĥ_c⁻¹)_jj, c = 2·fraction/(T λ_max(Ĥ_c⁻¹ diag(m))) (coupled) or 2·fraction/T (axis),
+    bound_j = max(c m_j − base_j, 0)."""
+    m = base.shape[0]
+    inverse_c = congruence(axes, inverse_inertia, False)
+    mass = np.empty(m)
+    for j in range(m):
+        mass[j] = 1.0 / inverse_c[j, j]
+    spread = 1.0
+    if work[SETTINGS, SLOPE_BOUND] == 2.0:
+        spread = largest_mode(inverse_c, np.diag(mass), np.empty(m))
+    rate = 2.0 * work[SETTINGS, FRACTION] / (work[SETTINGS, PERIOD] * spread)
+    for j in range(m):
+        base_c = 0.0
+        for k in range(m):
+            base_c += axes[j, k] * axes[j, k] * base[k]
+        tables[j, AXIS, SLOPE_MAX] = max(rate * mass[j] - base_c, 0.0)
+        tables[j, AXIS, BOUNDED] = 1.0
+
+
+@njit(cache=True)
+def sampling_figure(work, theta, inverse_inertia, axes, base, slopes):
+    """Every 10 ms after the update: zoh_figure = T λ_max(Ĥ_t⁻¹ D), D = diag(base) + Pᵀ diag(∂f_s/∂s) P, and
+    zoh_axis, the task axis of that mode (the controllers' sampling_figure_at, docs/sampling.md#the-loop-figure),
+    and ‖Θ_j‖ (Frobenius) into the signals."""
+    m = base.shape[0]
+    damping = congruence(axes, np.diag(slopes[:m]), True)
+    for j in range(m):
+        damping[j, j] += base[j]
+    vec = np.empty(m)
+    figure = work[SETTINGS, PERIOD] * largest_mode(inverse_inertia, damping, vec)
+    axis = 0
+    for j in range(1, m):
+        if abs(vec[j]) > abs(vec[axis]):
+            axis = j
+    sig = work[SIGNALS]
+    n_signals = int(work[SETTINGS, THETA_NORMS]) + m + 2
+    sig[n_signals - 1], sig[n_signals - 2] = figure, axis
+    if work[SETTINGS, HAS_COMPENSATOR] != 0.0:
+        start = int(work[SETTINGS, THETA_NORMS])
+        for j in range(m):
+            acc = 0.0
+            for r in range(theta.shape[1]):
+                for c in range(theta.shape[2]):
+                    acc += theta[j, r, c] * theta[j, r, c]
+            sig[start + j] = math.sqrt(acc)
+
+
+@njit(cache=True)
+def sampling_setup(work, ts, mass, frame, m, ke):
+    """(Ĥ_t⁻¹, P, base) of a 10 ms sample: base = K, plus k̂_e/λ1 on the normal axis with the stiffness damping."""
+    inverse_inertia = np.empty((m, m))
+    task_inertia_inverse(ts, mass, frame, inverse_inertia)
+    base = work[K, :m].copy()
+    if work[SETTINGS, STIFFNESS_DAMPING] != 0.0:
+        base[0] += ke / work[LAM, 0]
+    return inverse_inertia, compensator_axes(work, frame, m), base
+
+
 # ---------------------------------------------------------------------------------------------- the laws
 @njit(cache=True)
 def task_coordinates(work, ts, jac6, p, rot, qd, x_d, v_d, frame, rot_d, w_d):
@@ -231,10 +443,12 @@ def stiffness_surface_estimation(work, x_c1, f_c1):
 
 @njit(cache=True)
 def afhc_sample(work, theta, tables, ts, jac6, p, rot, qd, force, x_d, v_d, frame, rot_d, w_d, surface_point,
-                gravity, f_d, df_d, stride):
+                gravity, mass, f_d, df_d, stride):
     """One afhc sample (AdaptiveFuzzyHybridController.step between its Pinocchio calls and its 10 ms
     figure): estimation, virtual desired position x̂_d1 = (f_d + ξ̂)/k̂_e and its rate, s, f = K s + f_d +
-    (k̂_e/λ1) ė_1 + f_s, the compensator update, τ = J_cᵀ f, the signals (HF95 eqs. 4–10, 13, 24, 33, 35)."""
+    (k̂_e/λ1) ė_1 + f_s, the compensator update, τ = J_cᵀ f, the signals (HF95 eqs. 4–10, 13, 24, 33, 35).
+    On a 10 ms ``stride`` sample also the slope bounds (before the update) and the loop figure and ‖Θ_j‖
+    (after it), from ``mass`` = crba of the controller's model at q."""
     m, n = ts.shape[1], qd.shape[0]
     settings = work[SETTINGS]
     task_coordinates(work, ts, jac6, p, rot, qd, x_d, v_d, frame, rot_d, w_d)
@@ -259,6 +473,10 @@ def afhc_sample(work, theta, tables, ts, jac6, p, rot, qd, force, x_d, v_d, fram
         f[0] += ke_hat / work[LAM, 0] * (-ed[0])
 
     has_compensator = settings[HAS_COMPENSATOR] != 0.0
+    if stride:
+        inverse_inertia, axes, base = sampling_setup(work, ts, mass, frame, m, ke_hat)
+        if has_compensator and settings[SLOPE_BOUND] != 0.0:
+            slope_bounds_at(work, tables, inverse_inertia, axes, base)
     if has_compensator:
         x_c, s = work[XC], work[S]
         x_c[0] = x_c1
@@ -285,14 +503,17 @@ def afhc_sample(work, theta, tables, ts, jac6, p, rot, qd, force, x_d, v_d, fram
             compensator_s_slopes(theta, tables, work[XC], work[S], work[SLOPES])
         else:
             work[SLOPES, :m] = 0.0
+        base[0] = work[K, 0] + ke_next / work[LAM, 0] if settings[STIFFNESS_DAMPING] != 0.0 else work[K, 0]
+        sampling_figure(work, theta, inverse_inertia, axes, base, work[SLOPES])
 
 
 @njit(cache=True)
 def afcf_sample(work, theta, tables, ts, jac6, p, rot, qd, x_d, v_d, frame, rot_d, w_d, surface_point, gravity,
-                f_d, ke_nominal, stride):
+                mass, f_d, ke_nominal, stride):
     """One afcf sample (AdaptiveFuzzyContourController.step between its Pinocchio calls and its 10 ms
     figure): s, F = K s + f_d n1 + (k̂_e/λ1) ė_1 n1 + f_s on the world (R f_s) or moving-frame axes, the
-    compensator update, τ = Jᵀ F (+ ĝ), the signals (HF96 eqs. 13–22). Tilt axes of the 5-DOF arm only."""
+    compensator update, τ = Jᵀ F (+ ĝ), the signals (HF96 eqs. 13–22). Tilt axes of the 5-DOF arm only.
+    ``stride``: the 10 ms slope bounds and loop figure, as in :func:`afhc_sample`."""
     m, n = ts.shape[1], qd.shape[0]
     settings = work[SETTINGS]
     task_coordinates(work, ts, jac6, p, rot, qd, x_d, v_d, frame, rot_d, w_d)
@@ -304,6 +525,10 @@ def afcf_sample(work, theta, tables, ts, jac6, p, rot, qd, x_d, v_d, frame, rot_
         f[0] += ke_nominal / work[LAM, 0] * (-ed[0])
     has_compensator = settings[HAS_COMPENSATOR] != 0.0
     world = settings[WORLD] != 0.0
+    if stride:
+        inverse_inertia, axes, base = sampling_setup(work, ts, mass, frame, m, ke_nominal)
+        if has_compensator and settings[SLOPE_BOUND] != 0.0:
+            slope_bounds_at(work, tables, inverse_inertia, axes, base)
     if has_compensator:
         x_c, s_c, f_s = work[XC], work[SC], work[FS]
         if world:  # x_c = x_p − origin, s_c = R_t s (world axes)
@@ -341,6 +566,7 @@ def afcf_sample(work, theta, tables, ts, jac6, p, rot, qd, x_d, v_d, frame, rot_
             compensator_s_slopes(theta, tables, work[XC], work[SC], work[SLOPES])
         else:
             work[SLOPES, :m] = 0.0
+        sampling_figure(work, theta, inverse_inertia, axes, base, work[SLOPES])
 
 
 # ---------------------------------------------------------------------------------------------- Python side
@@ -351,9 +577,8 @@ class CompiledAdaptiveLaw:
     The controller stays the owner of its state: Θ is the compensator's array (the kernel learns into it),
     and ``signals``, ``task.e``/``task.ed``, the compensator's ``output`` and the controller's work vectors
     are rebound to views of the kernel's arrays. k̂_e and ξ̂ are copied back to the controller after every
-    sample, and read from it on the first sample after :meth:`reset` (``_steps == 0``), together with the
-    slope bounds. Every 10 ms the Python computes the slope bounds (before the update, as the reference)
-    and the loop figure and ‖Θ_j‖ (after it), from one task-frame inertia.
+    sample, and read from it on the first sample after its ``reset()`` (``_steps == 0``), together with the
+    slope bounds; the bounds the kernel sets every 10 ms are copied to the compensator's tables.
     """
 
     def __init__(self, controller) -> None:
@@ -373,6 +598,9 @@ class CompiledAdaptiveLaw:
         settings[STIFFNESS_DAMPING] = controller.stiffness_damping
         settings[HAS_COMPENSATOR] = comp is not None
         settings[GRAVITY] = controller.gravity_compensation
+        settings[SLOPE_BOUND] = SLOPE_BOUND_MODES[controller.slope_bound]
+        settings[FRACTION] = controller.slope_bound_fraction
+        settings[THETA_NORMS] = n_signals - 2 - m
         if self.afhc:
             settings[GAMMA_KE], settings[GAMMA_XI] = controller.gamma_ke, controller.gamma_xi
             settings[KE_MIN] = controller.ke_min
@@ -381,6 +609,7 @@ class CompiledAdaptiveLaw:
             settings[WORLD] = controller.world
             work[ORIGIN, :3] = controller.origin
         self._no_gravity = np.zeros(self.n)
+        self._mass = np.eye(self.n)  # crba at the last 10 ms sample
         self.tau = work[TAU, :self.n]
         # The controller's state and logged vectors, as views of the kernel's arrays (values kept).
         views = [("signals", work[SIGNALS, :n_signals]), ("_s", work[S, :m]), ("_force", work[F, :m]),
@@ -409,27 +638,22 @@ class CompiledAdaptiveLaw:
         if ctl._steps == 0 or not self._loaded:
             self._load_state(ref)
         stride = ctl._steps % self.stride == 0
-        frame = ref.frame
-        inertia = None
-        if stride:  # every 10 ms, before the update: the slope bounds from the pose (the reference's order)
-            inertia = ctl._sampling_inertia(q, qd, frame)
-            if self.bounded:
-                bounds = ctl._slope_bounds(inertia, ref)
-                self.compensator.set_slope_bounds(bounds)
-                load_slope_bounds(self.tables, bounds)
-        gravity = ctl.model.gravity(q) if ctl.gravity_compensation else self._no_gravity
+        frame, model, data = ref.frame, space.model, space.data
+        if stride:  # every 10 ms: the slope bounds and the loop figure need the model's inertia
+            self._mass = pin.crba(model, data, q)
+        gravity = pin.computeGeneralizedGravity(model, data, q) if ctl.gravity_compensation else self._no_gravity
         jac6 = space.jacobian(q)
         if self.afhc:
             afhc_sample(work, self.theta, self.tables, space.state, jac6, space.position, space.rotation, qd, force,
                         ref.position, ref.velocity, frame, ref.rotation, ref.angular_velocity, ref.surface_point,
-                        gravity, ref.force, ref.force_rate, stride)
+                        gravity, self._mass, ref.force, ref.force_rate, stride)
             ctl.ke_hat, ctl.xi_hat = work[ESTIMATES, :2].tolist()
         else:
             afcf_sample(work, self.theta, self.tables, space.state, jac6, space.position, space.rotation, qd,
                         ref.position, ref.velocity, frame, ref.rotation, ref.angular_velocity, ref.surface_point,
-                        gravity, ref.force, ref.ke_nominal, stride)
-        if stride:
-            ctl._log_sampling(work[SLOPES, :self.m], inertia, ref)  # ‖Θ_j‖ and the loop figure, after it
+                        gravity, self._mass, ref.force, ref.ke_nominal, stride)
+        if stride and self.bounded:  # the bounds in force, readable from Python (run_metrics)
+            self.compensator.set_slope_bounds(self.tables[:, AXIS, SLOPE_MAX])
         ctl._steps += 1
         return self.tau
 
