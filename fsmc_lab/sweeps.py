@@ -118,16 +118,24 @@ _WARM_KEYS = {"n_jobs"}
 _WARMING: list = []
 
 
-def warm_worker() -> int:
+def warm_worker(main_pid: int) -> int:
     """In a worker: import :data:`WORKER_MODULES` and run the first case of :mod:`fsmc_lab.kernels.warm`
     for 5 ms simulated (nothing written): that loads numba's own registries and the plant kernels from the
     cache, about half a second of CPU a process pays on its first fast run whatever the controller (each
-    law's kernel then loads in a few tens of milliseconds). Returns the worker's pid."""
+    law's kernel then loads in a few tens of milliseconds). Returns the worker's pid.
+
+    The worker was started before the CLI named its main process in the environment
+    (``FSMC_LAB_MAIN_PID``): it is set here, and the worker ends with ``main_pid`` from now on
+    (:func:`fsmc_lab.cli.exit_with_parent`), even if that process is killed while it validates."""
     import importlib
     import os
 
     for name in WORKER_MODULES:
         importlib.import_module(name)
+    from fsmc_lab.cli import MAIN_PID_ENV, exit_with_parent
+
+    os.environ[MAIN_PID_ENV] = str(main_pid)
+    exit_with_parent()
     from fsmc_lab.controllers import make_controller
     from fsmc_lab.kernels.warm import CASES
     from fsmc_lab.robots import load_robot
@@ -187,7 +195,7 @@ def start_workers(overrides: list[str]) -> None:
         try:
             parallel(delayed(os.getpid)() for _ in range(workers))  # the workers are up, loky's exit hook set
             threading._register_atexit(_stop_unclaimed_workers)  # noqa: SLF001 — runs before loky's (LIFO)
-            parallel(delayed(warm_worker)() for _ in range(workers))
+            parallel(delayed(warm_worker)(os.getpid()) for _ in range(workers))
         except Exception:  # noqa: BLE001 — an early start that fails only loses its head start
             pass
 
@@ -214,9 +222,50 @@ def _stop_unclaimed_workers() -> None:
         executor.shutdown(wait=False, kill_workers=True)
 
 
+def keep_worker_plugins() -> None:
+    """In a launcher's worker process: keep one Hydra ``Plugins`` registry for all the jobs it runs.
+
+    Hydra's joblib launcher hands each job the main process's singletons without the plugin registry, and
+    ``Singleton.set_state`` rebuilds it by scanning every installed Hydra plugin again: about 40 ms of each
+    job's CPU, 10 % of a short job. The main process of a sweep run in-process (basic launcher, one
+    joblib worker) builds it once; with this, so does each worker: the first job's scan is kept and set
+    back after each job's state. The installed plugins do not change while a sweep runs. Idempotent.
+    """
+    from hydra.core.singleton import Singleton
+
+    if getattr(Singleton.set_state, "keeps_plugins", False):
+        return
+    set_state = Singleton.set_state
+
+    def set_state_keeping_plugins(state) -> None:
+        from copy import deepcopy
+
+        from hydra.core.plugins import Plugins
+        from omegaconf.basecontainer import BaseContainer
+
+        plugins = Singleton._instances.get(Plugins)  # noqa: SLF001
+        if plugins is None or Plugins in state["instances"]:
+            set_state(state)
+            return
+        Singleton._instances = {**state["instances"], Plugins: plugins}  # noqa: SLF001
+        BaseContainer._resolvers = deepcopy(state["omegaconf_resolvers"])  # noqa: SLF001 — as set_state does
+
+    set_state_keeping_plugins.keeps_plugins = True
+    Singleton.set_state = staticmethod(set_state_keeping_plugins)
+
+
 class SweepOutcome(Callback):
     """Hydra callback (main process): records which jobs of the sweep failed, for the exit code, and lets
-    the workers :func:`start_workers` started finish their imports before the launcher takes them."""
+    the workers :func:`start_workers` started finish their imports before the launcher takes them.
+
+    Launchers pickle the callbacks with every job: unpickled in a worker, before the job's Hydra state is
+    set, it calls :func:`keep_worker_plugins` there."""
+
+    def __getstate__(self) -> dict:
+        return {"pickled": True}  # not empty: pickle calls __setstate__ only with a state
+
+    def __setstate__(self, state: dict) -> None:
+        keep_worker_plugins()
 
     def on_multirun_start(self, config, **kwargs) -> None:
         wait_for_workers()

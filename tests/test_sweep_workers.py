@@ -43,3 +43,36 @@ print(json.dumps([code, early, sorted(loky._executor._processes)]))
     assert code in (0, None) and len(early) == 2 and used == early
     for job in range(3):
         assert json.loads((tmp_path / "sweep" / str(job) / "metrics.json").read_text())["status"] == "ok"
+
+
+def test_a_worker_keeps_its_plugin_registry_and_takes_every_other_singleton_from_the_job(monkeypatch):
+    from hydra.core.config_store import ConfigStore
+    from hydra.core.plugins import Plugins
+    from hydra.core.singleton import Singleton
+
+    monkeypatch.setattr(Singleton, "set_state", Singleton.set_state)  # restored after the test
+    monkeypatch.setattr(Singleton, "_instances", dict(Singleton._instances))
+    Plugins.instance()
+    sweeps.keep_worker_plugins()
+    sweeps.keep_worker_plugins()  # idempotent: one wrapper
+    plugins = Plugins.instance()
+    for _ in range(2):  # two jobs' states, as the joblib launcher hands them to a worker
+        state = Singleton.get_state()
+        assert Plugins not in state["instances"]
+        Singleton.set_state(state)
+        assert Plugins.instance() is plugins
+        assert ConfigStore.instance() is state["instances"][ConfigStore]
+    assert "hydra_plugins.fsmc_lab_sweeper.validated_sweeper.ValidatedSweeper" in plugins.class_name_to_class
+
+
+def test_the_outcome_callback_unpickled_keeps_the_plugins():
+    import pickle
+
+    from hydra.core.singleton import Singleton
+
+    before = Singleton.__dict__["set_state"]
+    try:
+        pickle.loads(pickle.dumps(sweeps.SweepOutcome()))
+        assert getattr(Singleton.set_state, "keeps_plugins", False)
+    finally:
+        Singleton.set_state = before
