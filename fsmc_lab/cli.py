@@ -2,7 +2,8 @@
 
 ``fsmc-lab run [-m] OVERRIDES...`` sets ``sys.argv`` and calls :func:`hydra_entry`, so every Hydra
 feature works (launchers, ``--cfg job``, ``hydra.run.dir=...``). Before anything runs, every job of the
-run or sweep is composed and validated: bad input is a one-line error with exit code 2.
+run or sweep is composed and validated: bad input is a one-line error with exit code 2. A single run (no
+``-m``, no Hydra flag) is composed once and launched with the config it was validated on (:class:`SingleRun`).
 """
 
 from __future__ import annotations
@@ -334,6 +335,7 @@ def run(ctx: typer.Context,
     _LAST_RUN.clear()
     try:
         if single is not None:
+            _LAST_RUN["single"] = True
             single.launch(cfg)
         else:
             hydra_entry()
@@ -813,6 +815,33 @@ def complete_command_line(arguments: list[str]) -> None:
     hydra_entry()
 
 
+def exit_without_teardown(code: int | str | None) -> None:
+    """End the process as ``sys.exit(code)`` would, without the interpreter's teardown of every module.
+
+    After a single run that teardown (freeing numba's typing and LLVM objects, pandas', Hydra's one by one) costs
+    ≈ 0.3 s of CPU, as much as the simulation. Everything the process promised at exit still happens: the atexit
+    handlers run (the directory lock's release, ``logging.shutdown`` flushing ``fsmc-lab.log``, the weakref
+    finalizers), then stdout and stderr are flushed. Falls back to ``sys.exit`` while another non-daemon thread
+    runs (the interpreter would wait for it).
+    """
+    import atexit
+    import threading
+
+    if any(thread.is_alive() and not thread.daemon for thread in threading.enumerate()
+           if thread is not threading.main_thread()):
+        sys.exit(code)
+    if code is not None and not isinstance(code, int):  # sys.exit("message"): the message, exit status 1
+        print(code, file=sys.stderr)
+        code = 1
+    atexit._run_exitfuncs()
+    for stream in (sys.stdout, sys.stderr):
+        try:
+            stream.flush()
+        except (OSError, ValueError):  # a closed pipe: nothing more can be written to it
+            pass
+    os._exit(code or 0)
+
+
 def main() -> None:
     if len(sys.argv) > 1 and sys.argv[1] in SHELL_COMPLETION_FLAGS:
         complete_command_line(sys.argv[2:])
@@ -820,5 +849,17 @@ def main() -> None:
     app()
 
 
+def entry() -> None:
+    """The ``fsmc-lab`` program (console script, ``python -m fsmc_lab.cli``): :func:`main`, and after a single
+    run the process ends without the interpreter's teardown (:func:`exit_without_teardown`). In-process
+    callers use :func:`main`, which returns."""
+    try:
+        main()
+    except SystemExit as err:  # typer ends every command with one
+        if _LAST_RUN.get("single"):  # a single run, nothing in the background: no need to tear it all down
+            exit_without_teardown(err.code)
+        raise
+
+
 if __name__ == "__main__":
-    main()
+    entry()

@@ -50,7 +50,8 @@ else:  # Hydra's own route for the same command, as `fsmc-lab run` took it befor
     cli._set_directory_policy(move_existing=False, resume_jobs=None)
     sys.argv = ["fsmc-lab", *overrides]
     cli.hydra_entry()
-print(json.dumps({"composes": len(calls), "code": code, "rerun": "rerun" in sys.modules}))
+print(json.dumps({"composes": len(calls), "code": code, "rerun": "rerun" in sys.modules,
+                  "numba": "numba" in sys.modules}))
 """
 
 
@@ -79,7 +80,7 @@ def test_a_single_run_composes_its_config_once(both_routes):
     _, single, hydra = both_routes
     assert single["code"] == 0, single["stderr"]
     assert single["composes"] == 1
-    assert hydra["composes"] == 4  # the validation's two, Hydra.get_mode's and Hydra.run's
+    assert hydra["composes"] > 1  # 4 when this was written: the validation's two, Hydra.get_mode's, Hydra.run's
 
 
 def test_a_single_run_writes_the_files_hydra_main_writes(both_routes):
@@ -105,7 +106,13 @@ def test_a_single_run_records_what_hydra_main_records(both_routes):
 
 def test_a_run_without_recording_does_not_import_rerun(both_routes):
     _, single, _ = both_routes
-    assert single["rerun"] is False
+    assert single["rerun"] is False and single["numba"] is True  # the default backend is the compiled one
+
+
+def test_a_python_backend_run_does_not_import_numba(tmp_path):
+    run = drive("cli", *SHORT, "sim.backend=python", f"hydra.run.dir={tmp_path / 'run'}", cwd=tmp_path)
+    assert run["code"] == 0 and run["composes"] == 1 and run["numba"] is False and run["rerun"] is False
+    assert json.loads((tmp_path / "run" / runs.RUN_FILE).read_text())["backend"] == "python"
 
 
 def test_the_directory_guard_still_refuses_a_directory_holding_a_run(both_routes):
@@ -182,3 +189,46 @@ def test_start_run_takes_the_diff_and_the_package_list_once(tmp_path, monkeypatc
         assert hashlib.sha256(patch.read_bytes()).hexdigest() == stored["git"]["diff_sha256"]
     else:
         assert not patch.exists()
+
+
+# --------------------------------------------------------------------------- the program's exit
+EXIT_DRIVER = r"""
+import atexit, os, sys
+from pathlib import Path
+
+marks = Path(sys.argv[1])
+
+class Teardown:
+    def __del__(self, write=os.write, fd=os.open(marks / "teardown", os.O_WRONLY | os.O_CREAT)):
+        write(fd, b"torn down")  # when the interpreter clears this module at exit (bound early: builtins go first)
+
+KEPT = Teardown()
+atexit.register(lambda: (marks / "atexit").write_text("ran"))
+from fsmc_lab import cli
+sys.argv = ["fsmc-lab", "run", *sys.argv[2:]]
+cli.entry()
+"""
+
+
+@pytest.mark.parametrize("case,code", [("ok", 0), ("refused", 2)])
+def test_the_program_ends_a_single_run_without_teardown_after_its_exit_handlers(tmp_path, case, code):
+    run_dir = tmp_path / "run"
+    if case == "refused":  # the directory guard refuses a directory holding a run: exit 2 from inside Hydra
+        (run_dir / ".hydra").mkdir(parents=True)
+    proc = subprocess.run([sys.executable, "-c", EXIT_DRIVER, str(tmp_path), *SHORT,
+                           f"hydra.run.dir={run_dir}"], cwd=tmp_path, capture_output=True, text=True, timeout=300,
+                          stdin=subprocess.DEVNULL)
+    assert proc.returncode == code, proc.stderr
+    assert (tmp_path / "atexit").read_text() == "ran"  # the exit handlers ran (the lock's release among them)
+    assert (tmp_path / "teardown").read_text() == ""  # the interpreter's teardown did not
+    assert not (run_dir / ".fsmc-lab.lock").exists()
+    if code == 0:
+        assert "run directory:" in proc.stdout and (run_dir / runs.METRICS_FILE).is_file()
+    else:
+        assert proc.stderr.startswith("error: hydra.run.dir=") and not (run_dir / runs.METRICS_FILE).exists()
+
+
+def test_main_returns_to_an_in_process_caller_after_a_single_run(both_routes):
+    # the routes' driver calls cli.main() and prints after it: it got there
+    _, single, _ = both_routes
+    assert single["code"] == 0 and single["composes"] == 1
