@@ -121,6 +121,9 @@ def run_experiments(experiments: list[str], sweeps_root: Path, launcher: str = "
                  f"{row['cpu_s']:.1f} s CPU (this process and its workers)")
         if code != 0:
             raise RuntimeError(f"experiment {experiment} failed with exit code {code}")
+    if echo is not None and len(rows) > 1:
+        echo(f"{len(rows)} experiments: {sum(r['jobs'] for r in rows)} jobs, "
+             f"{sum(r['wall_s'] for r in rows):.1f} s wall, {sum(r['cpu_s'] for r in rows):.1f} s CPU")
     return rows
 
 
@@ -204,6 +207,11 @@ def reproduce_papers(only: list[str] | None = None, launcher: str = "joblib", sw
         rows = run_experiments(selected_experiments(registry, only), sweeps_root, launcher, invoke, echo)
         if timings is not None:
             timings.extend(rows)
+    import time
+
+    from fsmc_lab.progress import tree_cpu_seconds
+
+    wall, cpu = time.perf_counter(), tree_cpu_seconds()
     sections: list[list[str]] = []
     for name, entry in registry.items():
         if only and name not in only:
@@ -220,4 +228,6 @@ def reproduce_papers(only: list[str] | None = None, launcher: str = "joblib", sw
     index = out_dir / "README.md"
     index.parent.mkdir(parents=True, exist_ok=True)
     index.write_text("\n".join(lines).rstrip() + "\n", encoding="utf-8")
+    if echo is not None:
+        echo(f"reports and index: {time.perf_counter() - wall:.1f} s wall, {tree_cpu_seconds() - cpu:.1f} s CPU")
     return index
