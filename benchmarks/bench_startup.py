@@ -2,8 +2,9 @@
 
     python benchmarks/bench_startup.py [--repeat 5] [--cold-repeat 2] [--skip-cold]
 
-Every figure is the best of ``--repeat`` fresh processes, each measured by ``resource.getrusage(RUSAGE_CHILDREN)``
-(user + sys of the finished child; wall beside it), run from a temporary directory:
+Every figure is the best of ``--repeat`` fresh processes (``python -m fsmc_lab.cli``, what the ``fsmc-lab`` script
+runs), each measured by ``resource.getrusage(RUSAGE_CHILDREN)`` (user + sys of the finished child and its own
+children; wall beside it), run from a temporary directory:
 
 - ``fsmc-lab --help``;
 - ``fsmc-lab run record=false hydra.run.dir=TMP`` with the kernel cache warm (``fsmc-lab warmup`` is run
@@ -30,7 +31,8 @@ import tempfile
 import time
 from pathlib import Path
 
-CLI = [shutil.which("fsmc-lab")] if shutil.which("fsmc-lab") else [sys.executable, "-m", "fsmc_lab.cli"]
+#: The program as the console script runs it, without a shell wrapper in front (pyenv's shim costs ≈ 0.05 s).
+CLI = [sys.executable, "-m", "fsmc_lab.cli"]
 RUN = ["run", "record=false"]
 
 
