@@ -278,11 +278,11 @@ def _force_and_torque(result) -> dict:
 @pytest.mark.slow
 @pytest.mark.parametrize(("controller", "task_name", "duration", "law"), [
     ("smc", "plane", 0.3, "compiled"), ("fsmc1", "plane", 0.3, "compiled"), ("fsmc2", "plane", 0.3, "compiled"),
-    ("afhc", "circle", 0.3, "python"), ("fsmhic", "tilted_plane", 0.3, "compiled")])
+    ("afhc", "circle", 0.3, "compiled"), ("fsmhic", "tilted_plane", 0.3, "compiled")])
 def test_fast_backend_run_equals_python_backend_run(controller, task_name, duration, law):
     """Force and torque series within 1e-9 of their largest value: none of these runs chatters (the
     sampling figure K_d T is below the zero-order-hold limit), so the ulps of the BLAS-ordered products do
-    not grow. afhc and fsmhic run their Python law inside the fast plant."""
+    not grow."""
     python, fast = _run(controller, task_name, "python", duration), _run(controller, task_name, "fast", duration)
     assert python.status == fast.status == "ok"
     assert fast.info["backend"] == "fast" and fast.info["law_backend"] == law
