@@ -2,7 +2,8 @@
 
 PD on the sliding vector plus the decentralized adaptive fuzzy compensator of
 :mod:`fsmc_lab.controllers.fuzzy_compensator`, on the moving frame and desired position of the ellipse
-task (HF96 §3).
+task (HF96 §3). With ``sim.backend=fast`` the law runs compiled (:mod:`fsmc_lab.kernels.adaptive`);
+:meth:`AdaptiveFuzzyContourController.step` is its readable reference.
 """
 
 from __future__ import annotations

@@ -49,6 +49,9 @@ tilt γ reduces it (``fsmc_lab/conf/experiment/hsufu1995_tilt.yaml``). The defau
 bounds each table's slope from the sampling rate and the current pose
 (:func:`~fsmc_lab.controllers.fuzzy_compensator.sampling_slope_bounds`), which keeps the figure below
 0.8 × 2; ``slope_bound: none`` is the paper's update. ``zoh_axis`` is the task axis of the fastest mode.
+
+With ``sim.backend=fast`` the law runs compiled (:mod:`fsmc_lab.kernels.adaptive`, :meth:`compiled_step` of
+either controller); the ``step`` methods here are its readable reference.
 """
 
 from __future__ import annotations
