@@ -192,13 +192,17 @@ def start_workers(overrides: list[str]) -> None:
         parallel = Parallel(n_jobs=n_jobs, backend="loky", prefer=conf.prefer, timeout=conf.timeout,
                             pre_dispatch=conf.pre_dispatch, batch_size=1, temp_folder=conf.temp_folder,
                             max_nbytes=conf.max_nbytes, mmap_mode=conf.mmap_mode)
+        threading.Thread(target=_stop_unclaimed_workers_at_exit, daemon=True).start()
+        if _EXITING:  # the command ended (a refusal) before this thread got here
+            return
         try:
-            parallel(delayed(os.getpid)() for _ in range(workers))  # the workers are up, loky's exit hook set
-            threading._register_atexit(_stop_unclaimed_workers)  # noqa: SLF001 — runs before loky's (LIFO)
+            # The first call of a worker: loky measures the worker's memory after it, and restarts a worker
+            # that grows 300 MB past that (a "leak"); the imports must come first.
             parallel(delayed(warm_worker)(os.getpid()) for _ in range(workers))
         except Exception:  # noqa: BLE001 — an early start that fails only loses its head start
             pass
 
+    threading._register_atexit(_stop_unclaimed_workers)  # noqa: SLF001 — before the workers exist
     thread = threading.Thread(target=warm, name="fsmc-lab-start-workers", daemon=True)
     thread.start()
     _WARMING.append(thread)
@@ -210,9 +214,33 @@ def wait_for_workers() -> None:
         _WARMING.pop().join()
 
 
+def _stop_unclaimed_workers_at_exit(timeout_s: float = 30.0) -> None:
+    """Register :func:`_stop_unclaimed_workers` as soon as loky has registered its own exit hook (at its
+    first task): threading's exit hooks run last registered first, so ours runs before loky waits."""
+    import threading
+    import time
+
+    from joblib.externals.loky import process_executor
+
+    deadline = time.monotonic() + timeout_s
+    while not any(getattr(hook, "func", hook) is process_executor._python_exit  # noqa: SLF001 (partials)
+                  for hook in threading._threading_atexits):  # noqa: SLF001
+        if time.monotonic() > deadline:
+            return
+        time.sleep(0.01)
+    try:
+        threading._register_atexit(_stop_unclaimed_workers)  # noqa: SLF001
+    except RuntimeError:  # the interpreter is already shutting down
+        pass
+
+
+_EXITING: list = []
+
+
 def _stop_unclaimed_workers() -> None:
     """At exit, before loky waits for its workers: kill those no sweep took (bad input refused, exit 2),
-    instead of waiting for their imports to end."""
+    instead of waiting for their imports to end; a start not begun yet does not begin."""
+    _EXITING.append(True)
     if not _WARMING:
         return
     from joblib.externals.loky import reusable_executor
