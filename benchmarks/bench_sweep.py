@@ -15,9 +15,10 @@ is lower by the fixed part, which a short sweep cannot hide.
 
 Every figure comes with its **CPU time** (user + system of the whole process tree: the command, its
 workers and their git children, from ``getrusage(RUSAGE_CHILDREN)``) and the load average before and
-after: on a machine others load, wall times and so the wall efficiency move, CPU times much less. CPU
-(1 worker) / CPU (2 workers) is the work the parallel sweep adds (its second worker's start-up); on an
-otherwise idle machine the wall efficiency cannot exceed it.
+after: on a machine others load, wall times and so the wall efficiency move, CPU times less (contention
+still inflates them). CPU (1 worker) / CPU (2 workers) measures the work the parallel sweep adds (starting
+its two worker processes: a 1-worker sweep runs in the main process); on an otherwise idle machine the wall
+efficiency cannot exceed it.
 
 ``--suite`` also times ``fsmc-lab reproduce-papers`` (every paper's experiments; reports and sweeps go to
 a temporary directory, the committed ones are not touched).
