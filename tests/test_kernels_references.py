@@ -217,15 +217,21 @@ def test_ellipse_kernel_after_reset_starts_again_and_without_measurement_runs_th
     assert np.array_equal(ref.position, expected.position) and np.array_equal(ref.frame, expected.frame)
 
 
-def test_ellipse_records_grow_past_their_first_capacity():
-    task = EllipseTask(period=0.6, duration=1.5)
-    task.control_period = 0.5  # room for a few points only
-    task.reset()
-    capacity = len(task._records)
-    ref, update = task.new_reference(), task.compiled_update_reference()
-    for t, p, f in _ellipse_samples(task, 3 * capacity, np.random.default_rng(6)):
-        update(ref, t, p, f)
-    assert task._n_records > capacity and len(task.contact_points()) == task._n_records
+def test_ellipse_records_grow_past_their_first_capacity_with_python_and_kernel_interleaved():
+    """The kernel writes the next record row unchecked: every path keeps one free."""
+    python, mixed = EllipseTask(period=0.6, duration=1.5), EllipseTask(period=0.6, duration=1.5)
+    for task in (python, mixed):
+        task.control_period = 0.5  # room for a few points only
+        task.reset()
+    capacity = len(mixed._records)
+    expected, got, update = python.new_reference(), mixed.new_reference(), mixed.compiled_update_reference()
+    for k, (t, p, f) in enumerate(_ellipse_samples(python, 8 * capacity, np.random.default_rng(6))):
+        python.update_reference(expected, t, p, f)
+        (update if k % 3 else mixed.update_reference)(got, t, p, f)
+        assert mixed._n_records < len(mixed._records)
+    _assert_same_reference(expected, got, "interleaved")
+    _assert_same_ellipse_state(python, mixed)
+    assert mixed._n_records > 4 * capacity and len(mixed.contact_points()) == mixed._n_records
 
 
 # ---------------------------------------------------------------------------------------------------- whole runs

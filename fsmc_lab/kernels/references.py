@@ -61,11 +61,10 @@ class PackedReference:
     def work_for(self, ref) -> np.ndarray:
         """The work array whose views are ``ref``'s arrays (binding ``ref`` first if it is not yet)."""
         views = self._views
-        if not views or ref.frame is not views[0] or ref.position is not views[1] \
-                or ref.velocity is not views[2] or ref.acceleration is not views[3] \
-                or ref.surface_point is not views[4]:
-            self.bind(ref)
-        return self.work
+        if views and ref.frame is views[0] and ref.position is views[1] and ref.velocity is views[2] \
+                and ref.acceleration is views[3] and ref.surface_point is views[4]:
+            return self.work
+        return self.bind(ref)
 
     def bind(self, ref) -> np.ndarray:
         """A new work array holding ``ref``'s current values; ``ref``'s arrays become views of it."""
@@ -89,7 +88,7 @@ def time_reference(kernel, settings: np.ndarray):
     packed = PackedReference(settings)
 
     def update_reference(ref, t, tool_position=None, measured_force=None) -> None:
-        ref.force, ref.force_rate, ref.lap, ref.phase = kernel(packed.work_for(ref), t, float(ref.ke_nominal))
+        ref.force, ref.force_rate, ref.lap, ref.phase = kernel(packed.work_for(ref), t, ref.ke_nominal)
 
     return update_reference
 

@@ -440,7 +440,7 @@ class EllipseTask:
         return self._records[:self._n_records, 4]
 
     def _reserve_record(self) -> None:
-        """Room for one more recorded point."""
+        """Keep a free row for the next recorded point (the compiled reference writes it unchecked)."""
         if self._n_records == len(self._records):
             self._records = np.concatenate([self._records, np.empty_like(self._records)])
 
@@ -507,10 +507,11 @@ class EllipseTask:
             if contour is not packed_contour[1] or work is not packed_contour[0]:
                 pack_contour(work, contour)
                 packed_contour[:] = work, contour
-            self._reserve_record()
+            records = self._records  # with a free row: reset, _record and _reserve_record keep one
             ref.force, ref.force_rate, self._n_records, self._phi_raw = ellipse_reference(
-                work, t, float(ref.ke_nominal), tool_position, measured_force, self._records, self._n_records,
-                self._phi_raw)
+                work, t, ref.ke_nominal, tool_position, measured_force, records, self._n_records, self._phi_raw)
+            if self._n_records == len(records):
+                self._reserve_record()
             ref.lap, ref.phase = lap, laps - lap
 
         return update_reference
@@ -525,9 +526,9 @@ class EllipseTask:
         else:
             phi = raw
         self._phi_raw = raw
-        self._reserve_record()
         self._records[n] = (t, x_s[0], x_s[1], x_s[2], phi)
         self._n_records = n + 1
+        self._reserve_record()
 
     def _next_contour(self) -> None:
         """Fit the contour of the next lap from the stored contact points (or keep the current one)."""
