@@ -27,7 +27,9 @@ classical acceleration the reference asks Pinocchio for (to rounding), and saves
 Equal to the reference to rounding: the law's arithmetic is the reference's elementwise arithmetic in its
 order (the gain matrices are diagonal by default, so their products are exact whatever the order); the
 frame rotations, the solves, J̇q̇ and the transposed products are hand loops where numpy calls
-BLAS/LAPACK, and cond(J) comes from a one-sided Jacobi SVD instead of LAPACK's (≈ 1e-15 relative).
+BLAS/LAPACK, and cond(J) comes from a one-sided Jacobi SVD instead of LAPACK's (≤ 2e-14 relative at
+cond ≤ 100). Cost on the 6-DOF PUMA (callgrind): ≈ 93 k instructions per sample against ≈ 770 k for the
+reference (cond(J) ≈ 18 k of it, numpy's ``linalg.cond`` ≈ 106 k).
 """
 
 from __future__ import annotations
