@@ -19,6 +19,7 @@ import re
 import subprocess
 import sys
 import tempfile
+from collections.abc import Mapping
 from datetime import datetime, timezone
 from importlib import metadata
 from pathlib import Path
@@ -225,15 +226,71 @@ def start_run(run_dir: Path, seed: int, overrides: list[str], extra: dict | None
 
 
 def write_results(run_dir: Path, result, *, recording=None) -> dict:
-    """Time series, recording (``recording(path)`` callback, optional), then metrics.json last."""
+    """Time series, recording (``recording(path)`` callback, optional), then metrics.json last.
+
+    The time series goes from the result's columns (:attr:`fsmc_lab.sim.Result.timeseries_columns`) through
+    :func:`write_timeseries`, without pandas; a result made from a DataFrame is written by pandas.
+    """
     run_dir = Path(run_dir)
-    result.timeseries.to_parquet(run_dir / TIMESERIES_FILE, index=False)
+    columns = getattr(result, "timeseries_columns", None)
+    if columns is not None:
+        write_timeseries(run_dir / TIMESERIES_FILE, columns)
+    else:
+        result.timeseries.to_parquet(run_dir / TIMESERIES_FILE, index=False)
     if recording is not None:
         recording(run_dir / RECORDING_FILE)
     metrics = {**result.metrics, "status": result.status, "diverged_at": result.diverged_at,
                "reason": result.reason, "warnings": list(result.warnings)}
     write_json_atomic(run_dir / METRICS_FILE, metrics)
     return metrics
+
+
+def write_timeseries(path: Path, columns: Mapping[str, np.ndarray]) -> None:
+    """``timeseries.parquet`` from named 1-D numeric columns, with pyarrow alone (importing pandas costs ≈ 0.2 s).
+
+    path : Path
+        The file written.
+    columns : mapping of str to 1-D ndarray
+        Column name to values, in table order, all of one length; integer or floating dtypes.
+
+    Writes what ``pandas.DataFrame(columns).to_parquet(path, index=False)`` writes: the same Arrow schema and
+    ``pandas`` schema metadata (no index column, so :func:`pandas.read_parquet` gives back that DataFrame with
+    a RangeIndex), NaN stored as null as pandas' conversion stores it, Parquet's default options
+    (``tests/test_timeseries_io.py`` compares the two files).
+    """
+    import pyarrow as pa
+    import pyarrow.parquet as pq
+
+    # pa.array(ndarray) consults pandas (and imports it) to recognise pandas inputs: build the arrays from
+    # their buffers instead, with the validity bitmap pandas' conversion would make (NaN is null).
+    arrays, described, rows = [], [], None
+    for name, values in columns.items():
+        values = np.ascontiguousarray(values)
+        if values.ndim != 1 or values.dtype.kind not in "iuf" or not values.dtype.isnative:
+            raise TypeError(f"timeseries column {name!r}: a 1-D array of native integers or floats is needed, "
+                            f"got {values.ndim}-D {values.dtype}")
+        if rows is None:
+            rows = len(values)
+        elif len(values) != rows:
+            raise ValueError(f"timeseries column {name!r}: {len(values)} rows, the columns before it {rows}")
+        validity, nulls = None, 0
+        if values.dtype.kind == "f":
+            present = ~np.isnan(values)
+            nulls = len(values) - int(np.count_nonzero(present))
+            if nulls:
+                validity = pa.py_buffer(np.packbits(present, bitorder="little"))
+        arrays.append(pa.Array.from_buffers(pa.from_numpy_dtype(values.dtype), len(values),
+                                            [validity, pa.py_buffer(values)], null_count=nulls))
+        described.append({"name": name, "field_name": name, "pandas_type": values.dtype.name,
+                          "numpy_type": values.dtype.name, "metadata": None})
+    pandas_metadata = {"index_columns": [], "column_indexes": [], "columns": described, "attributes": {},
+                       "creator": {"library": "pyarrow", "version": pa.__version__}}
+    try:
+        pandas_metadata["pandas_version"] = metadata.version("pandas")
+    except metadata.PackageNotFoundError:  # pragma: no cover - pandas is a dependency
+        pass
+    table = pa.Table.from_arrays(arrays, names=list(columns))
+    pq.write_table(table.replace_schema_metadata({b"pandas": json.dumps(pandas_metadata).encode()}), path)
 
 
 def read_metrics(run_dir: Path) -> dict:

@@ -23,8 +23,8 @@ from __future__ import annotations
 
 import math
 import time
-from collections.abc import Callable
-from dataclasses import dataclass, field
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -32,7 +32,7 @@ import pinocchio as pin
 
 from fsmc_lab.metrics import compute_metrics
 
-if TYPE_CHECKING:  # pandas (≈ 0.2 s to import) only where the time series table is made
+if TYPE_CHECKING:  # pandas (≈ 0.2 s to import) only when Result.timeseries is read
     import pandas as pd
 
 
@@ -71,22 +71,49 @@ class SimConfig:
     backend: str = "fast"
 
 
-@dataclass
 class Result:
     """Outcome of one run.
 
     status : ``ok`` or ``diverged``.  diverged_at / reason : time (s) and cause when diverged.
-    timeseries : DataFrame, one row per control sample.  metrics : dict (see :mod:`fsmc_lab.metrics`).
-    warnings : human-readable warnings (e.g. sampling stability).  info : what was drawn and checked.
+    timeseries : DataFrame, one row per control sample (the columns of :meth:`RunLog.columns`), made on first
+        access and kept. :func:`simulate` hands over the columns, not the table: a run that only writes its
+        files (:func:`fsmc_lab.runs.write_results` writes them with pyarrow) never imports pandas (≈ 0.2 s).
+    timeseries_columns : dict of str to 1-D ndarray, or None
+        The same columns in the same order, read-only (what the metrics and ``timeseries.parquet`` are made
+        from); None when the Result was given a DataFrame.
+    metrics : dict (see :mod:`fsmc_lab.metrics`).  warnings : human-readable warnings (e.g. sampling
+    stability).  info : what was drawn and checked.
+
+    The constructor takes ``timeseries`` as a DataFrame or as a mapping of column name to 1-D array.
     """
 
-    status: str
-    timeseries: pd.DataFrame
-    metrics: dict
-    diverged_at: float | None = None
-    reason: str | None = None
-    warnings: list = field(default_factory=list)
-    info: dict = field(default_factory=dict)
+    def __init__(self, status: str, timeseries: pd.DataFrame | Mapping[str, np.ndarray], metrics: dict,
+                 diverged_at: float | None = None, reason: str | None = None, warnings: list | None = None,
+                 info: dict | None = None) -> None:
+        self.status, self.metrics, self.diverged_at, self.reason = status, metrics, diverged_at, reason
+        self.warnings = [] if warnings is None else warnings
+        self.info = {} if info is None else info
+        if isinstance(timeseries, Mapping):
+            self.timeseries_columns, self._table = dict(timeseries), None
+        else:
+            self.timeseries_columns, self._table = None, timeseries
+
+    @property
+    def timeseries(self) -> pd.DataFrame:
+        if self._table is None:
+            import pandas as pd
+
+            self._table = pd.DataFrame(self.timeseries_columns)  # a dict of arrays is copied
+        return self._table
+
+    def __repr__(self) -> str:
+        if self.timeseries_columns is not None:
+            rows = len(next(iter(self.timeseries_columns.values()), ()))
+            shape = f"{rows} rows × {len(self.timeseries_columns)} columns"
+        else:
+            shape = f"{self._table.shape[0]} rows × {self._table.shape[1]} columns"
+        return (f"Result(status={self.status!r}, diverged_at={self.diverged_at!r}, reason={self.reason!r}, "
+                f"timeseries: {shape}, {len(self.metrics)} metrics, {len(self.warnings)} warnings)")
 
 
 class Plant:
@@ -290,7 +317,7 @@ class RunLog:
     """Preallocated log, one row per control sample: scalars (t, f_n, f_d, δ) and the vectors of a sample.
 
     :meth:`record` writes one row with two assignments (no per-sample allocation besides the
-    concatenation); :meth:`series` returns the arrays the metrics take, :meth:`table` the DataFrame columns.
+    concatenation); :meth:`series` returns the arrays the metrics take, :meth:`columns` the table's columns.
     """
 
     def __init__(self, n_samples: int, n: int, e_width: int, signal_names: tuple[str, ...]) -> None:
@@ -323,10 +350,9 @@ class RunLog:
                 "e_task": block["e"], "depth": depth, "x": block["x"], "x_d": block["x_d"],
                 "ctrl": {name: block["ctrl"][:, j] for j, name in enumerate(self.signal_names)}}
 
-    def table(self, saturating: bool) -> pd.DataFrame:
-        """The run's time series (``timeseries.parquet``); ``tau_demanded_*`` only when the robot has torque limits."""
-        import pandas as pd
-
+    def columns(self, saturating: bool) -> dict[str, np.ndarray]:
+        """The run's time series (``timeseries.parquet``, :attr:`Result.timeseries`), column name to a read-only
+        1-D array in table order; ``tau_demanded_*`` only when the robot has torque limits."""
         block = self.blocks()
         t, f_n, f_d, depth = (self.scalars[: self.rows, j] for j in range(4))
         n, m = self.n, self.e_width
@@ -343,7 +369,9 @@ class RunLog:
         columns["depth"] = depth
         for j, name in enumerate(self.signal_names):
             columns[f"ctrl_{name}"] = block["ctrl"][:, j]
-        return pd.DataFrame(columns)
+        for values in columns.values():
+            values.flags.writeable = False  # views of the log: what was written stays what the table shows
+        return columns
 
 
 def saturate(tau: np.ndarray, limits: np.ndarray | None) -> np.ndarray:
@@ -509,7 +537,7 @@ def simulate(robot, task, controller, uncertainty, sim: SimConfig | None = None,
     info.update({"dt": dt, "control_period": control_period, "duration": duration,
                  "control_mode": sim.control_mode,
                  "torque_limits": limits.tolist() if limits is not None else None})
-    return Result(status, log.table(limits is not None), metrics, diverged_at, reason, warnings, info)
+    return Result(status, log.columns(limits is not None), metrics, diverged_at, reason, warnings, info)
 
 
 def _run_metrics(log: RunLog, task, controller, sim: SimConfig, info: dict, limits) -> tuple[dict, list]:
