@@ -318,7 +318,8 @@ def test_warmup_command_compiles_the_kernels_and_names_the_cache():
 
     result = CliRunner().invoke(app, ["warmup"])
     assert result.exit_code == 0, result.output
-    assert "kernels ready" in result.output and "fsmc2 on plane: law compiled" in result.output and "cache: " in result.output
+    assert "kernels ready" in result.output and "cache: " in result.output
+    assert "fsmc2 on plane: law compiled" in result.output
 
 
 def test_run_provenance_names_the_blas_kernel():

@@ -54,7 +54,7 @@ def test_fsmc2_max_slope_bounds_a_finite_difference_anywhere_in_the_table():
     e_n, ed_n = rng.uniform(-1.2, 1.2, 20000), rng.uniform(-1.2, 1.2, 20000)
     h = 1e-9  # a step in ė at fixed e
     worst = max(abs(law(a * phi / lam, b * phi + h, lam, phi) - law(a * phi / lam, b * phi, lam, phi)) / (h / phi)
-                for a, b in zip(e_n, ed_n))
+                for a, b in zip(e_n, ed_n, strict=True))
     assert law.max_slope < worst <= law.max_ed_slope * (1 + 1e-6)
     assert worst > 0.99 * law.max_ed_slope
 
@@ -67,7 +67,8 @@ def test_fsmc2_ed_slopes_are_the_directional_derivative_along_the_velocity_error
     lam, phi, rng = 50.0, 0.005, np.random.default_rng(7)
     e, ed = rng.uniform(-3e-4, 3e-4, 3000), rng.uniform(-0.03, 0.03, 3000)
     h = 1e-9
-    numeric = np.array([-(law(a, b + h, lam, phi) - law(a, b - h, lam, phi)) * phi / (2 * h) for a, b in zip(e, ed)])
+    numeric = np.array([-(law(a, b + h, lam, phi) - law(a, b - h, lam, phi)) * phi / (2 * h)
+                        for a, b in zip(e, ed, strict=True)])
     analytic = law.ed_slopes(e, ed, lam, phi)
     # away from the cores' lines (kinks of the interpolation) the two agree to the finite difference's error
     np.testing.assert_allclose(np.median(np.abs(analytic - numeric)), 0.0, atol=1e-6)
