@@ -180,8 +180,8 @@ def test_reproduce_still_sees_one_changed_sample_in_a_file_written_by_pyarrow(ne
     run_dir, _ = new_run
     tampered = tmp_path / "tampered"
     subprocess.run(["cp", "-r", str(run_dir), str(tampered)], check=True)
-    columns = {name: column.to_numpy() for name, column in zip(
-        pq.read_schema(run_dir / runs.TIMESERIES_FILE).names, pq.read_table(run_dir / runs.TIMESERIES_FILE).columns)}
+    stored = pq.read_table(run_dir / runs.TIMESERIES_FILE)
+    columns = {name: stored.column(name).to_numpy() for name in stored.column_names}
     columns["f_n"] = columns["f_n"].copy()
     columns["f_n"][100] += 1e-12
     runs.write_timeseries(tampered / runs.TIMESERIES_FILE, columns)
