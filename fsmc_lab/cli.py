@@ -22,6 +22,11 @@ import typer
 if TYPE_CHECKING:
     from omegaconf import DictConfig
 
+# One BLAS thread (before numpy's first import; an explicit setting wins): the controllers' matrices are at
+# most 6 x 6, where OpenBLAS never splits the work, but its idle threads spin on the free core (≈ 0.1 s of
+# CPU per run) and a sweep's workers would share the cores with them. Results are bit-identical.
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+
 #: The config tree ships inside the package (a wheel install runs from any directory).
 CONF_DIR = Path(__file__).resolve().parent / "conf"
 EXPERIMENTS_DIR = CONF_DIR / "experiment"

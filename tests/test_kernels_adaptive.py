@@ -250,8 +250,11 @@ def test_compiled_adaptive_step_equals_controller_step(controller, task_name, pa
         if reference.compensator is not None:
             theta = reference.compensator.theta
             np.testing.assert_allclose(compiled.compensator.theta, theta, rtol=0, atol=1e-11 * np.abs(theta).max())
-            assert compiled.compensator.slope_bounds() == pytest.approx(reference.compensator.slope_bounds(),
-                                                                        rel=1e-12)
+            bounds = reference.compensator.slope_bounds()  # None: unbounded (approx(None) is an error)
+            if bounds is None:
+                assert compiled.compensator.slope_bounds() is None
+            else:
+                assert compiled.compensator.slope_bounds() == pytest.approx(bounds, rel=1e-12)
         if controller == "afhc":
             assert compiled.ke_hat == pytest.approx(reference.ke_hat, rel=1e-12)
             assert compiled.xi_hat == pytest.approx(reference.xi_hat, rel=1e-12, abs=1e-15)

@@ -45,6 +45,30 @@ def cache_dir() -> Path:
 os.environ.setdefault("NUMBA_CACHE_DIR", str(cache_dir()))
 
 
+def _skip_scipy_blas_probe() -> None:
+    """Import numba's array math with its SciPy BLAS probe answered "absent".
+
+    ``numba.np.arraymath`` runs ``import scipy.linalg.cython_blas`` when it is first imported, to offer
+    ``np.dot`` and ``np.linalg`` in compiled code: with SciPy installed (optuna needs it) that imports
+    scipy.linalg, ≈ 0.14 s of every fast run's start. No kernel here calls BLAS or ``np.linalg`` in compiled
+    code (the solves and eigenvalues are hand loops), so the probe is skipped for that one import; SciPy stays
+    importable afterwards.
+    """
+    import sys
+
+    name = "scipy.linalg.cython_blas"
+    if name in sys.modules or "numba.np.arraymath" in sys.modules:
+        return
+    sys.modules[name] = None  # type: ignore[assignment]  # an import of it raises ImportError
+    try:
+        import numba.np.arraymath  # noqa: F401
+    finally:
+        del sys.modules[name]
+
+
+_skip_scipy_blas_probe()
+
+
 def warmup() -> list[str]:
     """Compile (or load from the cache) every kernel with the argument types the simulator passes.
 
