@@ -18,6 +18,7 @@ Examples
 from __future__ import annotations
 
 from bisect import bisect_right
+from itertools import product
 
 import numpy as np
 
@@ -92,6 +93,13 @@ class FuzzySystem1:
         c = self.partition.cores
         return (self.outputs[i + 1] - self.outputs[i]) / (c[i + 1] - c[i])
 
+    def gradient_many(self, x: np.ndarray) -> np.ndarray:
+        """dy/dx at an array of points: the slope of the piece holding each (zero outside the universe, where
+        the input is clipped)."""
+        i, _, inside = self.partition.locate_many(x)
+        c = self.partition.cores
+        return np.where(inside, (self.outputs[i + 1] - self.outputs[i]) / (c[i + 1] - c[i]), 0.0)
+
     def max_slope(self) -> float:
         """Largest |dy/dx| over the universe (the steepest linear piece)."""
         return float(np.max(np.abs(np.diff(self.outputs) / np.diff(self.partition.cores))))
@@ -162,10 +170,9 @@ class FuzzySystem2:
         slope_x = np.diff(t, axis=1) / np.diff(self.partition_x.cores)[None, :]   # (M, N-1): per row, per cell
         slope_y = np.diff(t, axis=0) / np.diff(self.partition_y.cores)[:, None]   # (M-1, N): per column, per cell
         best = 0.0
-        for rows in ((slice(None, -1), slice(None, -1)), (slice(1, None), slice(None, -1)),
-                     (slice(None, -1), slice(1, None)), (slice(1, None), slice(1, None))):
-            row_sel, col_sel = rows  # corner: row j or j+1 for ∂/∂x, column i or i+1 for ∂/∂y
-            corner = weight_x * np.abs(slope_x[row_sel, :]) + weight_y * np.abs(slope_y[:, col_sel])
+        # a corner of cell (j, i): row j or j+1 for ∂/∂x, column i or i+1 for ∂/∂y
+        for row, column in product((slice(None, -1), slice(1, None)), repeat=2):
+            corner = weight_x * np.abs(slope_x[row, :]) + weight_y * np.abs(slope_y[:, column])
             best = max(best, float(corner.max()))
         return best
 

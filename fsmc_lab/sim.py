@@ -534,7 +534,7 @@ def simulate(robot, task, controller, uncertainty, sim: SimConfig | None = None,
         "steps_per_second": k / wall if wall > 0 else float("nan"),
         "real_time_factor": simulated / wall if wall > 0 else float("nan"),
     })
-    info.update({"dt": dt, "control_period": control_period, "duration": duration,
+    info.update({"dt": dt, "duration": duration,
                  "control_mode": sim.control_mode,
                  "torque_limits": limits.tolist() if limits is not None else None})
     return Result(status, log.columns(limits is not None), metrics, diverged_at, reason, warnings, info)

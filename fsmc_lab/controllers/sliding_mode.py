@@ -66,11 +66,7 @@ class FuzzyLaw1:
 
     def ed_slopes(self, e: np.ndarray, ed: np.ndarray, lam: float, phi: float) -> np.ndarray:
         """−φ ∂y/∂ė at each (e, ė): F1's slope on the piece holding s/φ (0 outside the universe)."""
-        x = (ed + lam * e) / phi
-        part = self.system.partition
-        i, _, inside = part.locate_many(x)
-        outputs, cores = self.system.outputs, part.cores
-        return np.where(inside, (outputs[i + 1] - outputs[i]) / (cores[i + 1] - cores[i]), 0.0)
+        return self.system.gradient_many((ed + lam * e) / phi)
 
 
 class FuzzyLaw2:
@@ -183,11 +179,15 @@ class SlidingModeController:
     def reset(self) -> None:
         self.signals[:] = 0.0
 
+    def _loop_figure(self, slope, period: float, b: float) -> np.ndarray:
+        """b G (λ + slope k/φ) T per axis; ``slope`` a scalar or one value per sample and axis (n, m)."""
+        g = self.gains
+        return b * g.g * (g.lam + slope * g.k / g.phi) * period
+
     def sampling_figure(self, period: float, b: float = 1.0) -> np.ndarray:
         """K_d T per axis, K_d ≈ b G (λ + slope k/φ), slope = the law's largest local slope
         (``docs/sampling.md``): zero-order hold is stable while < 2."""
-        g = self.gains
-        return b * g.g * (g.lam + self.law.max_slope * g.k / g.phi) * period
+        return self._loop_figure(self.law.max_slope, period, b)
 
     def visited_sampling_figure(self, series: dict, period: float, b: float = 1.0) -> np.ndarray:
         """K_d T per control sample and axis (n, m) at the states the run visited: the law's local slope in
@@ -196,17 +196,9 @@ class SlidingModeController:
         g, m = self.gains, self.model.task_dim
         e = np.asarray(series["e_task"])[:, :m]
         s = np.column_stack([series["ctrl"][f"s_{i}"] for i in range(m)])
-        figure = np.empty_like(e)
-        for i in range(m):
-            ed = s[:, i] - g.lam[i] * e[:, i]
-            slope = self.law.ed_slopes(e[:, i], ed, g.lam[i], g.phi[i])
-            figure[:, i] = b * g.g[i] * (g.lam[i] + slope * g.k[i] / g.phi[i]) * period
-        return figure
-
-    def table_sampling_bound(self, period: float, b: float = 1.0) -> np.ndarray:
-        """K_d T per axis with the law's largest ė-direction slope anywhere (fsmc2: ∂y/∂d included)."""
-        g = self.gains
-        return b * g.g * (g.lam + self.law.max_ed_slope * g.k / g.phi) * period
+        slopes = np.column_stack([self.law.ed_slopes(e[:, i], s[:, i] - g.lam[i] * e[:, i], g.lam[i], g.phi[i])
+                                  for i in range(m)])
+        return self._loop_figure(slopes, period, b)
 
     @property
     def sampling_source(self) -> str:
