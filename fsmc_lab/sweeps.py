@@ -111,7 +111,7 @@ def failure_message() -> str | None:
 #: Modules every job of a sweep imports (the CLI's job, the builders, the simulator and its kernels, the
 #: run files): imported by :func:`start_workers` in each worker ahead of its first job.
 WORKER_MODULES = ("hydra_plugins.hydra_joblib_launcher._core", "fsmc_lab.cli", "fsmc_lab.config", "fsmc_lab.sim",
-                  "fsmc_lab.kernels", "fsmc_lab.runs", "fsmc_lab.progress", "fsmc_lab.directories", "pandas",
+                  "fsmc_lab.kernels", "fsmc_lab.runs", "fsmc_lab.progress", "fsmc_lab.directories",
                   "pyarrow.parquet")
 #: Settings of the joblib launcher that :func:`start_workers` can match (any other: no early start).
 _WARM_KEYS = {"n_jobs"}
