@@ -70,9 +70,6 @@ def phases() -> dict:
     from fsmc_lab.config import build, plain, register_schemas
 
     t_import = clock()
-    import pandas  # noqa: F401 — the time series table's library, wherever the code imports it
-
-    t_pandas = clock()
     register_schemas()
     hydra = Hydra.create_main_hydra2(task_name="cli", config_search_path=create_automatic_config_search_path(
         None, None, str(fsmc_lab.cli.CONF_DIR)))
@@ -102,7 +99,7 @@ def phases() -> dict:
     runs.write_results(run_dir, result)
     t_write = clock()
     shutil.rmtree(out_dir, ignore_errors=True)
-    return {"import": t_import - t0, "pandas": t_pandas - t_import, "compose": t_compose - t_pandas,
+    return {"import": t_import - t0, "compose": t_compose - t_import,
             "build": t_build - t_compose,
             "simulate": t_simulate - t_build, "simulate again": t_again - t_simulate,
             "write": t_write - t_again, "backend": str(cfg.sim.backend),
@@ -183,7 +180,7 @@ def main() -> None:
           f"{'' if args.skip_cold else f' ({args.cold_repeat} for the cold cache)'}; wall beside it")
     for label, (cpu, wall) in rows:
         print(f"  {label:<42} {cpu:6.2f} s   (wall {wall:5.2f} s)")
-    keys = ["import", "pandas", "compose", "build", "simulate", "simulate again", "write"]
+    keys = ["import", "compose", "build", "simulate", "simulate again", "write"]
     fastest = {key: min(b[key] for b in breakdowns) for key in keys}
     first = breakdowns[0]
     print(f"breakdown of one run in a fresh process (best of {args.repeat}; defaults: {first['steps']} RK4 steps, "
@@ -192,9 +189,9 @@ def main() -> None:
         note = {"simulate": "first call: numba import and kernel-cache load included",
                 "simulate again": "second call, kernels loaded: the simulation alone",
                 "import": "CLI, config layer and the core it imports, Hydra",
-                "pandas": "importing pandas (the time series table) if not yet imported",
                 "compose": "the schemas registered, one composition",
-                "write": "run.json, packages.txt, diff.patch, timeseries.parquet, metrics.json"}.get(key, "")
+                "write": "run.json, packages.txt, diff.patch, timeseries.parquet (pyarrow imported), metrics.json",
+                }.get(key, "")
         print(f"  {key:<15} {fastest[key]:6.3f} s  {note}")
     fixed = fastest["simulate"] - fastest["simulate again"]
     print(f"  fixed cost of the first simulate (first - second call) {fixed:6.3f} s")
