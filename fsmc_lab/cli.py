@@ -100,7 +100,9 @@ def run_job(cfg: DictConfig) -> dict:
          "job": {"num": OmegaConf.select(hc, "job.num", default=None), "name": hc.job.name},
          "uncertainty_draw": experiment.uncertainty.record(),
          "config": OmegaConf.to_container(cfg, resolve=True)})
-    progress = None if multirun else ProgressBar(cfg.sim.duration)
+    # The bar is transient: on a pipe or a file rich draws nothing, so it is not built there (rich.progress's
+    # import is ≈ 0.03 s of a short run).
+    progress = ProgressBar(cfg.sim.duration) if not multirun and sys.stdout.isatty() else None
     try:
         result = simulate(experiment.robot, experiment.task, experiment.controller, experiment.uncertainty,
                           experiment.sim, progress=progress.update if progress else None)

@@ -140,18 +140,49 @@ def schema_fields(class_name: str) -> list[str]:
 
 
 def register_schemas() -> None:
-    """Store the schemas in Hydra's ConfigStore (idempotent: a schema stored already is not converted again;
-    ``OmegaConf.structured`` costs ≈ 3 ms per schema)."""
+    """Store the schemas in Hydra's ConfigStore (idempotent).
+
+    Each is converted to a structured config (``OmegaConf.structured``, ≈ 4 ms) the first time a composition
+    loads it, not here: a run composes 6 of the 30.
+    """
     from hydra.core.config_store import ConfigStore
 
     store = ConfigStore.instance()
     for name, (group, node) in all_schemas().items():
         folder = store.repo
         for part in group.split("/") if group else ():
-            folder = folder.get(part, {})
+            folder = folder.setdefault(part, {})
         stored = folder.get(f"{name}.yaml")
-        if stored is None or OmegaConf.get_type(stored.node) is not node:
-            store.store(name=name, group=group, node=node)
+        if getattr(stored, "schema", None) is not node:
+            folder[f"{name}.yaml"] = _stored_schema(name, group, node)
+
+
+def _stored_schema(name: str, group: str | None, schema: type):
+    """What ``ConfigStore.store(name, schema, group)`` stores, with the conversion deferred to the first load.
+
+    Hydra's ConfigStore.load copies the stored ConfigNode and deep-copies its ``node``: the copies share one
+    converted config (``cell``), so the schema is converted once per process.
+    """
+    from hydra.core.config_store import ConfigNode
+
+    class SchemaNode(ConfigNode):
+        def __init__(self) -> None:  # noqa: D107 - the fields ConfigNode declares, node deferred
+            self.__dict__.update(name=f"{name}.yaml", group=group, package=None, provider=None,
+                                 schema=schema, cell=[])
+
+        @property
+        def node(self):
+            if "converted" in self.__dict__:
+                return self.__dict__["converted"]
+            if not self.cell:
+                self.cell.append(OmegaConf.structured(self.schema))
+            return self.cell[0]
+
+        @node.setter
+        def node(self, value) -> None:
+            self.__dict__["converted"] = value
+
+    return SchemaNode()
 
 
 def group_schema(group: str, node: dict) -> type | None:

@@ -259,7 +259,6 @@ def write_timeseries(path: Path, columns: Mapping[str, np.ndarray]) -> None:
     (``tests/test_timeseries_io.py`` compares the two files).
     """
     import pyarrow as pa
-    import pyarrow.parquet as pq
 
     # pa.array(ndarray) consults pandas (and imports it) to recognise pandas inputs: build the arrays from
     # their buffers instead, with the validity bitmap pandas' conversion would make (NaN is null).
@@ -290,7 +289,36 @@ def write_timeseries(path: Path, columns: Mapping[str, np.ndarray]) -> None:
     except metadata.PackageNotFoundError:  # pragma: no cover - pandas is a dependency
         pass
     table = pa.Table.from_arrays(arrays, names=list(columns))
-    pq.write_table(table.replace_schema_metadata({b"pandas": json.dumps(pandas_metadata).encode()}), path)
+    _write_parquet(table.replace_schema_metadata({b"pandas": json.dumps(pandas_metadata).encode()}), path)
+
+
+def _write_parquet(table, path: Path) -> None:
+    """``pyarrow.parquet.write_table(table, path)`` on its defaults, without importing ``pyarrow.parquet``.
+
+    That module imports ``pyarrow.fs``, which imports ``ssl``: ≈ 0.1 s of a run's start, spent linking OpenSSL
+    into a process that already holds numba's LLVM. The writer underneath, given a local file, writes the same
+    bytes (``tests/test_timeseries_io.py``); if this pyarrow's private writer takes other arguments, the public
+    function is used.
+    """
+    import pyarrow as pa
+
+    try:
+        from pyarrow import _parquet
+
+        with pa.OSFile(str(path), "wb") as sink:
+            writer = _parquet.ParquetWriter(
+                sink, table.schema, version="2.6", use_dictionary=True, compression="snappy",
+                write_statistics=True, use_deprecated_int96_timestamps=False, writer_engine_version="V2",
+                data_page_version="1.0", use_compliant_nested_type=True, store_schema=True)
+            writer.write_table(table, row_group_size=None)
+            writer.close()
+    except TypeError:  # pragma: no cover - another pyarrow's private signature
+        import pyarrow.parquet as pq
+
+        pq.write_table(table, path)
+    except BaseException:
+        Path(path).unlink(missing_ok=True)  # no half-written file, as write_table leaves none
+        raise
 
 
 def read_metrics(run_dir: Path) -> dict:

@@ -311,6 +311,53 @@ def test_kernel_cache_lives_in_the_user_cache_directory(monkeypatch, tmp_path):
     assert cache_dir() == tmp_path / "elsewhere"
 
 
+#: A kernel module of its own (numba caches functions defined in files), called once in a fresh process.
+CACHED_KERNEL = """
+import numpy as np
+from numba import njit
+
+@njit(cache=True)
+def weighted_sum(x, w):
+    total = 0.0
+    for i in range(x.shape[0]):
+        total += w[i] * x[i]
+    return total
+"""
+
+CACHE_PROBE = r"""
+import json, sys
+sys.path.insert(0, sys.argv[1])
+import numpy as np
+import fsmc_lab.kernels  # noqa: F401  (its loading rules, before the first kernel)
+import probe_kernel
+value = probe_kernel.weighted_sum(np.arange(4.0), np.full(4, 0.5))
+print(json.dumps({"value": value, "hits": sum(probe_kernel.weighted_sum.stats.cache_hits.values()),
+                  "registries": "numba.np.arraymath" in sys.modules, "scipy.linalg": "scipy.linalg" in sys.modules}))
+"""
+
+
+def test_a_cached_kernel_loads_without_the_registries_and_a_compilation_still_installs_them(tmp_path):
+    import json
+    import os
+    import subprocess
+    import sys
+
+    (tmp_path / "probe_kernel.py").write_text(CACHED_KERNEL)
+    env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path / "cache")}
+
+    def probe() -> dict:
+        done = subprocess.run([sys.executable, "-c", CACHE_PROBE, str(tmp_path)], env=env, capture_output=True,
+                              text=True, timeout=120)
+        assert done.returncode == 0, done.stderr
+        return json.loads(done.stdout.strip().splitlines()[-1])
+
+    compiled, loaded = probe(), probe()
+    # A cache miss compiles: numba's implementation registries are installed, with SciPy's BLAS left out.
+    assert compiled == {"value": 3.0, "hits": 0, "registries": True, "scipy.linalg": False}
+    # A cache hit rebuilds the machine code alone: the same value, no registries imported.
+    assert loaded == {"value": 3.0, "hits": 1, "registries": False, "scipy.linalg": False}
+
+
 def test_warmup_command_compiles_the_kernels_and_names_the_cache():
     from typer.testing import CliRunner
 

@@ -126,7 +126,8 @@ try:
     cli.main()
 except SystemExit as err:
     assert not err.code, err.code
-print(json.dumps({name: name in sys.modules for name in ("pandas", "pyarrow", "rerun")}))
+print(json.dumps({name: name in sys.modules for name in ("pandas", "pyarrow", "rerun", "pyarrow.parquet", "ssl",
+                                                      "rich.progress", "pydantic")}))
 """
 
 
@@ -143,7 +144,10 @@ def new_run(tmp_path_factory) -> tuple[Path, dict]:
 
 def test_a_run_that_writes_its_results_imports_neither_pandas_nor_rerun(new_run):
     run_dir, imported = new_run
-    assert imported == {"pandas": False, "pyarrow": True, "rerun": False}
+    # pyarrow.parquet would import pyarrow.fs and with it ssl (≈ 0.1 s of the start): the writer goes around it.
+    # No progress bar on a pipe (rich would draw nothing); typer < 0.29 needs no pydantic.
+    assert imported == {"pandas": False, "pyarrow": True, "rerun": False, "pyarrow.parquet": False, "ssl": False,
+                        "rich.progress": False, "pydantic": False}
     assert (run_dir / runs.METRICS_FILE).exists() and len(pd.read_parquet(run_dir / runs.TIMESERIES_FILE)) == 201
 
 

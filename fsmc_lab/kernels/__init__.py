@@ -29,7 +29,9 @@ numba is imported. ``fsmc-lab warmup`` (:func:`warmup`) fills it once.
 
 from __future__ import annotations
 
+import contextlib
 import os
+import sys
 from pathlib import Path
 
 
@@ -45,28 +47,56 @@ def cache_dir() -> Path:
 os.environ.setdefault("NUMBA_CACHE_DIR", str(cache_dir()))
 
 
-def _skip_scipy_blas_probe() -> None:
-    """Import numba's array math with its SciPy BLAS probe answered "absent".
+@contextlib.contextmanager
+def _scipy_blas_absent():
+    """numba's SciPy BLAS probe answered "absent" while the block runs.
 
     ``numba.np.arraymath`` runs ``import scipy.linalg.cython_blas`` when it is first imported, to offer
     ``np.dot`` and ``np.linalg`` in compiled code: with SciPy installed (optuna needs it) that imports
-    scipy.linalg, ≈ 0.14 s of every fast run's start. No kernel here calls BLAS or ``np.linalg`` in compiled
-    code (the solves and eigenvalues are hand loops), so the probe is skipped for that one import; SciPy stays
-    importable afterwards.
+    scipy.linalg, ≈ 0.14 s. No kernel here calls BLAS or ``np.linalg`` in compiled code (the solves and
+    eigenvalues are hand loops), so compilation runs without it; SciPy stays importable afterwards.
     """
-    import sys
-
     name = "scipy.linalg.cython_blas"
     if name in sys.modules or "numba.np.arraymath" in sys.modules:
+        yield
         return
     sys.modules[name] = None  # type: ignore[assignment]  # an import of it raises ImportError
     try:
-        import numba.np.arraymath  # noqa: F401
+        yield
     finally:
         del sys.modules[name]
 
 
-_skip_scipy_blas_probe()
+def _load_cached_kernels_without_registries() -> None:
+    """Load cached kernels without first installing numba's implementation registries.
+
+    numba refreshes its typing and target contexts before it loads a cached overload: that imports every
+    implementation module (array math, linalg, random, unicode, …) and installs ≈ 2 300 registrations, ≈ 0.2 s
+    of every fast run's start, all of it needed only to *compile*. Rebuilding cached machine code needs the
+    code generator and the runtime (NRT), not the registries, so a cache load initializes the runtime only;
+    a compilation (a cache miss) still refreshes both contexts itself (``numba.core.compiler.compile_extra``),
+    with the BLAS probe skipped. numba is pinned to 0.68 (``pyproject.toml``) for these two internals;
+    ``tests/test_kernels.py`` checks that a run loads its kernels this way and matches the Python backend.
+    """
+    from numba.core import caching, cpu
+    from numba.core.runtime import rtsys
+
+    def load_overload(self, sig, target_context):
+        rtsys.initialize(target_context)
+        with self._guard_against_spurious_io_errors():
+            return self._load_overload(sig, target_context)
+
+    install_registries = cpu.CPUContext.load_additional_registries
+
+    def load_additional_registries(self):
+        with _scipy_blas_absent():
+            install_registries(self)
+
+    caching.Cache.load_overload = load_overload
+    cpu.CPUContext.load_additional_registries = load_additional_registries
+
+
+_load_cached_kernels_without_registries()
 
 
 def warmup() -> list[str]:
