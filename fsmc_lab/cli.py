@@ -331,9 +331,12 @@ def run(ctx: typer.Context,
         os.environ["FSMC_LAB_SWEEP_JOBS"] = "1"
     elif not {"--config-name", "-cn", *SHELL_COMPLETION_FLAGS} & set(flags):
         if multirun:  # the launcher's workers import while the jobs are validated
-            from fsmc_lab.sweeps import start_workers
+            from fsmc_lab import compose_cache
+            from fsmc_lab.sweeps import share_job_arguments, start_workers
 
             start_workers(overrides)
+            compose_cache.install()  # the validation and Hydra compose each structure once
+            share_job_arguments()
         overrides, n_jobs = check_jobs(overrides, multirun)
         os.environ["FSMC_LAB_SWEEP_JOBS"] = str(n_jobs)
     os.environ["FSMC_LAB_COMMAND"] = json.dumps(["fsmc-lab", *sys.argv[1:]])

@@ -158,31 +158,46 @@ def register_schemas() -> None:
 
 
 def _stored_schema(name: str, group: str | None, schema: type):
-    """What ``ConfigStore.store(name, schema, group)`` stores, with the conversion deferred to the first load.
-
-    Hydra's ConfigStore.load copies the stored ConfigNode and deep-copies its ``node``: the copies share one
-    converted config (``cell``), so the schema is converted once per process.
-    """
+    """What ``ConfigStore.store(name, schema, group)`` stores, with the conversion deferred to the first load."""
     from hydra.core.config_store import ConfigNode
 
-    class SchemaNode(ConfigNode):
-        def __init__(self) -> None:  # noqa: D107 - the fields ConfigNode declares, node deferred
-            self.__dict__.update(name=f"{name}.yaml", group=group, package=None, provider=None,
-                                 schema=schema, cell=[])
+    global _SchemaNode
+    if _SchemaNode is None:
+        class SchemaNode(ConfigNode):
+            """A stored schema converted on first load. Hydra's ConfigStore.load copies the stored ConfigNode
+            and deep-copies its ``node``: the copies share one converted config (``cell``), so the schema is
+            converted once per process."""
 
-        @property
-        def node(self):
-            if "converted" in self.__dict__:
-                return self.__dict__["converted"]
-            if not self.cell:
-                self.cell.append(OmegaConf.structured(self.schema))
-            return self.cell[0]
+            def __init__(self, name: str, group: str | None, schema: type) -> None:  # noqa: D107
+                self.__dict__.update(name=f"{name}.yaml", group=group, package=None, provider=None,
+                                     schema=schema, cell=[])
 
-        @node.setter
-        def node(self, value) -> None:
-            self.__dict__["converted"] = value
+            def __copy__(self):  # ConfigStore.load's copy: the same cell
+                copied = object.__new__(type(self))
+                copied.__dict__.update(self.__dict__)
+                return copied
 
-    return SchemaNode()
+            def __reduce__(self):  # a launcher's worker gets the schema, converted there when loaded
+                return _stored_schema, (self.name.removesuffix(".yaml"), self.group, self.schema)
+
+            @property
+            def node(self):
+                if "converted" in self.__dict__:
+                    return self.__dict__["converted"]
+                if not self.cell:
+                    self.cell.append(OmegaConf.structured(self.schema))
+                return self.cell[0]
+
+            @node.setter
+            def node(self, value) -> None:
+                self.__dict__["converted"] = value
+
+        _SchemaNode = SchemaNode
+    return _SchemaNode(name, group, schema)
+
+
+#: The ConfigNode subclass of :func:`_stored_schema`, made at first use (Hydra is imported only then).
+_SchemaNode = None
 
 
 def group_schema(group: str, node: dict) -> type | None:

@@ -112,7 +112,7 @@ def failure_message() -> str | None:
 #: run files): imported by :func:`start_workers` in each worker ahead of its first job.
 WORKER_MODULES = ("hydra_plugins.hydra_joblib_launcher._core", "fsmc_lab.cli", "fsmc_lab.config", "fsmc_lab.sim",
                   "fsmc_lab.kernels", "fsmc_lab.runs", "fsmc_lab.progress", "fsmc_lab.directories",
-                  "pyarrow.parquet")
+                  "fsmc_lab.compose_cache", "pyarrow._parquet")
 #: Settings of the joblib launcher that :func:`start_workers` can match (any other: no early start).
 _WARM_KEYS = {"n_jobs"}
 _WARMING: list = []
@@ -282,6 +282,86 @@ def keep_worker_plugins() -> None:
     Singleton.set_state = staticmethod(set_state_keeping_plugins)
 
 
+class SharedArguments:
+    """The arguments every job of one joblib launch shares, pickled once in the main process.
+
+    Hydra's joblib launcher hands each job the Hydra context (with the config loader and its repository), the
+    sweep's config, the task function and the singletons' state: ≈ 110 kB that loky pickles again for every
+    job (≈ 10 ms of the main process's CPU, which competes with the two workers) and each worker unpickles
+    again (≈ 6 ms). Here they are pickled once per launch; a worker unpickles them once (:func:`_received`)
+    and runs its later jobs of the launch on the same objects, as a sweep run in the main process (basic
+    launcher, one joblib worker) runs all its jobs on the main process's objects. The worker's config loader
+    then keeps its compositions (:mod:`fsmc_lab.compose_cache`) from job to job.
+    """
+
+    def __init__(self, values: tuple) -> None:
+        import uuid
+
+        self.values = values
+        self.token = uuid.uuid4().hex
+        self._payload: bytes | None = None
+
+    def __reduce__(self):
+        if self._payload is None:
+            import cloudpickle  # loky's pickler: OmegaConf's resolvers in the singletons' state are closures
+
+            self._payload = cloudpickle.dumps(self.values)
+        return _received, (self.token, self._payload)
+
+
+_RECEIVED: dict[str, tuple] = {}
+
+
+def _received(token: str, payload: bytes) -> tuple:
+    """In a worker: the shared arguments of launch ``token``, unpickled at its first job (one launch kept)."""
+    if token not in _RECEIVED:
+        import pickle
+
+        _RECEIVED.clear()
+        _RECEIVED[token] = pickle.loads(payload)  # noqa: S301 — our own main process's bytes
+    return _RECEIVED[token]
+
+
+def execute_shared_job(idx: int, overrides, shared) -> object:
+    """Hydra's ``execute_job`` with the shared arguments unpacked (a tuple in a worker, the object in-process)."""
+    from hydra_plugins.hydra_joblib_launcher._core import execute_job
+
+    values = shared.values if isinstance(shared, SharedArguments) else shared
+    return execute_job(idx, overrides, *values)
+
+
+def share_job_arguments() -> None:
+    """Have Hydra's joblib launcher send each launch's shared job arguments once (:class:`SharedArguments`).
+
+    The launcher builds each job as ``delayed(execute_job)(idx, overrides, hydra_context, config,
+    task_function, singleton_state)``; its module's ``delayed`` is replaced by one that wraps the last four
+    (the same objects for every job of a launch) in one :class:`SharedArguments`. joblib still schedules every
+    job. Idempotent; a no-op when the joblib launcher is not installed.
+    """
+    try:
+        from hydra_plugins.hydra_joblib_launcher import _core
+    except ImportError:  # pragma: no cover - hydra-joblib-launcher is a dependency
+        return
+    if getattr(_core.delayed, "shares_arguments", False):
+        return
+    from joblib import delayed
+
+    last: list = []  # (the shared values, their SharedArguments): the launch in progress
+
+    def delayed_sharing(function):
+        if function is not _core.execute_job:
+            return delayed(function)
+
+        def bind(idx, overrides, *values):
+            if not last or any(a is not b for a, b in zip(last[0][0], values, strict=True)):
+                last[:] = [(values, SharedArguments(values))]
+            return delayed(execute_shared_job)(idx, overrides, last[0][1])
+        return bind
+
+    delayed_sharing.shares_arguments = True
+    _core.delayed = delayed_sharing
+
+
 class SweepOutcome(Callback):
     """Hydra callback (main process): records which jobs of the sweep failed, for the exit code, and lets
     the workers :func:`start_workers` started finish their imports before the launcher takes them.
@@ -293,7 +373,10 @@ class SweepOutcome(Callback):
         return {"pickled": True}  # not empty: pickle calls __setstate__ only with a state
 
     def __setstate__(self, state: dict) -> None:
+        from fsmc_lab import compose_cache
+
         keep_worker_plugins()
+        compose_cache.install()
 
     def on_multirun_start(self, config, **kwargs) -> None:
         wait_for_workers()
