@@ -173,10 +173,20 @@ def index_section(entry: dict, df) -> list[str]:
     return lines
 
 
+def write_paper_report(entry: dict, sweeps_root: Path, reports_dir: Path, out_dir: Path) -> list[str]:
+    """One paper's report from its experiments' sweeps (with its notes); returns its section of the index."""
+    sweep_dirs = [sweeps_root / experiment for experiment in entry["experiments"]]
+    notes_file = reports_dir / entry["notes"] if entry.get("notes") else None
+    notes = notes_file.read_text(encoding="utf-8") if notes_file and notes_file.exists() else None
+    df = load_runs(sweep_dirs)
+    write_report(df, out_dir / entry["report"], title=entry["title"], paper=entry, notes=notes)
+    return index_section(entry, df)
+
+
 def reproduce_papers(only: list[str] | None = None, launcher: str = "joblib", sweeps_root: Path | None = None,
                      run: bool = True, reports_dir: Path = REPORTS_DIR, out_dir: Path | None = None,
                      invoke: Callable[[list[str]], int] = subprocess_invoke, echo=None,
-                     timings: list | None = None) -> Path:
+                     timings: list | None = None, report_jobs: int = 2) -> Path:
     """Run the registered experiments, rewrite their reports and the index; returns the index path.
 
     only : list of paper keys, optional
@@ -198,6 +208,8 @@ def reproduce_papers(only: list[str] | None = None, launcher: str = "joblib", sw
         Called with one line per experiment swept (its jobs, wall and CPU time).
     timings : list, optional
         Receives the rows of :func:`run_experiments`.
+    report_jobs : int
+        Reports written at a time (joblib processes; 1: one after the other in this process).
     """
     registry = load_registry()
     sweeps_root = sweeps_root or PROJECT_ROOT / "multirun" / "papers"
@@ -212,17 +224,18 @@ def reproduce_papers(only: list[str] | None = None, launcher: str = "joblib", sw
     from fsmc_lab.progress import tree_cpu_seconds
 
     wall, cpu = time.perf_counter(), tree_cpu_seconds()
-    sections: list[list[str]] = []
-    for name, entry in registry.items():
-        if only and name not in only:
-            sections.append(_committed_section(name, entry, committed_index))  # not asked for: as committed
-            continue
-        sweep_dirs = [sweeps_root / experiment for experiment in entry["experiments"]]
-        notes_file = reports_dir / entry["notes"] if entry.get("notes") else None
-        notes = notes_file.read_text(encoding="utf-8") if notes_file and notes_file.exists() else None
-        df = load_runs(sweep_dirs)
-        write_report(df, out_dir / entry["report"], title=entry["title"], paper=entry, notes=notes)
-        sections.append(index_section(entry, df))
+    selected = [(name, entry) for name, entry in registry.items() if not only or name in only]
+    arguments = [(entry, sweeps_root, reports_dir, out_dir) for _, entry in selected]
+    if report_jobs > 1 and len(selected) > 1:
+        from joblib import Parallel, delayed
+
+        # The papers' reports are independent: two at a time (each loads its runs, checks and plots).
+        written = Parallel(n_jobs=report_jobs)(delayed(write_paper_report)(*args) for args in arguments)
+    else:
+        written = [write_paper_report(*args) for args in arguments]
+    fresh = {name: section for (name, _), section in zip(selected, written, strict=True)}
+    sections = [fresh[name] if name in fresh else _committed_section(name, entry, committed_index)
+                for name, entry in registry.items()]  # a paper not asked for: its section as committed
     sections = [section for section in sections if section]
     lines = [*INDEX_HEAD, *overview(sections), *(line for section in sections for line in section)]
     index = out_dir / "README.md"

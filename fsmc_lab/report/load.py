@@ -33,9 +33,14 @@ def _read_json(path: Path):
         return json.load(fh)
 
 
+#: libyaml's safe loader where PyYAML was built with it (the same documents, ≈ 10× faster than the Python one:
+#: a suite's reports read ~3 000 of Hydra's files).
+_SAFE_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+
+
 def read_yaml(path: Path):
     with open(path, encoding="utf-8") as fh:
-        return yaml.safe_load(fh)
+        return yaml.load(fh, Loader=_SAFE_LOADER)  # noqa: S506 - a safe loader
 
 
 def _plain(value):
