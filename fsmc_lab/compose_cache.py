@@ -39,10 +39,11 @@ def _is_config_override(override, repo) -> bool:
 
 def structure_key(config_name, run_mode, parsed_overrides, repo) -> tuple:
     """What the defaults tree and the merged files depend on: the config name, the run mode, the group choices
-    and sweeps (``Overrides`` skips sweeps; kept in the key all the same) and every hydra override (one may move
-    the config search path)."""
+    and sweeps (``Overrides`` skips sweeps; kept in the key all the same) and ``hydra.searchpath`` (the one value
+    that moves where the files are found). Other values, ``hydra.*`` included (``hydra.mode``, the sweep
+    directory), are applied after the merge."""
     lines = tuple(o.input_line for o in parsed_overrides
-                  if o.is_hydra_override() or not _is_config_override(o, repo))
+                  if not _is_config_override(o, repo) or o.key_or_group.lstrip("+~").startswith("hydra.searchpath"))
     return config_name, run_mode, lines
 
 

@@ -36,6 +36,9 @@ CASES = [
     ["uncertainty=stiffness", "uncertainty.ke_scale=2.0", "~tags"],
     ["uncertainty.seed=7", "+hydra.job.env_set={FSMC_TEST: x}"],
     ["hydra/launcher=joblib", "hydra.launcher.n_jobs=2", "uncertainty.seed=8"],
+    ["hydra/launcher=joblib", "hydra.launcher.n_jobs=1", "uncertainty.seed=9", "hydra.mode=MULTIRUN"],
+    ["uncertainty.seed=10", f"hydra.searchpath=[file://{CONF_DIR / 'experiment'}]"],
+    ["uncertainty.seed=11", "hydra.searchpath=[]"],
 ]
 
 REFUSED = [["controller.not_a_key=1"], ["controller=not_a_controller"], ["uncertainty.seed=[1"]]
