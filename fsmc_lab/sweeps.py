@@ -323,11 +323,20 @@ def _received(token: str, payload: bytes) -> tuple:
 
 
 def execute_shared_job(idx: int, overrides, shared) -> object:
-    """Hydra's ``execute_job`` with the shared arguments unpacked (a tuple in a worker, the object in-process)."""
+    """Hydra's ``execute_job`` with the shared arguments unpacked (a tuple in a worker, the object in-process).
+
+    From a worker, the job's ``JobReturn`` goes back without its ``hydra_cfg``: nothing in the main process reads
+    it (the sweepers read the return values and statuses), and pickling it costs ≈ 30 ms of the worker's CPU per
+    job, because Hydra's plugin scan loads the launcher's config class a second time, so the pickler can only
+    send that class by value.
+    """
     from hydra_plugins.hydra_joblib_launcher._core import execute_job
 
-    values = shared.values if isinstance(shared, SharedArguments) else shared
-    return execute_job(idx, overrides, *values)
+    if isinstance(shared, SharedArguments):  # joblib ran the job in this process: nothing is pickled
+        return execute_job(idx, overrides, *shared.values)
+    returned = execute_job(idx, overrides, *shared)
+    returned.hydra_cfg = None
+    return returned
 
 
 def share_job_arguments() -> None:
