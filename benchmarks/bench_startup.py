@@ -8,7 +8,9 @@ children; wall beside it), run from a temporary directory:
 
 - ``fsmc-lab --help``;
 - ``fsmc-lab run record=false hydra.run.dir=TMP`` with the kernel cache warm (``fsmc-lab warmup`` is run
-  first) and cold (``NUMBA_CACHE_DIR`` a fresh temporary directory for each process: numba compiles);
+  first; it also writes fsmc-lab's bytecode, which an editable install lacks and ``PYTHONDONTWRITEBYTECODE``
+  would keep from being written) and cold (``NUMBA_CACHE_DIR`` a fresh temporary directory for each process:
+  numba compiles);
 - the breakdown of one run in a fresh process, phase by phase (``time.process_time``): import (the CLI, the
   config layer with the core it imports, Hydra), compose (one composition of the run's config), build, simulate
   (its first call: the fast backend's numba import and cache load included; then a second call, kernels

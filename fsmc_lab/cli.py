@@ -411,15 +411,38 @@ def _describe(path: Path) -> str:
 
 @app.command()
 def warmup() -> None:
-    """Compile the fast backend's kernels once (or load them): they are cached per CPU in a user cache directory."""
+    """Compile the fast backend's kernels once (or load them): they are cached per CPU in a user cache directory.
+
+    Also writes the package's bytecode (``__pycache__``) where it is missing: an editable install has none until
+    a run writes it, and none ever where ``PYTHONDONTWRITEBYTECODE`` is set, so that every start would compile
+    fsmc-lab's modules again (≈ 0.06 s of a run). Python checks each file against its source, so a stale one is
+    never used.
+    """
     import time
 
     from fsmc_lab import kernels
 
     start = time.perf_counter()
+    written = write_bytecode()
     compiled = kernels.warmup()
     typer.echo(f"kernels ready in {time.perf_counter() - start:.1f} s ({'; '.join(compiled)}); "
-               f"cache: {kernels.cache_dir()}")
+               f"cache: {kernels.cache_dir()}; bytecode {'written' if written else 'present or not writable'}")
+
+
+def write_bytecode() -> bool:
+    """Byte-compile fsmc-lab and its Hydra plugins where their ``__pycache__`` lacks a current file.
+
+    Returns whether every file compiled (False where the installation is read-only: Python then compiles in
+    memory, as before)."""
+    import compileall
+
+    from fsmc_lab.runs import PROJECT_ROOT
+
+    folders = [Path(__file__).parent, *(p for p in (PROJECT_ROOT / "hydra_plugins").glob("fsmc_lab_*") if p.is_dir())]
+    try:
+        return all(compileall.compile_dir(str(folder), quiet=2) for folder in folders)
+    except OSError:  # pragma: no cover - a read-only installation
+        return False
 
 
 @app.command("list")

@@ -11,6 +11,7 @@ do not chatter, so the force and torque series agree to ≤ 1e-9 relative to the
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -367,6 +368,20 @@ def test_warmup_command_compiles_the_kernels_and_names_the_cache():
     assert result.exit_code == 0, result.output
     assert "kernels ready" in result.output and "cache: " in result.output
     assert "fsmc2 on plane: law compiled" in result.output
+    assert "bytecode written" in result.output
+
+
+def test_warmup_writes_the_packages_bytecode_even_where_python_would_not(monkeypatch):
+    import importlib.util
+    import sys
+
+    from fsmc_lab import cli, compose_cache
+
+    monkeypatch.setattr(sys, "dont_write_bytecode", True)  # as PYTHONDONTWRITEBYTECODE=1
+    assert cli.write_bytecode()
+    for module in (cli, compose_cache):
+        cached = Path(importlib.util.cache_from_source(module.__file__))
+        assert cached.is_file() and cached.stat().st_mtime >= Path(module.__file__).stat().st_mtime
 
 
 def test_run_provenance_names_the_blas_kernel():
