@@ -20,6 +20,11 @@ still inflates them). CPU (1 worker) / CPU (2 workers) measures the work the par
 its two worker processes: a 1-worker sweep runs in the main process); on an otherwise idle machine the wall
 efficiency cannot exceed it.
 
+The cost of starting the two workers is printed on its own (a fresh process: loky spawning two idle workers,
+then :func:`fsmc_lab.sweeps.warm_worker` in each — the imports and kernel loads a sweep's workers do before their
+first job), wall and CPU of the process tree: with 2 cores shared with the validating main process, it is what
+the 2-worker command's fixed part adds to the in-process one.
+
 ``--suite`` also times ``fsmc-lab reproduce-papers`` (every paper's experiments; reports and sweeps go to
 a temporary directory, the committed ones are not touched).
 """
@@ -65,6 +70,32 @@ def timed_sweep(n_jobs: int, workers: int, args, root: Path) -> tuple[float, flo
                   "hydra/launcher=joblib", f"hydra.launcher.n_jobs={workers}", f"hydra.sweep.dir={sweep_dir}"])
 
 
+#: Run in a fresh process: two loky workers started idle, then warmed as a sweep's early start warms them.
+WORKER_START = r"""
+import json, os, time
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")  # as the CLI
+from joblib import Parallel, delayed
+from fsmc_lab.progress import tree_cpu_seconds
+from fsmc_lab.sweeps import warm_worker
+cpu0, wall0 = tree_cpu_seconds(), time.perf_counter()
+Parallel(n_jobs=2, batch_size=1)(delayed(os.getpid)() for _ in range(2))
+cpu1, wall1 = tree_cpu_seconds(), time.perf_counter()
+Parallel(n_jobs=2, batch_size=1)(delayed(warm_worker)(os.getpid()) for _ in range(2))
+cpu2, wall2 = tree_cpu_seconds(), time.perf_counter()
+print(json.dumps({"spawn": [wall1 - wall0, cpu1 - cpu0], "warm": [wall2 - wall1, cpu2 - cpu1]}))
+"""
+
+
+def worker_start() -> dict:
+    """Wall and CPU seconds (this process tree) of spawning two workers and of warming them."""
+    import json
+
+    proc = subprocess.run([sys.executable, "-c", WORKER_START], capture_output=True, text=True)
+    if proc.returncode != 0:
+        sys.exit(f"error: the worker-start probe exited {proc.returncode}:\n{proc.stderr[-2000:]}")
+    return json.loads(proc.stdout.strip().splitlines()[-1])
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--jobs", type=int, default=8)
@@ -95,6 +126,9 @@ def main() -> None:
               f"fixed {fixed[w][0]:.2f} s wall, {fixed[w][1]:.2f} s CPU")
     print(f"per-job efficiency on 2 workers: {per_job[1][0] / (2 * per_job[2][0]):.2f} (wall), "
           f"per-job CPU 1 worker / 2 workers {per_job[1][1] / per_job[2][1]:.2f}")
+    start = min((worker_start() for _ in range(3)), key=lambda r: r["spawn"][1] + r["warm"][1])
+    print(f"starting 2 workers (best of 3): spawn {start['spawn'][0]:.2f} s wall, {start['spawn'][1]:.2f} s CPU; "
+          f"imports and kernel loads {start['warm'][0]:.2f} s wall, {start['warm'][1]:.2f} s CPU")
     if args.suite:
         with tempfile.TemporaryDirectory() as tmp:
             wall, cpu = timed([*CLI, "reproduce-papers", "--sweeps-dir", f"{tmp}/sweeps",
