@@ -173,6 +173,11 @@ def index_section(entry: dict, df) -> list[str]:
     return lines
 
 
+def _time_series_bytes(sweeps_root: Path, entry: dict) -> int:
+    return sum(path.stat().st_size for experiment in entry["experiments"]
+               for path in (sweeps_root / experiment).glob("*/timeseries.parquet"))
+
+
 def write_paper_report(entry: dict, sweeps_root: Path, reports_dir: Path, out_dir: Path) -> list[str]:
     """One paper's report from its experiments' sweeps (with its notes); returns its section of the index."""
     sweep_dirs = [sweeps_root / experiment for experiment in entry["experiments"]]
@@ -229,8 +234,11 @@ def reproduce_papers(only: list[str] | None = None, launcher: str = "joblib", sw
     if report_jobs > 1 and len(selected) > 1:
         from joblib import Parallel, delayed
 
-        # The papers' reports are independent: two at a time (each loads its runs, checks and plots).
-        written = Parallel(n_jobs=report_jobs)(delayed(write_paper_report)(*args) for args in arguments)
+        # The papers' reports are independent: two at a time (each loads its runs, checks and plots), the
+        # largest first (by the size of their time series, which the plots read) so that no long one comes last.
+        order = sorted(range(len(selected)), key=lambda i: -_time_series_bytes(sweeps_root, selected[i][1]))
+        done = Parallel(n_jobs=report_jobs)(delayed(write_paper_report)(*arguments[i]) for i in order)
+        written = [section for _, section in sorted(zip(order, done, strict=True))]
     else:
         written = [write_paper_report(*args) for args in arguments]
     fresh = {name: section for (name, _), section in zip(selected, written, strict=True)}
