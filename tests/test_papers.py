@@ -175,3 +175,36 @@ print(json.dumps(workers))
     for k in range(2):
         for job in range(2):
             assert json.loads((tmp_path / str(k) / str(job) / "metrics.json").read_text())["status"] == "ok"
+
+
+@pytest.mark.slow
+def test_reports_written_two_at_a_time_equal_the_ones_written_one_after_the_other(tmp_path, monkeypatch):
+    """Two papers' reports from two small real sweeps: the parallel path (largest first, in joblib workers)
+    writes the same files and index as the serial one."""
+    import filecmp
+    import subprocess
+
+    sweeps = tmp_path / "sweeps"
+    # The second paper has more runs: written first, so the index must be put back in registry order.
+    for experiment, controllers in (("small_a", "fsmc1"), ("small_b", "smc,fsmc2")):
+        proc = subprocess.run([sys.executable, "-m", "fsmc_lab.cli", "run", "-m", f"controller={controllers}",
+                               "sim.duration=0.05", "record=false", f"hydra.sweep.dir={sweeps / experiment}"],
+                              capture_output=True, text=True, timeout=300, stdin=subprocess.DEVNULL)
+        assert proc.returncode == 0, proc.stderr[-2000:]
+    template = load_registry()["marques1999"]
+    registry = {name: {**template, "title": f"Paper {name}", "report": f"{name}.md", "experiments": [experiment],
+                       "notes": None}
+                for name, experiment in (("first", "small_a"), ("second", "small_b"))}
+    monkeypatch.setattr(papers, "load_registry", lambda: registry)
+    assert papers._time_series_bytes(sweeps, registry["second"]) > papers._time_series_bytes(sweeps, registry["first"])
+    for jobs in (1, 2):
+        papers.reproduce_papers(run=False, sweeps_root=sweeps, reports_dir=tmp_path / "committed",
+                                out_dir=tmp_path / f"out{jobs}", report_jobs=jobs)
+    serial, parallel = tmp_path / "out1", tmp_path / "out2"
+    assert sorted(p.name for p in serial.iterdir()) == sorted(p.name for p in parallel.iterdir())
+    assert {"first.md", "second.md", "README.md"} <= {p.name for p in serial.iterdir()}
+    for path in serial.rglob("*"):
+        if path.is_file():
+            assert filecmp.cmp(path, parallel / path.relative_to(serial), shallow=False), path
+    index = (serial / "README.md").read_text()
+    assert index.index("Paper first") < index.index("Paper second")  # registry order, whatever the writing order
