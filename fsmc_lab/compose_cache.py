@@ -6,35 +6,40 @@ overrides that choose config groups (``controller=fsmc2``, ``+experiment=jafari`
 then the value overrides (``uncertainty.seed=3``) applied to the merged config with ``OmegaConf.update``, and
 the hydra node's bookkeeping (the override lists, ``runtime.choices``, ``job.override_dirname``). The first part
 is ≈ 0.1 s; the second is milliseconds. A sweep's jobs differ mostly in values, and each job is composed again
-in the process that runs it (the launcher's ``load_sweep_config``), so the first part is kept here per config
-loader, keyed by everything it depends on, and each composition takes a deep copy of it and does the second
-part as Hydra does. :func:`install` replaces the method with :func:`load_configuration_impl`, the same steps
-in the same order (``tests/test_compose_cache.py`` compares the two on group, value, list, dict, addition,
-deletion, hydra and sweep overrides, and on refusals). hydra-core is pinned below 1.4 for this internal.
+in the process that runs it (the launcher's ``load_sweep_config``), so the first part is kept here, keyed by
+everything it depends on, and each composition takes a deep copy of it and does the second part as Hydra
+does. :func:`install` replaces the method with :func:`load_configuration_impl`, the same steps in the same order
+(``tests/test_compose_cache.py`` compares the two on group, value, list, dict, addition, deletion, hydra and
+sweep overrides, and on refusals). hydra-core is pinned below 1.4 for this internal.
 
-The cache lives as long as the loader (a weak key): one command's composition, or one sweep's in a launcher
-worker, where the jobs' loader is unpickled once per sweep (:func:`fsmc_lab.sweeps.share_job_arguments`). The
-config files are read once per structure, so a file edited while a sweep runs reaches only the structures not
-composed yet, as the code the workers already imported does not change either.
+The key holds the config sources (so the validation's Hydra instance and the launch's share it) and the run
+mode; a RUN-mode structure also serves MULTIRUN, whose only difference is to skip a ``???`` group default,
+which a RUN composition cannot have had. :func:`install` empties the cache: at the start of each ``fsmc-lab
+run -m`` and, in a launcher's worker, of each launch (the shared arguments are unpickled once per launch,
+:func:`fsmc_lab.sweeps.share_job_arguments`). Within one, the config files are read once per structure, as the
+code the workers imported is not read again either.
 """
 
 from __future__ import annotations
 
 import copy
 import os
-import weakref
 from collections import OrderedDict
 
-#: Structures kept per config loader (a sweep has a few; a memory bound, not a tuning knob).
-MAX_STRUCTURES = 16
+#: Entries kept (a RUN-mode structure takes two; a sweep has a few; a memory bound, not a tuning knob).
+MAX_STRUCTURES = 32
 
-_CACHE: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
+_CACHE: OrderedDict = OrderedDict()
 
 
 def _is_config_override(override, repo) -> bool:
     """Hydra's split (``defaults_list.Overrides``): a value for a key, not a config-group choice."""
     return not override.is_sweep_override() and (isinstance(override.value(), dict)
                                                  or not repo.group_exists(override.key_or_group))
+
+
+def _sources(repo) -> tuple:
+    return tuple((source.provider, source.scheme(), source.path) for source in repo.get_sources())
 
 
 def structure_key(config_name, run_mode, parsed_overrides, repo) -> tuple:
@@ -44,13 +49,13 @@ def structure_key(config_name, run_mode, parsed_overrides, repo) -> tuple:
     directory), are applied after the merge."""
     lines = tuple(o.input_line for o in parsed_overrides
                   if not _is_config_override(o, repo) or o.key_or_group.lstrip("+~").startswith("hydra.searchpath"))
-    return config_name, run_mode, lines
+    return _sources(repo), config_name, run_mode, lines
 
 
 def load_configuration_impl(self, config_name, overrides, run_mode, from_shell=True,
                             validate_sweep_overrides=True):
     """``ConfigLoaderImpl._load_configuration_impl`` of hydra-core 1.3.2 with its defaults tree and merged files
-    taken from the cache (a deep copy) when this loader has composed the same structure before."""
+    taken from the cache (a deep copy) when the same structure was composed before."""
     from hydra import __version__, version
     from hydra._internal.config_loader_impl import get_overrides_dirname
     from hydra._internal.defaults_list import create_defaults_list
@@ -64,7 +69,7 @@ def load_configuration_impl(self, config_name, overrides, run_mode, from_shell=T
     if validate_sweep_overrides:
         self.validate_sweep_overrides_legal(overrides=parsed_overrides, run_mode=run_mode, from_shell=from_shell)
 
-    cache = _CACHE.setdefault(self, OrderedDict())
+    cache = _CACHE
     key = structure_key(config_name, run_mode, parsed_overrides, caching_repo)
     if key in cache:
         cache.move_to_end(key)
@@ -79,6 +84,8 @@ def load_configuration_impl(self, config_name, overrides, run_mode, from_shell=T
         OmegaConf.set_readonly(merged.hydra, False)
         known_choices = dict(defaults_list.overrides.known_choices)
         cache[key] = (known_choices, merged)
+        if run_mode == RunMode.RUN:  # no '???' group default was met: the MULTIRUN tree is the same
+            cache[(*key[:2], RunMode.MULTIRUN, key[3])] = cache[key]
         while len(cache) > MAX_STRUCTURES:
             cache.popitem(last=False)
     cfg = copy.deepcopy(merged)
@@ -116,9 +123,10 @@ def load_configuration_impl(self, config_name, overrides, run_mode, from_shell=T
 
 
 def install() -> None:
-    """Compose through :func:`load_configuration_impl` from now on in this process (idempotent)."""
+    """Compose through :func:`load_configuration_impl` from now on in this process, from an empty cache."""
     from hydra._internal.config_loader_impl import ConfigLoaderImpl
 
+    _CACHE.clear()
     if ConfigLoaderImpl._load_configuration_impl is not load_configuration_impl:  # noqa: SLF001
         ConfigLoaderImpl._hydra_load_configuration_impl = ConfigLoaderImpl._load_configuration_impl  # noqa: SLF001
         ConfigLoaderImpl._load_configuration_impl = load_configuration_impl  # noqa: SLF001

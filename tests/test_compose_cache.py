@@ -77,9 +77,9 @@ def test_memoized_compositions_equal_hydras_own_on_every_kind_of_override(hydra)
     hydras_own, memoized = both(hydra, CASES)
     for case, expected, got in zip(CASES, hydras_own, memoized, strict=True):
         assert got == expected, case
-    # The cache did its job: one structure per distinct set of group choices (and hydra overrides).
-    loader = hydra.config_loader
-    assert len(compose_cache._CACHE[loader]) == 8  # noqa: SLF001
+    # The cache did its job: one structure per distinct set of group choices (and hydra.searchpath), each kept
+    # for RUN and for MULTIRUN.
+    assert len(compose_cache._CACHE) == 2 * 8  # noqa: SLF001
     assert "seed: 4" in memoized[2] and "- 10" in memoized[2] and "d_gain: 0.7" in memoized[4]
 
 
@@ -100,6 +100,25 @@ def test_multirun_compositions_with_sweeps_equal_hydras_own(hydra):
              ["+experiment=marques1999"]]
     hydras_own, memoized = both(hydra, cases, RunMode.MULTIRUN)
     assert memoized == hydras_own
+
+
+def test_a_run_mode_structure_serves_the_multirun_composition_and_another_hydra_instance(hydra):
+    compose_cache.uninstall()
+    expected = composed_text(compose(hydra, ["+experiment=jafari", "uncertainty.seed=2"], RunMode.MULTIRUN))
+    compose_cache.install()
+    try:
+        compose(hydra, ["+experiment=jafari", "uncertainty.seed=1"])  # RUN mode, as the validation composes
+        entries = len(compose_cache._CACHE)  # noqa: SLF001
+        GlobalHydra.instance().clear()
+        other = Hydra.create_main_hydra2(task_name="test", config_search_path=create_automatic_config_search_path(
+            None, None, str(CONF_DIR)))  # as `_run_hydra` creates its own
+        got = composed_text(compose(other, ["+experiment=jafari", "uncertainty.seed=2"], RunMode.MULTIRUN))
+        assert len(compose_cache._CACHE) == entries  # noqa: SLF001 — a hit
+        compose_cache.install()  # a new command: the cache starts empty
+        assert not compose_cache._CACHE  # noqa: SLF001
+    finally:
+        compose_cache.uninstall()
+    assert got == expected
 
 
 @pytest.mark.parametrize("bad", REFUSED)
