@@ -254,14 +254,7 @@ def largest_mode(inverse_inertia, damping, vec):
     m = damping.shape[0]
     chol = np.empty((m, m))
     cholesky_lower(inverse_inertia, chol)
-    sym = np.zeros((m, m))
-    for i in range(m):
-        for k in range(m):
-            acc = 0.0
-            for a in range(m):
-                for b in range(m):
-                    acc += chol[a, i] * damping[a, b] * chol[b, k]
-            sym[i, k] = acc
+    sym = congruence(chol, damping, True)  # Cᵀ D C
     w = np.empty(m)
     value = symmetric_largest_eigenpair(sym, w)
     for i in range(m):
