@@ -151,6 +151,30 @@ def _set_directory_policy(*, move_existing: bool, resume_jobs: str | None) -> No
     os.environ[MAIN_PID_ENV] = str(os.getpid())
 
 
+def _prepare_workers() -> None:
+    """Before a joblib sweep: load the plant's kernels here, for the jobs run in this process or forked from it
+    (:func:`fsmc_lab.sweeps.warm_worker`), and have the launcher use the forked workers."""
+    from fsmc_lab import worker_pool
+    from fsmc_lab.sweeps import share_job_arguments, warm_worker
+
+    share_job_arguments()  # the jobs' shared arguments go as one cloudpickle (the pool's pickler is pickle's)
+    worker_pool.use_forked_workers()
+    warm_worker(os.getpid())
+
+
+def _fork_workers(workers: int) -> None:
+    """Fork the joblib launcher's workers from this process (:func:`fsmc_lab.worker_pool.fork_workers`); where
+    that is not safe now, loky starts its own, as without fsmc-lab."""
+    from fsmc_lab import worker_pool
+
+    worker_pool.fork_workers(workers)
+
+
+def _stop_workers() -> None:
+    if "fsmc_lab.worker_pool" in sys.modules:
+        sys.modules["fsmc_lab.worker_pool"].end_of_command()
+
+
 def _release_directories() -> None:
     if "fsmc_lab.directories" in sys.modules:
         sys.modules["fsmc_lab.directories"].release_all()
@@ -326,15 +350,18 @@ def run(ctx: typer.Context,
     single = SingleRun() if not multirun and not flags and not any(
         o.lstrip("+~").startswith("hydra.mode") for o in overrides) else None
     cfg = None
+    workers = None  # forked from this process once the jobs are validated (fsmc_lab.worker_pool)
     if single is not None:
         overrides, cfg = check_single(overrides, single)
         os.environ["FSMC_LAB_SWEEP_JOBS"] = "1"
     elif not {"--config-name", "-cn", *SHELL_COMPLETION_FLAGS} & set(flags):
-        if multirun:  # the launcher's workers import while the jobs are validated
-            from fsmc_lab import compose_cache
+        if multirun:
+            from fsmc_lab import compose_cache, worker_pool
             from fsmc_lab.sweeps import share_job_arguments, start_workers
 
-            start_workers(overrides)
+            workers = worker_pool.worker_count(overrides) if worker_pool.fork_wanted() else None
+            if workers is None:
+                start_workers(overrides)  # loky's workers import while the jobs are validated
             compose_cache.install()  # the validation and Hydra compose each structure once
             share_job_arguments()
         overrides, n_jobs = check_jobs(overrides, multirun)
@@ -348,10 +375,18 @@ def run(ctx: typer.Context,
             _LAST_RUN["single"] = True
             single.launch(cfg)
         else:
-            hydra_entry()
+            from fsmc_lab.sweeps import objects_frozen
+
+            if workers:
+                _prepare_workers()
+            with objects_frozen():
+                if workers:
+                    _fork_workers(workers)
+                hydra_entry()
     except ValueError as err:  # Hydra's own argument checks (e.g. --cfg with -m)
         fail(str(err).splitlines()[0])
     finally:
+        _stop_workers()
         _release_directories()
     if not multirun and _LAST_RUN.get("failed"):
         raise typer.Exit(1)
@@ -566,11 +601,21 @@ def resume(sweep_dir: Path = typer.Argument(..., help="A sweep directory (holds 
     # Quoted: a path with a space, a comma, '=' or non-ASCII letters is not a bare value in Hydra's grammar.
     sys.argv = ["fsmc-lab", "--multirun", *base, f"hydra.sweep.dir={quote_override_value(str(sweep_dir))}",
                 f"hydra/launcher={launcher or state['launcher']}", "hydra/sweeper=fsmc_resume"]
+    from fsmc_lab import worker_pool
+
+    workers = worker_pool.worker_count(sys.argv[2:]) if worker_pool.fork_wanted() else None
+    from fsmc_lab.sweeps import failure_message, objects_frozen
+
     try:
-        hydra_entry()
+        if workers:
+            _prepare_workers()
+        with objects_frozen():
+            if workers:
+                _fork_workers(workers)
+            hydra_entry()
     finally:
+        _stop_workers()
         _release_directories()
-    from fsmc_lab.sweeps import failure_message
 
     if failure_message():  # the sweep as a whole, earlier jobs included
         fail(failure_message(), 1)
@@ -884,13 +929,18 @@ def main() -> None:
 
 def entry() -> None:
     """The ``fsmc-lab`` program (console script, ``python -m fsmc_lab.cli``): :func:`main`, and after a single
-    run the process ends without the interpreter's teardown (:func:`exit_without_teardown`). In-process
-    callers use :func:`main`, which returns."""
+    run the process ends without the interpreter's teardown (:func:`exit_without_teardown`), after any other
+    command without its final garbage collections. In-process callers use :func:`main`, which returns."""
     try:
         main()
     except SystemExit as err:  # typer ends every command with one
         if _LAST_RUN.get("single"):  # a single run, nothing in the background: no need to tear it all down
             exit_without_teardown(err.code)
+        # Any other command tears down as usual, but its garbage collections at exit skip every object alive
+        # now (≈ 0.3 s of CPU after a sweep run in this process, which holds numba's and Hydra's objects).
+        import gc
+
+        gc.freeze()
         raise
 
 

@@ -246,6 +246,11 @@ def claim(directory: Path, kind: str, *, move_existing: bool = False, reuse: boo
 _HELD: list[DirectoryLock] = []
 
 
+def held_directories() -> list[Path]:
+    """The run and sweep directories this process holds, in the order it claimed them."""
+    return [lock.directory for lock in _HELD]
+
+
 def release_all() -> None:
     """Release every lock this process holds (the CLI calls it when a command ends)."""
     while _HELD:

@@ -52,10 +52,11 @@ def subprocess_invoke(arguments: list[str]) -> int:
 def in_process_invoke(app) -> Callable[[list[str]], int]:
     """``fsmc-lab ARGUMENTS`` in this process through the typer ``app`` (the CLI passes its own).
 
-    Every sweep of a suite then has the same main process, so the joblib launcher's worker processes (loky's
-    reusable executor) stay up from one sweep to the next: each imports fsmc-lab, Pinocchio and numba and
-    loads the kernels once per suite, not once per experiment. The runs' ``run.json`` record this process's
-    command line (``fsmc-lab reproduce-papers ...``), the environment the workers started with.
+    Every sweep of a suite then has the same main process, so the joblib launcher's worker processes stay up
+    from one sweep to the next (:func:`fsmc_lab.worker_pool.kept_across_commands`; where they are loky's, its
+    reusable executor): they start and load the kernels once per suite, not once per experiment. The runs'
+    ``run.json`` record this process's command line (``fsmc-lab reproduce-papers ...``), the environment the
+    workers started with.
     """
     def invoke(arguments: list[str]) -> int:
         argv = list(sys.argv)  # `run` hands its own argv to Hydra
@@ -221,7 +222,10 @@ def reproduce_papers(only: list[str] | None = None, launcher: str = "joblib", sw
     out_dir = out_dir or reports_dir
     committed_index = reports_dir / "README.md"
     if run:
-        rows = run_experiments(selected_experiments(registry, only), sweeps_root, launcher, invoke, echo)
+        from fsmc_lab.worker_pool import kept_across_commands
+
+        with kept_across_commands():  # in-process sweeps: the launcher's workers are forked once per suite
+            rows = run_experiments(selected_experiments(registry, only), sweeps_root, launcher, invoke, echo)
         if timings is not None:
             timings.extend(rows)
     import time

@@ -10,6 +10,7 @@ from __future__ import annotations
 import json
 import re
 from collections import OrderedDict
+from contextlib import contextmanager
 from itertools import product
 from pathlib import Path
 
@@ -77,6 +78,25 @@ def quote_override_value(value: str) -> str:
     return "'" + body + "'"
 
 
+@contextmanager
+def objects_frozen():
+    """Python's garbage collector leaves the objects alive at the start of the block alone until its end.
+
+    A sweep's process holds Hydra's, OmegaConf's, Pinocchio's and numba's objects (a few hundred thousand),
+    which each full collection during a job would traverse again; a forked worker keeps them frozen (its
+    collections would otherwise touch, and copy, the memory it shares with the main process). Objects made
+    inside the block are collected as usual; at its end the frozen ones are collectable again.
+    """
+    import gc
+
+    gc.collect()
+    gc.freeze()
+    try:
+        yield
+    finally:
+        gc.unfreeze()
+
+
 #: The outcome of the last sweep this process ran (set by :class:`SweepOutcome` in the main process).
 LAST_SWEEP: dict = {}
 
@@ -113,8 +133,6 @@ def failure_message() -> str | None:
 WORKER_MODULES = ("hydra_plugins.hydra_joblib_launcher._core", "fsmc_lab.cli", "fsmc_lab.config", "fsmc_lab.sim",
                   "fsmc_lab.kernels", "fsmc_lab.runs", "fsmc_lab.progress", "fsmc_lab.directories",
                   "fsmc_lab.compose_cache", "pyarrow._parquet")
-#: Settings of the joblib launcher that :func:`start_workers` can match (any other: no early start).
-_WARM_KEYS = {"n_jobs"}
 _WARMING: list = []
 
 
@@ -152,34 +170,24 @@ def warm_worker(main_pid: int) -> int:
 
 
 def start_workers(overrides: list[str]) -> None:
-    """Start the joblib launcher's workers now, in the background, and have them import what jobs need.
+    """Start the joblib launcher's (loky's) workers now, in the background, and have them import what jobs need:
+    where they are not forked from the main process (:mod:`fsmc_lab.worker_pool`), as on macOS.
 
     A sweep's main process spends a second or two validating every job and starting Hydra before the
     launcher starts its workers, and each worker then spends about as long importing fsmc-lab, Hydra,
     Pinocchio, numba and pandas before its first job. Started here, before the validation, the workers
     import while the main process validates. They are loky's reusable executor, the one the launcher's
     ``joblib.Parallel`` then finds and reuses: this is done only for ``hydra/launcher=joblib`` with at most
-    ``hydra.launcher.n_jobs`` set on the command line (other settings would make joblib start new workers),
-    and not for one worker (joblib runs those jobs in the main process). :func:`wait_for_workers` joins it.
+    the :data:`~fsmc_lab.worker_pool.PARALLEL_KEYS` of ``hydra.launcher`` set on the command line (other
+    settings would make joblib start new workers), and not for one worker (joblib runs those jobs in the
+    main process). :func:`wait_for_workers` joins it.
     """
     import threading
 
-    if "hydra/launcher=joblib" not in overrides or _WARMING:
-        return
-    n_jobs = -1
-    for override in overrides:
-        key, _, value = override.partition("=")
-        if key.startswith("hydra.launcher."):
-            if key.removeprefix("hydra.launcher.") not in _WARM_KEYS:
-                return
-            try:
-                n_jobs = int(value)
-            except ValueError:
-                return  # the validation names the problem
-    from joblib import cpu_count
+    from fsmc_lab.worker_pool import worker_count
 
-    workers = cpu_count() + 1 + n_jobs if n_jobs < 0 else n_jobs
-    if workers < 2:
+    workers = None if _WARMING else worker_count(overrides)
+    if workers is None or workers < 2:
         return
 
     def warm() -> None:
@@ -189,7 +197,7 @@ def start_workers(overrides: list[str]) -> None:
         from joblib import Parallel, delayed
 
         conf = JobLibLauncherConf()  # the launcher's own defaults, for the same executor
-        parallel = Parallel(n_jobs=n_jobs, backend="loky", prefer=conf.prefer, timeout=conf.timeout,
+        parallel = Parallel(n_jobs=workers, backend="loky", prefer=conf.prefer, timeout=conf.timeout,
                             pre_dispatch=conf.pre_dispatch, batch_size=1, temp_folder=conf.temp_folder,
                             max_nbytes=conf.max_nbytes, mmap_mode=conf.mmap_mode)
         threading.Thread(target=_stop_unclaimed_workers_at_exit, daemon=True).start()

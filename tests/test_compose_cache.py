@@ -147,19 +147,20 @@ def _job_files(sweep: Path) -> dict:
         for wall in ("wall_time_s", "real_time_factor", "steps_per_second"):
             metrics.pop(wall, None)
         out[job.name] = (metrics, (job / ".hydra" / "config.yaml").read_text(),
-                         (job / ".hydra" / "overrides.yaml").read_text())
+                         (job / ".hydra" / "overrides.yaml").read_text(), (job / "timeseries.parquet").read_bytes())
     return out
 
 
 @pytest.mark.slow
-def test_a_joblib_sweep_on_two_workers_equals_the_same_sweep_in_the_main_process(tmp_path):
+@pytest.mark.parametrize("workers", ["fork", "spawn"])
+def test_a_joblib_sweep_on_two_workers_equals_the_same_sweep_in_the_main_process(tmp_path, workers):
     env = {k: v for k, v in os.environ.items() if k not in ("HYDRA_FULL_ERROR", "FSMC_LAB_SWEEP_JOBS")}
     sweep = ["run", "-m", "controller=smc,fsmc2", "uncertainty.seed=0,1,2", "sim.duration=0.05", "record=false"]
     for name, launcher in (("two", ["hydra/launcher=joblib", "hydra.launcher.n_jobs=2"]), ("main", [])):
         done = subprocess.run([sys.executable, "-m", "fsmc_lab.cli", *sweep, *launcher,
-                               f"hydra.sweep.dir={tmp_path / name}"], env=env, cwd=tmp_path, capture_output=True,
-                              text=True, timeout=300, stdin=subprocess.DEVNULL)
+                               f"hydra.sweep.dir={tmp_path / name}"], env={**env, "FSMC_LAB_WORKERS": workers},
+                              cwd=tmp_path, capture_output=True, text=True, timeout=300, stdin=subprocess.DEVNULL)
         assert done.returncode == 0, done.stderr[-2000:]
     two, main = _job_files(tmp_path / "two"), _job_files(tmp_path / "main")
     assert list(two) == [str(i) for i in range(6)] and two == main
-    assert {m["status"] for m, _, _ in two.values()} == {"ok"}
+    assert {m["status"] for m, *_ in two.values()} == {"ok"}

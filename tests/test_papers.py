@@ -150,28 +150,34 @@ def test_in_process_invoke_returns_the_exit_code_and_restores_argv():
 
 
 @pytest.mark.slow
-def test_two_sweeps_in_one_process_share_the_joblib_workers(tmp_path):
-    """The second experiment's sweep runs on the worker processes the first one started."""
+@pytest.mark.parametrize("start", ["fork", "spawn"])
+def test_two_sweeps_in_one_process_share_the_joblib_workers(tmp_path, start):
+    """The second experiment's sweep runs on the worker processes the first one started: forked ones kept
+    across the suite's commands (reproduce_papers runs its experiments in kept_across_commands), or loky's."""
     import subprocess
 
     script = f"""
 import json, sys
 from joblib.externals.loky import reusable_executor as loky
+from fsmc_lab import worker_pool
 from fsmc_lab.cli import app
 from fsmc_lab.papers import in_process_invoke
 invoke, workers = in_process_invoke(app), []
-for k in range(2):
-    code = invoke(["run", "-m", "controller=smc,fsmc2", "sim.duration=0.05", "record=false",
-                   "hydra/launcher=joblib", "hydra.launcher.n_jobs=2", "hydra.sweep.dir={tmp_path}/" + str(k)])
-    assert code == 0, code
-    workers.append(sorted(loky._executor._processes))
-print(json.dumps(workers))
+with worker_pool.kept_across_commands():
+    for k in range(2):
+        code = invoke(["run", "-m", "controller=smc,fsmc2", "sim.duration=0.05", "record=false",
+                       "hydra/launcher=joblib", "hydra.launcher.n_jobs=2", "hydra.sweep.dir={tmp_path}/" + str(k)])
+        assert code == 0, code
+        pool = worker_pool._POOL[0] if worker_pool._POOL else None
+        workers.append([pool is not None, sorted(pool._processes) if pool else sorted(loky._executor._processes)])
+print(json.dumps([workers, worker_pool._POOL == []]))
 """
     proc = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=300,
-                          env={**os.environ, "PYTHONHASHSEED": "0"})
+                          env={**os.environ, "PYTHONHASHSEED": "0", "FSMC_LAB_WORKERS": start})
     assert proc.returncode == 0, proc.stderr
-    first, second = json.loads(proc.stdout.strip().splitlines()[-1])
-    assert len(first) == 2 and first == second
+    (first, second), stopped = json.loads(proc.stdout.strip().splitlines()[-1])
+    assert first[0] == (start == "fork") and len(first[1]) == 2 and first == second
+    assert stopped  # the forked ones end with the block
     for k in range(2):
         for job in range(2):
             assert json.loads((tmp_path / str(k) / str(job) / "metrics.json").read_text())["status"] == "ok"

@@ -1,8 +1,10 @@
-"""The joblib launcher's workers start while `fsmc-lab run -m` validates, and the launcher reuses them."""
+"""Where the joblib launcher's workers are loky's (``FSMC_LAB_WORKERS=spawn``, macOS), they start while `fsmc-lab
+run -m` validates, and the launcher reuses them."""
 
 from __future__ import annotations
 
 import json
+import os
 import subprocess
 import sys
 
@@ -37,7 +39,8 @@ code = app(["run", "-m", "controller=smc,fsmc2,fsmc1", "sim.duration=0.05", "rec
             "hydra.launcher.n_jobs=2", "hydra.sweep.dir={tmp_path}/sweep"], prog_name="fsmc-lab", standalone_mode=False)
 print(json.dumps([code, early, sorted(loky._executor._processes)]))
 """
-    proc = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=300)
+    env = {**os.environ, "FSMC_LAB_WORKERS": "spawn"}  # loky's workers (the Linux default forks them instead)
+    proc = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=300, env=env)
     assert proc.returncode == 0, proc.stderr
     code, early, used = json.loads(proc.stdout.strip().splitlines()[-1])
     assert code in (0, None) and len(early) == 2 and used == early

@@ -1,0 +1,233 @@
+"""A sweep's workers forked from its main process, for Hydra's joblib launcher.
+
+The joblib launcher runs a sweep's jobs on loky's workers: fresh interpreters (spawned) that import
+fsmc-lab, Hydra, Pinocchio and numba and load the kernels before their first job, ≈ 0.65 s of CPU each,
+which a short sweep on two cores cannot hide. On Linux, ``fsmc-lab run -m`` forks the workers from its
+main process instead, once every job is validated (:func:`fork_workers`): they start in a few milliseconds
+with all of it loaded, and with the compositions the validation made. joblib still schedules the jobs — a
+joblib backend (:class:`ForkedWorkersBackend`) over the standard library's process pool with the fork
+start method — and Hydra's launcher still launches them; each command stops its workers at its end.
+
+A fork is safe only from a process running one thread (another thread may hold a lock the child would then
+wait for forever): it is made from the main thread before the sweep starts any thread (its progress bar's
+poller starts with the sweep), and not at all — loky's workers as before — when another thread runs, when
+rerun is loaded (its threads are native), or with ``FSMC_LAB_WORKERS=spawn`` in the environment.
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+from contextlib import contextmanager
+
+from joblib import Parallel
+from joblib.parallel import AutoBatchingMixin, ParallelBackendBase, SequentialBackend
+
+#: ``fork`` (default on Linux) or ``spawn`` (loky's workers, the joblib launcher's own).
+WORKERS_ENV = "FSMC_LAB_WORKERS"
+#: Settings of the joblib launcher the forked workers honour (other ``hydra.launcher.*`` keys: loky's).
+PARALLEL_KEYS = {"n_jobs", "verbose", "pre_dispatch", "batch_size"}
+
+_POOL: list = []  # the command's process pool (at most one)
+_KEPT: list = []  # inside kept_across_commands()
+
+
+def worker_count(overrides: list[str]) -> int | None:
+    """The number of joblib workers the command line asks for (``hydra/launcher=joblib``, at most the
+    :data:`PARALLEL_KEYS` of ``hydra.launcher`` set), or None (another launcher, or other launcher settings)."""
+    if "hydra/launcher=joblib" not in overrides:
+        return None
+    n_jobs = -1
+    for override in overrides:
+        key, _, value = override.partition("=")
+        if key.startswith("hydra.launcher."):
+            if key.removeprefix("hydra.launcher.") not in PARALLEL_KEYS:
+                return None
+            if key == "hydra.launcher.n_jobs":
+                try:
+                    n_jobs = int(value)
+                except ValueError:
+                    return None  # the validation names the problem
+    from joblib import cpu_count
+
+    return cpu_count() + 1 + n_jobs if n_jobs < 0 else n_jobs
+
+
+def fork_wanted() -> bool:
+    """Whether this platform and the environment allow forked workers (:data:`WORKERS_ENV`)."""
+    import multiprocessing
+
+    return (sys.platform.startswith("linux") and os.environ.get(WORKERS_ENV, "fork") == "fork"
+            and "fork" in multiprocessing.get_all_start_methods())
+
+
+def why_not_fork() -> str | None:
+    """Why forking now would be unsafe (None: safe)."""
+    import threading
+
+    if threading.current_thread() is not threading.main_thread():
+        return "not the main thread"
+    others = [t.name for t in threading.enumerate() if t is not threading.current_thread()]
+    if others:
+        return f"other threads run ({', '.join(others)})"
+    if "rerun" in sys.modules:
+        return "rerun is loaded (native threads)"
+    return None
+
+
+def fork_workers(workers: int) -> bool:
+    """Fork ``workers`` processes from this one for the joblib launcher to run the command's jobs on.
+
+    Called after :func:`fsmc_lab.sweeps.warm_worker` (the workers start with the kernels loaded) and inside
+    :func:`fsmc_lab.sweeps.objects_frozen` (a worker's garbage collections do not touch, and so copy, the
+    memory it shares with this process). Returns whether the workers were forked (False: unsafe now, see
+    :func:`why_not_fork`; loky's workers will run the jobs)."""
+    import multiprocessing
+    from concurrent.futures import ProcessPoolExecutor
+
+    if _POOL and _POOL[0]._max_workers == workers and not _POOL[0]._broken:  # noqa: SLF001 — kept ones
+        return True
+    stop_workers()
+    if workers < 2 or why_not_fork() is not None:
+        return False
+    pool = ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("fork"), initializer=_start_worker)
+    # The first submission forks every worker (the fork start method forks them all at once, before the pool's
+    # own thread starts), here in the main thread.
+    started = [pool.submit(os.getpid) for _ in range(workers)]
+    _POOL.append(pool)
+    try:
+        for future in started:
+            future.result()
+    except Exception:  # noqa: BLE001 — a worker that could not start: loky's workers run the jobs
+        _kill_workers()
+        return False
+    return True
+
+
+def _start_worker() -> None:
+    """In a forked worker, before its first job."""
+    import signal
+
+    from fsmc_lab.cli import exit_with_parent
+
+    # Ctrl-C reaches the whole process group: the main process ends the sweep (and these workers). SIGTERM
+    # ends a worker; the inherited handler would release the sweep's directory lock, the main process's.
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
+    exit_with_parent()  # an idle worker too: it would otherwise wait on the pool's queue forever
+
+
+def stop_workers() -> None:
+    """End the forked workers (each ends after its current job; at the end of a sweep, idle)."""
+    while _POOL:
+        _POOL.pop().shutdown(wait=True, cancel_futures=True)
+
+
+def end_of_command() -> None:
+    """At the end of a command: its forked workers end, unless :func:`kept_across_commands`."""
+    if not _KEPT:
+        stop_workers()
+
+
+@contextmanager
+def kept_across_commands():
+    """Within the block, a command's forked workers stay up for this process's next command that asks for as
+    many: ``reproduce-papers`` runs every experiment in one process, so its workers are forked once, and
+    keep what they load (each controller's kernels) from one experiment to the next, as loky's workers do.
+    Their environment is the first command's; the suite's commands differ only in what the main process
+    reads (the directory policy, the job count of the progress bar)."""
+    _KEPT.append(True)
+    try:
+        yield
+    finally:
+        _KEPT.pop()
+        end_of_command()
+
+
+def _kill_workers() -> None:
+    while _POOL:
+        pool = _POOL.pop()
+        for process in list(getattr(pool, "_processes", {}).values()):  # noqa: SLF001 — no public kill
+            process.kill()
+        pool.shutdown(wait=True, cancel_futures=True)
+
+
+class ForkedWorkersBackend(AutoBatchingMixin, ParallelBackendBase):
+    """joblib's jobs on the command's forked workers (:func:`fork_workers`), as loky's backend runs them on its
+    executor: a job's exception comes back as its result, a worker that dies breaks the pool (and the sweep)."""
+
+    supports_retrieve_callback = True
+
+    def __init__(self, pool, **kwargs) -> None:
+        super().__init__(**kwargs)
+        self.pool = pool
+
+    def effective_n_jobs(self, n_jobs) -> int:
+        return self.pool._max_workers  # noqa: SLF001
+
+    def configure(self, n_jobs=1, parallel=None, prefer=None, require=None, **_memmapping) -> int:
+        self.parallel = parallel  # the jobs' arguments are configs, never large arrays: nothing to memmap
+        return self.effective_n_jobs(n_jobs)
+
+    def submit(self, func, callback=None):
+        future = self.pool.submit(func)
+        if callback is not None:
+            future.add_done_callback(callback)
+        return future
+
+    def retrieve_result_callback(self, future):
+        return future.result()
+
+    def get_nested_backend(self):
+        return SequentialBackend(nesting_level=(self.nesting_level or 0) + 1), None
+
+    def terminate(self) -> None:
+        self.reset_batch_stats()  # the workers stay for the command's next launch (an Optuna sweep's)
+
+    def abort_everything(self, ensure_ready: bool = True) -> None:
+        _kill_workers()  # a worker died, or Ctrl-C: the jobs still running end with their workers
+
+
+class LauncherParallel(Parallel):
+    """The launcher's ``joblib.Parallel``: a worker process that dies (killed, out of memory, a crash in native
+    code) stops the sweep, as joblib stops it, with one ``error:`` line instead of Hydra's traceback."""
+
+    def __call__(self, iterable):
+        from concurrent.futures.process import BrokenProcessPool
+
+        from joblib.externals.loky.process_executor import TerminatedWorkerError
+
+        try:
+            return super().__call__(iterable)
+        except (BrokenProcessPool, TerminatedWorkerError) as err:
+            from fsmc_lab.directories import held_directories
+
+            sweep = next(iter(held_directories()[-1:]), "SWEEP_DIR")
+            print(f"error: a worker process of the sweep died while it ran a job ({str(err).splitlines()[0]}); "
+                  f"the sweep stopped: `fsmc-lab resume {sweep}` runs the jobs without a metrics.json",
+                  file=sys.stderr, flush=True)
+            raise SystemExit(1) from None  # through Hydra, which would print the traceback of an exception
+
+
+def use_forked_workers() -> None:
+    """Have Hydra's joblib launcher run its jobs on the forked workers when there are some and its settings
+    match them (the number of workers; a thread-based ``require``: loky). Idempotent."""
+    try:
+        from hydra_plugins.hydra_joblib_launcher import _core
+    except ImportError:  # pragma: no cover - hydra-joblib-launcher is a dependency
+        return
+    if getattr(_core.Parallel, "uses_forked_workers", False):
+        return
+    from joblib import cpu_count
+
+    def parallel(**settings):
+        n_jobs = int(settings.get("n_jobs") or -1)
+        n_jobs = cpu_count() + 1 + n_jobs if n_jobs < 0 else n_jobs
+        if not _POOL or settings.get("require") is not None or n_jobs != _POOL[0]._max_workers:  # noqa: SLF001
+            stop_workers()
+            return LauncherParallel(**settings)
+        settings = {k: v for k, v in settings.items() if k != "backend"}
+        return LauncherParallel(backend=ForkedWorkersBackend(_POOL[0]), **settings)
+
+    parallel.uses_forked_workers = True
+    _core.Parallel = parallel
