@@ -151,6 +151,18 @@ def _set_directory_policy(*, move_existing: bool, resume_jobs: str | None) -> No
     os.environ[MAIN_PID_ENV] = str(os.getpid())
 
 
+def _forked_worker_count(overrides: list[str]) -> int | None:
+    """How many workers to fork for the joblib launcher (:mod:`fsmc_lab.worker_pool`), or None (loky's, or
+    another launcher). Exits 2 on a ``FSMC_LAB_WORKERS`` that is neither ``fork`` nor ``spawn``."""
+    from fsmc_lab import worker_pool
+
+    start = os.environ.get(worker_pool.WORKERS_ENV, "fork")
+    if start not in ("fork", "spawn"):
+        fail(f"environment variable {worker_pool.WORKERS_ENV}={start!r}: expected fork (the default on Linux) "
+             "or spawn (loky's workers)")
+    return worker_pool.worker_count(overrides) if worker_pool.fork_wanted() else None
+
+
 def _prepare_workers() -> None:
     """Before a joblib sweep: load the plant's kernels here, for the jobs run in this process or forked from it
     (:func:`fsmc_lab.sweeps.warm_worker`), and have the launcher use the forked workers."""
@@ -356,10 +368,10 @@ def run(ctx: typer.Context,
         os.environ["FSMC_LAB_SWEEP_JOBS"] = "1"
     elif not {"--config-name", "-cn", *SHELL_COMPLETION_FLAGS} & set(flags):
         if multirun:
-            from fsmc_lab import compose_cache, worker_pool
+            from fsmc_lab import compose_cache
             from fsmc_lab.sweeps import share_job_arguments, start_workers
 
-            workers = worker_pool.worker_count(overrides) if worker_pool.fork_wanted() else None
+            workers = _forked_worker_count(overrides)
             if workers is None:
                 start_workers(overrides)  # loky's workers import while the jobs are validated
             compose_cache.install()  # the validation and Hydra compose each structure once
@@ -601,9 +613,7 @@ def resume(sweep_dir: Path = typer.Argument(..., help="A sweep directory (holds 
     # Quoted: a path with a space, a comma, '=' or non-ASCII letters is not a bare value in Hydra's grammar.
     sys.argv = ["fsmc-lab", "--multirun", *base, f"hydra.sweep.dir={quote_override_value(str(sweep_dir))}",
                 f"hydra/launcher={launcher or state['launcher']}", "hydra/sweeper=fsmc_resume"]
-    from fsmc_lab import worker_pool
-
-    workers = worker_pool.worker_count(sys.argv[2:]) if worker_pool.fork_wanted() else None
+    workers = _forked_worker_count(sys.argv[2:])
     from fsmc_lab.sweeps import failure_message, objects_frozen
 
     try:

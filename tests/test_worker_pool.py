@@ -128,3 +128,13 @@ def test_the_environment_can_ask_for_loky_workers(monkeypatch):
     assert not worker_pool.fork_wanted()
     monkeypatch.setenv(worker_pool.WORKERS_ENV, "fork")
     assert worker_pool.fork_wanted() == sys.platform.startswith("linux")
+
+
+def test_an_unknown_worker_start_is_refused_in_one_line(tmp_path):
+    environ = {k: v for k, v in os.environ.items() if k != "HYDRA_FULL_ERROR"}
+    proc = subprocess.run([sys.executable, "-m", "fsmc_lab.cli", *SWEEP, f"hydra.sweep.dir={tmp_path / 'sweep'}"],
+                          cwd=tmp_path, capture_output=True, text=True, timeout=120, stdin=subprocess.DEVNULL,
+                          env={**environ, worker_pool.WORKERS_ENV: "thread"})
+    assert proc.returncode == 2 and proc.stderr.count("error:") == 1 and "Traceback" not in proc.stderr
+    assert "FSMC_LAB_WORKERS='thread'" in proc.stderr and "fork" in proc.stderr and "spawn" in proc.stderr
+    assert not (tmp_path / "sweep").exists()
