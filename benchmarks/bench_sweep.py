@@ -65,7 +65,7 @@ def timed(command: list[str], env: dict | None = None) -> tuple[float, float]:
     return wall, cpu
 
 
-def timed_sweep(n_jobs: int, workers: int, args, root: Path, start: str = "fork") -> tuple[float, float]:
+def timed_sweep(n_jobs: int, workers: int, start: str, args, root: Path) -> tuple[float, float]:
     seeds = ",".join(str(i) for i in range(n_jobs))
     sweep_dir = root / f"j{n_jobs}-w{workers}-{start}-{time.monotonic_ns()}"
     return timed([*CLI, "run", "-m", f"controller={args.controller}", f"task={args.task}",
@@ -129,7 +129,7 @@ def main() -> None:
     runs: dict = {c: [] for c in configs}
     with tempfile.TemporaryDirectory() as tmp:
         root = Path(tmp)
-        timed_sweep(1, 1, args, root)  # fills the kernel cache and the OS file cache; not counted
+        timed_sweep(1, 1, "fork", args, root)  # fills the kernel cache and the OS file cache; not counted
         for _ in range(args.repeat):
             for c in configs:
                 runs[c].append(timed_sweep(*c, args, root))

@@ -163,22 +163,14 @@ def _forked_worker_count(overrides: list[str]) -> int | None:
     return worker_pool.worker_count(overrides) if worker_pool.fork_wanted() else None
 
 
-def _prepare_workers() -> None:
-    """Before a joblib sweep: load the plant's kernels here, for the jobs run in this process or forked from it
-    (:func:`fsmc_lab.sweeps.warm_worker`), and have the launcher use the forked workers."""
+def _fork_workers(workers: int) -> None:
+    """Fork the joblib launcher's workers from this process (:func:`fsmc_lab.worker_pool.fork_workers`) and have
+    the launcher run the jobs on them; where a fork is not safe now, loky starts its own, as without fsmc-lab."""
     from fsmc_lab import worker_pool
-    from fsmc_lab.sweeps import share_job_arguments, warm_worker
+    from fsmc_lab.sweeps import share_job_arguments
 
     share_job_arguments()  # the jobs' shared arguments go as one cloudpickle (the pool's pickler is pickle's)
     worker_pool.use_forked_workers()
-    warm_worker(os.getpid())
-
-
-def _fork_workers(workers: int) -> None:
-    """Fork the joblib launcher's workers from this process (:func:`fsmc_lab.worker_pool.fork_workers`); where
-    that is not safe now, loky starts its own, as without fsmc-lab."""
-    from fsmc_lab import worker_pool
-
     worker_pool.fork_workers(workers)
 
 
@@ -389,8 +381,6 @@ def run(ctx: typer.Context,
         else:
             from fsmc_lab.sweeps import objects_frozen
 
-            if workers:
-                _prepare_workers()
             with objects_frozen():
                 if workers:
                     _fork_workers(workers)
@@ -617,8 +607,6 @@ def resume(sweep_dir: Path = typer.Argument(..., help="A sweep directory (holds 
     from fsmc_lab.sweeps import failure_message, objects_frozen
 
     try:
-        if workers:
-            _prepare_workers()
         with objects_frozen():
             if workers:
                 _fork_workers(workers)

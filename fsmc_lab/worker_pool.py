@@ -78,10 +78,10 @@ def why_not_fork() -> str | None:
 def fork_workers(workers: int) -> bool:
     """Fork ``workers`` processes from this one for the joblib launcher to run the command's jobs on.
 
-    Called after :func:`fsmc_lab.sweeps.warm_worker` (the workers start with the kernels loaded) and inside
-    :func:`fsmc_lab.sweeps.objects_frozen` (a worker's garbage collections do not touch, and so copy, the
-    memory it shares with this process). Returns whether the workers were forked (False: unsafe now, see
-    :func:`why_not_fork`; loky's workers will run the jobs)."""
+    Called inside :func:`fsmc_lab.sweeps.objects_frozen` (a worker's garbage collections do not touch, and so
+    copy, the memory it shares with this process). Returns whether the workers were forked (False: unsafe now,
+    see :func:`why_not_fork`; loky's workers will run the jobs). Kept workers (:func:`kept_across_commands`)
+    of the same number are reused."""
     import multiprocessing
     from concurrent.futures import ProcessPoolExecutor
 
@@ -92,29 +92,31 @@ def fork_workers(workers: int) -> bool:
         return False
     pool = ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("fork"), initializer=_start_worker)
     # The first submission forks every worker (the fork start method forks them all at once, before the pool's
-    # own thread starts), here in the main thread.
-    started = [pool.submit(os.getpid) for _ in range(workers)]
+    # own thread starts), here in the main thread; they load the kernels while this process starts the sweep.
+    pool.submit(os.getpid)
     _POOL.append(pool)
-    try:
-        for future in started:
-            future.result()
-    except Exception:  # noqa: BLE001 — a worker that could not start: loky's workers run the jobs
-        _kill_workers()
-        return False
     return True
 
 
 def _start_worker() -> None:
-    """In a forked worker, before its first job."""
+    """In a forked worker, before its first job: load the plant's kernels (:func:`fsmc_lab.sweeps.warm_worker`)
+    — both workers at once, while the main process starts the sweep."""
+    import gc
     import signal
 
     from fsmc_lab.cli import exit_with_parent
+    from fsmc_lab.sweeps import warm_worker
 
     # Ctrl-C reaches the whole process group: the main process ends the sweep (and these workers). SIGTERM
     # ends a worker; the inherited handler would release the sweep's directory lock, the main process's.
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     signal.signal(signal.SIGTERM, signal.SIG_DFL)
     exit_with_parent()  # an idle worker too: it would otherwise wait on the pool's queue forever
+    try:
+        warm_worker(os.getppid())
+    except Exception:  # noqa: BLE001 — a warm-up that fails only loses its head start; the job says why
+        pass
+    gc.freeze()  # the kernels' objects too: they live as long as the worker
 
 
 def stop_workers() -> None:
