@@ -25,7 +25,7 @@ is the least disturbed one); the slowest is printed beside it. Every figure come
 after. CPU (1 worker) / CPU (2 workers) measures the work the parallel sweep adds.
 
 The cost of starting loky's two workers is printed on its own (a fresh process: loky spawning two idle
-workers, then :func:`fsmc_lab.sweeps.warm_worker` in each — the imports and kernel loads loky's workers do
+workers, then :func:`fsmc_lab.worker_pool.warm_worker` in each — the imports and kernel loads loky's workers do
 before their first job), beside forking two from a process that has loaded everything.
 
 ``--suite`` also times ``fsmc-lab reproduce-papers`` (every paper's experiments; reports and sweeps go to
@@ -83,7 +83,7 @@ from joblib import Parallel, delayed
 from joblib.externals.loky import get_reusable_executor
 from fsmc_lab import worker_pool
 from fsmc_lab.progress import tree_cpu_seconds
-from fsmc_lab.sweeps import warm_worker
+from fsmc_lab.worker_pool import warm_worker
 cpu0, wall0 = tree_cpu_seconds(), time.perf_counter()
 Parallel(n_jobs=2, batch_size=1)(delayed(os.getpid)() for _ in range(2))
 cpu1, wall1 = tree_cpu_seconds(), time.perf_counter()

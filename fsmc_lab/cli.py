@@ -148,6 +148,8 @@ def _set_directory_policy(*, move_existing: bool, resume_jobs: str | None) -> No
         os.environ.pop(RESUME_ENV, None)
     else:
         os.environ[RESUME_ENV] = resume_jobs
+    from fsmc_lab.worker_pool import MAIN_PID_ENV
+
     os.environ[MAIN_PID_ENV] = str(os.getpid())
 
 
@@ -184,36 +186,6 @@ def _release_directories() -> None:
         sys.modules["fsmc_lab.directories"].release_all()
 
 
-#: The pid of the CLI process that launched a sweep (inherited by the launcher's worker processes).
-MAIN_PID_ENV = "FSMC_LAB_MAIN_PID"
-_PARENT_WATCH: list = []
-
-
-def exit_with_parent(poll_s: float = 0.25) -> None:
-    """In a launcher's worker process, end the process when the sweep's main process dies.
-
-    joblib's loky workers otherwise outlive a SIGKILLed sweep and go on simulating (and writing into its
-    directory). A daemon thread polls the parent pid: when the worker is re-parented (its parent died),
-    it exits at once; the job's run directory stays incomplete (no metrics.json), for `fsmc-lab resume`.
-    Does nothing in the main process (basic launcher) or when already watching.
-    """
-    import threading
-    import time
-
-    main_pid = os.environ.get(MAIN_PID_ENV)
-    if _PARENT_WATCH or not main_pid or main_pid == str(os.getpid()):
-        return
-    parent = os.getppid()
-
-    def watch() -> None:
-        while True:
-            time.sleep(poll_s)
-            if os.getppid() != parent:
-                os._exit(1)
-
-    thread = threading.Thread(target=watch, name="fsmc-lab-exit-with-parent", daemon=True)
-    thread.start()
-    _PARENT_WATCH.append(thread)
 
 
 def hydra_entry() -> None:
@@ -312,6 +284,7 @@ def hydra_job(cfg: DictConfig) -> float | None:
 
     from fsmc_lab import runs
     from fsmc_lab.config import ConfigError
+    from fsmc_lab.worker_pool import exit_with_parent
 
     exit_with_parent()
     tuning = cfg.get("objective") is not None

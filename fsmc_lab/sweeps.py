@@ -128,45 +128,7 @@ def failure_message() -> str | None:
             f"the reason is in each metrics.json)")
 
 
-#: Modules every job of a sweep imports (the CLI's job, the builders, the simulator and its kernels, the
-#: run files): imported by :func:`start_workers` in each worker ahead of its first job.
-WORKER_MODULES = ("hydra_plugins.hydra_joblib_launcher._core", "fsmc_lab.cli", "fsmc_lab.config", "fsmc_lab.sim",
-                  "fsmc_lab.kernels", "fsmc_lab.runs", "fsmc_lab.progress", "fsmc_lab.directories",
-                  "fsmc_lab.compose_cache", "pyarrow._parquet")
 _WARMING: list = []
-
-
-def warm_worker(main_pid: int) -> int:
-    """In a worker: import :data:`WORKER_MODULES` and run the first case of :mod:`fsmc_lab.kernels.warm`
-    for 5 ms simulated (nothing written): that loads numba's own registries and the plant kernels from the
-    cache, about half a second of CPU a process pays on its first fast run whatever the controller (each
-    law's kernel then loads in a few tens of milliseconds). Returns the worker's pid.
-
-    The worker was started before the CLI named its main process in the environment
-    (``FSMC_LAB_MAIN_PID``): it is set here, and the worker ends with ``main_pid`` from now on
-    (:func:`fsmc_lab.cli.exit_with_parent`), even if that process is killed while it validates."""
-    import importlib
-    import os
-
-    for name in WORKER_MODULES:
-        importlib.import_module(name)
-    from fsmc_lab.cli import MAIN_PID_ENV, exit_with_parent
-
-    os.environ[MAIN_PID_ENV] = str(main_pid)
-    exit_with_parent()
-    from fsmc_lab.controllers import make_controller
-    from fsmc_lab.kernels.warm import CASES
-    from fsmc_lab.robots import load_robot
-    from fsmc_lab.sim import SimConfig, simulate
-    from fsmc_lab.tasks import make_task
-    from fsmc_lab.uncertainty import make_uncertainty
-
-    controller, task_name = CASES[0]
-    task, uncertainty = make_task(task_name, duration=0.005), make_uncertainty("mass30")
-    robot = load_robot(task.default_robot)
-    simulate(robot, task, make_controller(controller, robot, uncertainty, task=task), uncertainty,
-             SimConfig(backend="fast"))
-    return os.getpid()
 
 
 def start_workers(overrides: list[str]) -> None:
@@ -184,7 +146,7 @@ def start_workers(overrides: list[str]) -> None:
     """
     import threading
 
-    from fsmc_lab.worker_pool import worker_count
+    from fsmc_lab.worker_pool import warm_worker, worker_count
 
     workers = None if _WARMING else worker_count(overrides)
     if workers is None or workers < 2:

@@ -12,6 +12,9 @@ A fork is safe only from a process running one thread (another thread may hold a
 wait for forever): it is made from the main thread before the sweep starts any thread (its progress bar's
 poller starts with the sweep), and not at all — loky's workers as before — when another thread runs, when
 rerun is loaded (its threads are native), or with ``FSMC_LAB_WORKERS=spawn`` in the environment.
+
+What every worker of a sweep does, forked or loky's, is here too: :func:`warm_worker` (imports and kernel
+loads ahead of the first job) and :func:`exit_with_parent` (a worker ends with the sweep's main process).
 """
 
 from __future__ import annotations
@@ -28,8 +31,76 @@ WORKERS_ENV = "FSMC_LAB_WORKERS"
 #: Settings of the joblib launcher the forked workers honour (other ``hydra.launcher.*`` keys: loky's).
 PARALLEL_KEYS = {"n_jobs", "verbose", "pre_dispatch", "batch_size"}
 
+#: The pid of the CLI process that launched a sweep (inherited by the launcher's worker processes).
+MAIN_PID_ENV = "FSMC_LAB_MAIN_PID"
+
 _POOL: list = []  # the command's process pool (at most one)
 _KEPT: list = []  # inside kept_across_commands()
+_PARENT_WATCH: list = []  # this worker's exit_with_parent thread
+
+
+#: Modules every job of a sweep imports (the CLI's job, the builders, the simulator and its kernels, the
+#: run files): imported by :func:`warm_worker` in each worker ahead of its first job.
+WORKER_MODULES = ("hydra_plugins.hydra_joblib_launcher._core", "fsmc_lab.cli", "fsmc_lab.config", "fsmc_lab.sim",
+                  "fsmc_lab.kernels", "fsmc_lab.runs", "fsmc_lab.progress", "fsmc_lab.directories",
+                  "fsmc_lab.compose_cache", "pyarrow._parquet")
+
+
+def warm_worker(main_pid: int) -> int:
+    """In a worker: import :data:`WORKER_MODULES` and run the first case of :mod:`fsmc_lab.kernels.warm`
+    for 5 ms simulated (nothing written): that loads numba's own registries and the plant kernels from the
+    cache, about half a second of CPU a process pays on its first fast run whatever the controller (each
+    law's kernel then loads in a few tens of milliseconds). Returns the worker's pid.
+
+    The worker was started before the CLI named its main process in the environment
+    (``FSMC_LAB_MAIN_PID``): it is set here, and the worker ends with ``main_pid`` from now on
+    (:func:`exit_with_parent`), even if that process is killed while it validates."""
+    import importlib
+
+    for name in WORKER_MODULES:
+        importlib.import_module(name)
+    os.environ[MAIN_PID_ENV] = str(main_pid)
+    exit_with_parent()
+    from fsmc_lab.controllers import make_controller
+    from fsmc_lab.kernels.warm import CASES
+    from fsmc_lab.robots import load_robot
+    from fsmc_lab.sim import SimConfig, simulate
+    from fsmc_lab.tasks import make_task
+    from fsmc_lab.uncertainty import make_uncertainty
+
+    controller, task_name = CASES[0]
+    task, uncertainty = make_task(task_name, duration=0.005), make_uncertainty("mass30")
+    robot = load_robot(task.default_robot)
+    simulate(robot, task, make_controller(controller, robot, uncertainty, task=task), uncertainty,
+             SimConfig(backend="fast"))
+    return os.getpid()
+
+
+def exit_with_parent(poll_s: float = 0.25) -> None:
+    """In a launcher's worker process, end the process when the sweep's main process dies.
+
+    joblib's loky workers otherwise outlive a SIGKILLed sweep and go on simulating (and writing into its
+    directory). A daemon thread polls the parent pid: when the worker is re-parented (its parent died),
+    it exits at once; the job's run directory stays incomplete (no metrics.json), for `fsmc-lab resume`.
+    Does nothing in the main process (basic launcher) or when already watching.
+    """
+    import threading
+    import time
+
+    main_pid = os.environ.get(MAIN_PID_ENV)
+    if _PARENT_WATCH or not main_pid or main_pid == str(os.getpid()):
+        return
+    parent = os.getppid()
+
+    def watch() -> None:
+        while True:
+            time.sleep(poll_s)
+            if os.getppid() != parent:
+                os._exit(1)
+
+    thread = threading.Thread(target=watch, name="fsmc-lab-exit-with-parent", daemon=True)
+    thread.start()
+    _PARENT_WATCH.append(thread)
 
 
 def worker_count(overrides: list[str]) -> int | None:
@@ -99,13 +170,11 @@ def fork_workers(workers: int) -> bool:
 
 
 def _start_worker() -> None:
-    """In a forked worker, before its first job: load the plant's kernels (:func:`fsmc_lab.sweeps.warm_worker`)
+    """In a forked worker, before its first job: load the plant's kernels (:func:`warm_worker`)
     — both workers at once, while the main process starts the sweep."""
     import gc
     import signal
 
-    from fsmc_lab.cli import exit_with_parent
-    from fsmc_lab.sweeps import warm_worker
 
     # Ctrl-C reaches the whole process group: the main process ends the sweep (and these workers). SIGTERM
     # ends a worker; the inherited handler would release the sweep's directory lock, the main process's.
