@@ -18,9 +18,10 @@ command's start-up, validation, Hydra, starting the workers) and a per-job part:
 is lower by the fixed part, which a short sweep cannot hide (Amdahl: with a serial part F and n jobs of p
 seconds, at best (F + n p) / (2 F + n p)).
 
-Every configuration runs ``--repeat`` times, interleaved with the others, and the figures are the fastest
-run of each (on a machine others load, wall times move by ±15 % from one minute to the next; the fastest run
-is the least disturbed one); the slowest is printed beside it. Every figure comes with its **CPU time** (user
+Every configuration runs once per round, ``--repeat`` rounds: on a shared machine the speed of the CPU moves
+by up to ±30 % from one minute to the next (a fixed Python loop here took 1.3 s or 2.0 s), on CPU time as
+much as on wall time, so each ratio is taken within a round (its runs are a few seconds apart) and the
+figures are the medians over rounds, with their range. Every figure comes with its **CPU time** (user
 + system of the whole process tree, from ``getrusage(RUSAGE_CHILDREN)``) and the load average before and
 after. CPU (1 worker) / CPU (2 workers) measures the work the parallel sweep adds.
 
@@ -37,6 +38,7 @@ from __future__ import annotations
 import argparse
 import os
 import resource
+import statistics
 import subprocess
 import sys
 import tempfile
@@ -117,14 +119,14 @@ def main() -> None:
     parser.add_argument("--duration", type=float, default=3.0, help="simulated seconds per job")
     parser.add_argument("--controller", default="smc")
     parser.add_argument("--task", default="plane")
-    parser.add_argument("--repeat", type=int, default=3, help="runs of each configuration (the fastest counts)")
+    parser.add_argument("--repeat", type=int, default=5, help="rounds (each runs every configuration once)")
     parser.add_argument("--record", action="store_true", help="write each job's rerun recording")
     parser.add_argument("--spawn", action="store_true", help="also time loky's spawned workers")
     parser.add_argument("--suite", action="store_true")
     args = parser.parse_args()
     n = args.jobs
     starts = ["fork", "spawn"] if args.spawn else ["fork"]
-    configs = [(jobs, 1, "fork") for jobs in (n, 2 * n)] + [(jobs, 2, s) for s in starts for jobs in (n, 2 * n)]
+    configs = [(jobs, w, s) for jobs in (n, 2 * n) for w, s in [(1, "fork"), *((2, s) for s in starts)]]
     print(f"load average (1/5/15 min) before: {load()} on {os.cpu_count()} CPUs")
     runs: dict = {c: [] for c in configs}
     with tempfile.TemporaryDirectory() as tmp:
@@ -133,29 +135,33 @@ def main() -> None:
         for _ in range(args.repeat):
             for c in configs:
                 runs[c].append(timed_sweep(*c, args, root))
-    t = {c: min(r) for c, r in runs.items()}  # the fastest run, and its CPU time
+    rounds = range(args.repeat)
+    median = statistics.median
+    t = {c: (median(w for w, _ in r), median(c_ for _, c_ in r)) for c, r in runs.items()}
     print(f"{args.controller} on {args.task}, {args.duration} s simulated per job, record={args.record}, joblib "
-          f"launcher, fastest of {args.repeat}; load average after: {load()}")
-    print(f"{'':17s} {'jobs':>5s} {'wall s':>8s} {'slowest':>8s} {'CPU s':>8s} {'runs/min':>9s}")
+          f"launcher, median of {args.repeat} rounds; load average after: {load()}")
+    print(f"{'':17s} {'jobs':>5s} {'wall s':>8s} {'range':>13s} {'CPU s':>8s} {'runs/min':>9s}")
     for (jobs, workers, start), (wall, cpu) in t.items():
         label = "1 worker (main)" if workers == 1 else f"2 workers {start}"
-        slowest = max(w for w, _ in runs[jobs, workers, start])
-        print(f"{label:17s} {jobs:5d} {wall:8.2f} {slowest:8.2f} {cpu:8.2f} {jobs / wall * 60:9.1f}")
+        walls = [w for w, _ in runs[jobs, workers, start]]
+        print(f"{label:17s} {jobs:5d} {wall:8.2f} {min(walls):6.2f}–{max(walls):6.2f} {cpu:8.2f} "
+              f"{jobs / wall * 60:9.1f}")
     for start in starts:
-        print(f"2 workers, {start}:")
+        print(f"2 workers, {start} (each round's own ratios: median, then the range over rounds):")
         for jobs in (n, 2 * n):
-            (w1, c1), (w2, c2) = t[jobs, 1, "fork"], t[jobs, 2, start]
-            print(f"  {jobs} jobs: efficiency on 2 workers {w1 / (2 * w2):.2f} (wall; target ≥ 0.9), "
-                  f"CPU 1 worker / CPU 2 workers {c1 / c2:.2f}")
-        per_job = {w: ((t[2 * n, w, s][0] - t[n, w, s][0]) / n, (t[2 * n, w, s][1] - t[n, w, s][1]) / n)
+            eff = [runs[jobs, 1, "fork"][r][0] / (2 * runs[jobs, 2, start][r][0]) for r in rounds]
+            cpu_ratio = [runs[jobs, 1, "fork"][r][1] / runs[jobs, 2, start][r][1] for r in rounds]
+            print(f"  {jobs} jobs: efficiency on 2 workers {median(eff):.2f} ({min(eff):.2f}–{max(eff):.2f}; "
+                  f"target ≥ 0.9), CPU 1 worker / CPU 2 workers {median(cpu_ratio):.2f}")
+        per_job = {w: [(runs[2 * n, w, s][r][0] - runs[n, w, s][r][0]) / n for r in rounds]
                    for w, s in ((1, "fork"), (2, start))}
-        fixed = {w: (t[n, w, s][0] - n * per_job[w][0], t[n, w, s][1] - n * per_job[w][1])
-                 for w, s in ((1, "fork"), (2, start))}
+        fixed = {w: [runs[n, w, s][r][0] - n * per_job[w][r] for r in rounds] for w, s in ((1, "fork"), (2, start))}
         for w in (1, 2):
-            print(f"  {w} worker{'s' if w > 1 else ' '}: per job {per_job[w][0]:.3f} s wall, {per_job[w][1]:.3f} s "
-                  f"CPU; fixed {fixed[w][0]:.2f} s wall, {fixed[w][1]:.2f} s CPU")
-        print(f"  per-job efficiency on 2 workers: {per_job[1][0] / (2 * per_job[2][0]):.2f} (wall), "
-              f"per-job CPU 1 worker / 2 workers {per_job[1][1] / per_job[2][1]:.2f}")
+            print(f"  {w} worker{'s' if w > 1 else ' '}: per job {median(per_job[w]):.3f} s wall, fixed "
+                  f"{median(fixed[w]):.2f} s wall")
+        per_job_eff = [per_job[1][r] / (2 * per_job[2][r]) for r in rounds]
+        print(f"  per-job efficiency on 2 workers: {median(per_job_eff):.2f} "
+              f"({min(per_job_eff):.2f}–{max(per_job_eff):.2f})")
     probe = min((worker_start() for _ in range(3)), key=lambda r: r["spawn"][1] + r["warm"][1])
     print(f"starting 2 loky workers (best of 3): spawn {probe['spawn'][0]:.2f} s wall, {probe['spawn'][1]:.2f} s "
           f"CPU; imports and kernel loads {probe['warm'][0]:.2f} s wall, {probe['warm'][1]:.2f} s CPU; "

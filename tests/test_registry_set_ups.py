@@ -54,6 +54,20 @@ def test_damping_file_is_the_default_damping_plus_e_over_sigma():
     assert reference.sliding_damping[0] == pytest.approx(711.0, abs=1.0)
 
 
+def test_the_no_reaching_ablation_differs_from_the_jafari_set_up_only_by_e():
+    """jafari_no_reaching (the by-construction evidence of J's force-tracking row) is the jafari set-up for
+    fsmhic with E = 0: the same task, duration, control period, sliding damping and every other gain."""
+    reference = _built("+experiment=jafari", "controller=fsmhic", "uncertainty=mass30")
+    ablation = _built("+experiment=jafari_no_reaching", "uncertainty=mass30")
+    assert np.all(ablation.controller.gains.reaching_gain == 0.0)
+    assert np.any(reference.controller.gains.reaching_gain > 0.0)
+    np.testing.assert_array_equal(ablation.controller.sliding_damping, reference.controller.sliding_damping)
+    for name in ("f1", "f2", "s_normalization"):
+        np.testing.assert_array_equal(getattr(ablation.controller.gains, name),
+                                      getattr(reference.controller.gains, name))
+    assert ablation.task.duration == reference.task.duration and ablation.sim == reference.sim
+
+
 def test_reaching_start_sliding_error_is_twenty_normalizations():
     """jafari_reaching starts 20 mm off on both tangential axes with z(0) = 0: s_s(0) = F1 e(0) = 0.4 m/s,
     20 σ (the rows' and notes' figure), and D s_s(0) on those axes is ≈ 440 and 990 N against E = 20 N."""

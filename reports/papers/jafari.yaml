@@ -7,6 +7,7 @@ experiments:
 - jafari_models
 - jafari_rate
 - jafari_reaching
+- jafari_no_reaching
 - jafari_disturbance
 - jafari_disturbance_damping
 - jafari_disturbance_smc
@@ -198,6 +199,7 @@ rows:
     metric: impact_peak_force
     where:
       controller: fsmhic
+      controller.reaching_gain: '[20.0, 20.0, 20.0, 2.0, 2.0, 2.0]'
     stat: max
     op: <
     value: 15.0
@@ -226,6 +228,14 @@ rows:
     stat: max
     op: <
     value: 0.1
+  by_construction: 'the same runs with the reaching term off (E = 0, jafari_no_reaching) track F_d too: {{ force_error_rms_after_impact
+    @ experiment=jafari_no_reaching, uncertainty=exact | sig=3 }} N exact, {{ force_error_rms_after_impact @ experiment=jafari_no_reaching,
+    uncertainty=mass30 | sig=3 }} N with ±30 % links, so the row shows the sliding surface and the hybrid structure, not
+    the fuzzy reaching law; what the law adds under ±30 % is the ratio {{ force_error_rms_after_impact @ experiment=jafari,
+    controller=fsmhic, uncertainty=mass30 | sig=3 }} / {{ force_error_rms_after_impact @ experiment=jafari_no_reaching,
+    uncertainty=mass30 | sig=3 }}, and under ±50 % links with a disturbance the force-error row of jafari_disturbance below
+    (smc, with the same contact, misses the target with ±30 % links: {{ force_error_rms_after_impact @ experiment=jafari,
+    controller=smc, uncertainty=mass30 | sig=3 }} N)'
 - claim: the circle is tracked, tangential error RMS < 1 mm (fsmhic, worst run of the J sweeps)
   source: J §IV, Fig. 3
   published: stable desired circle tracking
@@ -357,6 +367,7 @@ rows:
       where:
         controller: fsmhic
         controller.reaching: fuzzy
+        controller.reaching_gain: '[20.0, 20.0, 20.0, 2.0, 2.0, 2.0]'
         uncertainty: mass30
         uncertainty.pattern: random
       over:
@@ -503,8 +514,10 @@ rows:
     value:
     - 1.0
     - 0.05
-  label: the law uses neither (no K_d on the force axis, S drops r_d along the normal); smc, which does implicit force control
-    on the nominal plane, has {{ force_error_rms_after_impact @ experiment=jafari, controller=smc, uncertainty=surface | sig=3
+  label: the law uses neither (no K_d on the force axis, S drops r_d along the normal), with or without its reaching term
+    (E = 0, jafari_no_reaching, ratio {{ force_error_rms_after_impact @ experiment=jafari_no_reaching, uncertainty=surface | sig=3
+    }} / {{ force_error_rms_after_impact @ experiment=jafari_no_reaching, uncertainty=stiffness | sig=3 }}); smc, which does implicit
+    force control on the nominal plane, has {{ force_error_rms_after_impact @ experiment=jafari, controller=smc, uncertainty=surface | sig=3
     }} N with the plane 5 mm off and {{ force_error_rms_after_impact @ experiment=jafari, controller=smc, uncertainty=stiffness
     | sig=3 }} N with k_e told half
 - claim: J requires no acceleration or force-derivative measurement
