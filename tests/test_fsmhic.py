@@ -27,6 +27,7 @@ from fsmc_lab.controllers.fsmhic import (
     JAFARI_OUTPUT_SETS,
     JAFARI_TABLE,
     compensator_gains,
+    reaching_time,
     reaching_time_bound,
     resolve_jafari_table,
 )
@@ -206,12 +207,12 @@ def reaching():
         s = np.column_stack([ts[f"ctrl_s_{i}"] for i in range(6)])
         bound = reaching_time_bound(controller.inertia_r0, np.diag(controller.sliding_damping),
                                     controller.gains.reaching_gain, s[0])
-        out[law] = (ts["t"].to_numpy(), s, bound)
+        out[law] = (ts["t"].to_numpy(), s, bound, result.metrics)
     return out
 
 
 def test_sign_law_reaches_the_sliding_surface_within_the_eq40_bound(reaching):
-    t, s, bound = reaching["sign"]
+    t, s, bound, _ = reaching["sign"]
     crossed = np.nonzero(np.sign(s[:, 1]) != np.sign(s[0, 1]))[0]
     assert len(crossed) and t[crossed[0]] <= bound
     assert math.isfinite(bound)
@@ -220,9 +221,33 @@ def test_sign_law_reaches_the_sliding_surface_within_the_eq40_bound(reaching):
 def test_fuzzy_law_reaches_only_asymptotically(reaching):
     """The fuzzy law's ZE cells make |τ_fs| → 0 with s_s: V̇ ≤ −c3V − c4√V fails and s_s decays without
     ever crossing zero, so J eq. (40) bounds only the sign law (docs/controllers.md#fsmhic)."""
-    t, s, bound = reaching["fuzzy"]
+    t, s, bound, _ = reaching["fuzzy"]
     assert np.all(np.sign(s[1:, 1]) == np.sign(s[0, 1]))
     assert abs(s[-1, 1]) < 1e-3 * abs(s[0, 1])
+
+
+def test_the_run_metrics_carry_the_reaching_time_and_the_eq40_bound(reaching):
+    t, s, bound, metrics = reaching["sign"]
+    crossed = np.nonzero(np.sign(s[:, 1]) != np.sign(s[0, 1]))[0]
+    assert metrics["reaching_time"] == pytest.approx(t[crossed[0]] - t[0])
+    assert metrics["reaching_time_bound"] == pytest.approx(bound)
+    assert metrics["reaching_time_over_bound"] == pytest.approx((t[crossed[0]] - t[0]) / bound)
+    assert reaching["fuzzy"][3]["reaching_time"] is None  # asymptotic: never crosses in the run
+    assert reaching["fuzzy"][3]["reaching_time_bound"] == pytest.approx(bound)
+
+
+def test_reaching_time_is_the_last_first_crossing_of_the_components_that_started_off():
+    t = np.linspace(0.0, 1.0, 11)
+    s = np.zeros((11, 3))
+    s[:, 0] = 0.45 - t  # changes sign at the 0.5 sample
+    s[:, 1] = t - 0.75  # starts negative, positive from the 0.8 sample
+    s[:, 2] = 0.001  # within σ: not a reaching component
+    sigma = np.array([0.1, 0.1, 0.1])
+    assert reaching_time(t, s, sigma) == pytest.approx(0.8)
+    assert reaching_time(t, s[:, 2:], sigma[2:]) is None  # nothing started off the surface
+    stuck = s.copy()
+    stuck[:, 1] = -1.0
+    assert reaching_time(t, stuck, sigma) is None  # one component never reaches
 
 
 def test_robust_term_scales_with_the_model_error_bound_and_keeps_the_behaviour():

@@ -180,6 +180,23 @@ def reaching_time_bound(inertia_r: np.ndarray, sliding_damping: np.ndarray, reac
     return (2.0 / c3) * math.log1p(c3 * math.sqrt(v0) / c4)
 
 
+def reaching_time(t: np.ndarray, s: np.ndarray, s_normalization: np.ndarray) -> float | None:
+    """The reaching time t_r of J §III.D on a run: the first time by which every component of s_s that started
+    more than its σ off the surface has crossed (or touched) zero. None when no component started that far off
+    (nothing to reach), or when one never crosses (reaching only asymptotic, as the fuzzy law's ZE cells make
+    it without a disturbance). ``s`` is (samples, m), ``t`` its sample times."""
+    off = np.nonzero(np.abs(s[0]) > s_normalization)[0]
+    if not len(off):
+        return None
+    times = []
+    for i in off:
+        crossed = np.nonzero(np.sign(s[:, i]) != np.sign(s[0, i]))[0]
+        if not len(crossed):
+            return None
+        times.append(float(t[crossed[0]] - t[0]))
+    return max(times)
+
+
 def resolve_jafari_table(table, output_sets) -> np.ndarray:
     """J Table 1 (rows ṡ_s PB→NB, columns s_s PB→NB, labels or numbers) → FuzzySystem2 order.
 
@@ -482,8 +499,17 @@ class FsmhicController:
             return {}
         worst = float(np.max(cond))
         s = np.column_stack([series["ctrl"][f"s_{i}"] for i in range(self.m)])
-        return {"jacobian_condition_max": worst, "near_singularity": bool(worst > self.singular_condition),
-                "sliding_variable_rms": float(np.sqrt(np.mean(np.sum(s**2, axis=1))))}
+        out = {"jacobian_condition_max": worst, "near_singularity": bool(worst > self.singular_condition),
+               "sliding_variable_rms": float(np.sqrt(np.mean(np.sum(s**2, axis=1))))}
+        # J eq. (40) against the run: the bound needs E > 0 on every axis and a start off the surface.
+        g = self.gains
+        t_r = reaching_time(np.asarray(series["t"])[:len(s)], s, g.s_normalization)
+        off = bool(np.any(np.abs(s[0]) > g.s_normalization))
+        bound = (reaching_time_bound(self.inertia_r0, np.diag(self.sliding_damping), g.reaching_gain, s[0])
+                 if off and np.min(g.reaching_gain) > 0.0 else None)
+        out.update({"reaching_time": t_r, "reaching_time_bound": bound,
+                    "reaching_time_over_bound": t_r / bound if t_r is not None and bound else None})
+        return out
 
 
 def build_fsmhic(name: str, robot, nominal, task, control_period: float, params: dict) -> FsmhicController:

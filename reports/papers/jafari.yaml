@@ -489,12 +489,30 @@ rows:
     controller.reaching=fuzzy, controller.reaching_gain=[20.0, 20.0, 20.0, 2.0, 2.0, 2.0] | sig=3 }} and {{ sliding_variable_rms
     @ experiment=jafari_reaching, controller.reaching=fuzzy, controller.reaching_gain=[0.0, 0.0, 0.0, 0.0, 0.0, 0.0] | sig=3
     }} with E = 0); impact, peak and path error are the same'
-- claim: the sliding surface is reached in finite time, t_r <= t_max of eq. (40)
+- claim: the sliding surface is reached in finite time, t_r <= t_max of eq. (40) (fsmhic, fuzzy law, start 20 mm off the
+    circle, jafari_reaching)
   source: J §III.D, eqs. (34)–(40)
   published: finite-time reaching
-  not_studied: 'no run metric records the reaching time yet; tests/test_fsmhic.py shows that the sign law crosses s_s = 0
-    inside the eq. (40) bound while the fuzzy law''s ZE column (τ_fs → 0 as s_s → 0, so c4 → 0) makes its reaching only asymptotic:
-    eq. (40) holds for the sign law only'
+  label: 't_r: the time by which both tangential components of s_s, 20 σ off at the start, have crossed zero; t_max of eq.
+    (40) from M_r(q0), D, E and s_s(0): {{ reaching_time_bound @ experiment=jafari_reaching, controller.reaching=fuzzy, controller.reaching_gain=[20.0,
+    20.0, 20.0, 2.0, 2.0, 2.0] | sig=3 }} s'
+  check:
+    metric: reaching_time_over_bound
+    where:
+      experiment: jafari_reaching
+      controller.reaching: fuzzy
+      controller.reaching_gain: '[20.0, 20.0, 20.0, 2.0, 2.0, 2.0]'
+    stat: max
+    op: <=
+    value: 1.0
+  by_construction: 'without any reaching term (E = 0) s_s crosses zero at {{ reaching_time @ experiment=jafari_reaching,
+    controller.reaching=fuzzy, controller.reaching_gain=[0.0, 0.0, 0.0, 0.0, 0.0, 0.0] | sig=3 }} s as well, and the fuzzy law
+    at {{ reaching_time @ experiment=jafari_reaching, controller.reaching=fuzzy, controller.reaching_gain=[20.0, 20.0, 20.0,
+    2.0, 2.0, 2.0] | sig=3 }} s: the impact at {{ impact_time @ experiment=jafari_reaching, controller.reaching=fuzzy, controller.reaching_gain=[20.0,
+    20.0, 20.0, 2.0, 2.0, 2.0] | sig=3 }} s drives s_s through zero, so the row does not show the law''s finite-time reaching.
+    Only the sign law reaches before the impact ({{ reaching_time @ experiment=jafari_reaching, controller.reaching=sign, controller.reaching_gain=[20.0,
+    20.0, 20.0, 2.0, 2.0, 2.0] | sig=3 }} s); eq. (40) assumes |τ_fs,i| = 1 off the surface, which the fuzzy law''s ZE cells
+    break near it: without the impact its reaching is only asymptotic (tests/test_fsmhic.py, 5 mm start)'
 - claim: 'the controller needs neither the environment''s stiffness nor its location: force error after the impact with the
     nominal plane 5 mm off equals the one with k_e told half (ratio within 1 ± 0.05)'
   source: J abstract, §III.A ("the distance between the end-effector and the environment is totally unknown")
