@@ -22,9 +22,7 @@ from __future__ import annotations
 import os
 import sys
 from contextlib import contextmanager
-
-from joblib import Parallel
-from joblib.parallel import AutoBatchingMixin, ParallelBackendBase, SequentialBackend
+from functools import cache
 
 #: ``fork`` (default on Linux) or ``spawn`` (loky's workers, the joblib launcher's own).
 WORKERS_ENV = "FSMC_LAB_WORKERS"
@@ -50,7 +48,8 @@ def warm_worker(main_pid: int) -> int:
     """In a worker: import :data:`WORKER_MODULES` and run the first case of :mod:`fsmc_lab.kernels.warm`
     for 5 ms simulated (nothing written): that loads numba's own registries and the plant kernels from the
     cache, about half a second of CPU a process pays on its first fast run whatever the controller (each
-    law's kernel then loads in a few tens of milliseconds). Returns the worker's pid.
+    law's kernel then loads in a few tens of milliseconds), then freezes what is loaded out of the garbage
+    collector's way (:func:`fsmc_lab.sweeps.objects_frozen`). Returns the worker's pid.
 
     The worker was started before the CLI named its main process in the environment
     (``FSMC_LAB_MAIN_PID``): it is set here, and the worker ends with ``main_pid`` from now on
@@ -73,6 +72,10 @@ def warm_worker(main_pid: int) -> int:
     robot = load_robot(task.default_robot)
     simulate(robot, task, make_controller(controller, robot, uncertainty, task=task), uncertainty,
              SimConfig(backend="fast"))
+    import gc
+
+    gc.collect()
+    gc.freeze()  # what was loaded lives as long as the worker: its collections need not traverse it again
     return os.getpid()
 
 
@@ -172,7 +175,6 @@ def fork_workers(workers: int) -> bool:
 def _start_worker() -> None:
     """In a forked worker, before its first job: load the plant's kernels (:func:`warm_worker`)
     — both workers at once, while the main process starts the sweep."""
-    import gc
     import signal
 
 
@@ -185,7 +187,6 @@ def _start_worker() -> None:
         warm_worker(os.getppid())
     except Exception:  # noqa: BLE001 — a warm-up that fails only loses its head start; the job says why
         pass
-    gc.freeze()  # the kernels' objects too: they live as long as the worker
 
 
 def stop_workers() -> None:
@@ -223,61 +224,70 @@ def _kill_workers() -> None:
         pool.shutdown(wait=True, cancel_futures=True)
 
 
-class ForkedWorkersBackend(AutoBatchingMixin, ParallelBackendBase):
-    """joblib's jobs on the command's forked workers (:func:`fork_workers`), as loky's backend runs them on its
-    executor: a job's exception comes back as its result, a worker that dies breaks the pool (and the sweep)."""
+@cache
+def joblib_classes() -> tuple[type, type]:
+    """(:class:`ForkedWorkersBackend`, :class:`LauncherParallel`), made on first use: importing joblib (and with
+    it ``ssl``) is for sweeps, not for the single run that imports this module for :func:`exit_with_parent`."""
+    from joblib import Parallel
+    from joblib.parallel import AutoBatchingMixin, ParallelBackendBase, SequentialBackend
 
-    supports_retrieve_callback = True
+    class ForkedWorkersBackend(AutoBatchingMixin, ParallelBackendBase):
+        """joblib's jobs on the command's forked workers (:func:`fork_workers`), as loky's backend runs them on its
+        executor: a job's exception comes back as its result, a worker that dies breaks the pool (and the sweep)."""
 
-    def __init__(self, pool, **kwargs) -> None:
-        super().__init__(**kwargs)
-        self.pool = pool
+        supports_retrieve_callback = True
 
-    def effective_n_jobs(self, n_jobs) -> int:
-        return self.pool._max_workers  # noqa: SLF001
+        def __init__(self, pool, **kwargs) -> None:
+            super().__init__(**kwargs)
+            self.pool = pool
 
-    def configure(self, n_jobs=1, parallel=None, prefer=None, require=None, **_memmapping) -> int:
-        self.parallel = parallel  # the jobs' arguments are configs, never large arrays: nothing to memmap
-        return self.effective_n_jobs(n_jobs)
+        def effective_n_jobs(self, n_jobs) -> int:
+            return self.pool._max_workers  # noqa: SLF001
 
-    def submit(self, func, callback=None):
-        future = self.pool.submit(func)
-        if callback is not None:
-            future.add_done_callback(callback)
-        return future
+        def configure(self, n_jobs=1, parallel=None, prefer=None, require=None, **_memmapping) -> int:
+            self.parallel = parallel  # the jobs' arguments are configs, never large arrays: nothing to memmap
+            return self.effective_n_jobs(n_jobs)
 
-    def retrieve_result_callback(self, future):
-        return future.result()
+        def submit(self, func, callback=None):
+            future = self.pool.submit(func)
+            if callback is not None:
+                future.add_done_callback(callback)
+            return future
 
-    def get_nested_backend(self):
-        return SequentialBackend(nesting_level=(self.nesting_level or 0) + 1), None
+        def retrieve_result_callback(self, future):
+            return future.result()
 
-    def terminate(self) -> None:
-        self.reset_batch_stats()  # the workers stay for the command's next launch (an Optuna sweep's)
+        def get_nested_backend(self):
+            return SequentialBackend(nesting_level=(self.nesting_level or 0) + 1), None
 
-    def abort_everything(self, ensure_ready: bool = True) -> None:
-        _kill_workers()  # a worker died, or Ctrl-C: the jobs still running end with their workers
+        def terminate(self) -> None:
+            self.reset_batch_stats()  # the workers stay for the command's next launch (an Optuna sweep's)
+
+        def abort_everything(self, ensure_ready: bool = True) -> None:
+            _kill_workers()  # a worker died, or Ctrl-C: the jobs still running end with their workers
 
 
-class LauncherParallel(Parallel):
-    """The launcher's ``joblib.Parallel``: a worker process that dies (killed, out of memory, a crash in native
-    code) stops the sweep, as joblib stops it, with one ``error:`` line instead of Hydra's traceback."""
+    class LauncherParallel(Parallel):
+        """The launcher's ``joblib.Parallel``: a worker process that dies (killed, out of memory, a crash in native
+        code) stops the sweep, as joblib stops it, with one ``error:`` line instead of Hydra's traceback."""
 
-    def __call__(self, iterable):
-        from concurrent.futures.process import BrokenProcessPool
+        def __call__(self, iterable):
+            from concurrent.futures.process import BrokenProcessPool
 
-        from joblib.externals.loky.process_executor import TerminatedWorkerError
+            from joblib.externals.loky.process_executor import TerminatedWorkerError
 
-        try:
-            return super().__call__(iterable)
-        except (BrokenProcessPool, TerminatedWorkerError) as err:
-            from fsmc_lab.directories import held_directories
+            try:
+                return super().__call__(iterable)
+            except (BrokenProcessPool, TerminatedWorkerError) as err:
+                from fsmc_lab.directories import held_directories
 
-            sweep = next(iter(held_directories()[-1:]), "SWEEP_DIR")
-            print(f"error: a worker process of the sweep died while it ran a job ({str(err).splitlines()[0]}); "
-                  f"the sweep stopped: `fsmc-lab resume {sweep}` runs the jobs without a metrics.json",
-                  file=sys.stderr, flush=True)
-            raise SystemExit(1) from None  # through Hydra, which would print the traceback of an exception
+                sweep = next(iter(held_directories()[-1:]), "SWEEP_DIR")
+                print(f"error: a worker process of the sweep died while it ran a job ({str(err).splitlines()[0]}); "
+                      f"the sweep stopped: `fsmc-lab resume {sweep}` runs the jobs without a metrics.json",
+                      file=sys.stderr, flush=True)
+                raise SystemExit(1) from None  # through Hydra, which would print the traceback of an exception
+
+    return ForkedWorkersBackend, LauncherParallel
 
 
 def use_forked_workers() -> None:
@@ -291,14 +301,16 @@ def use_forked_workers() -> None:
         return
     from joblib import cpu_count
 
+    backend, launcher_parallel = joblib_classes()
+
     def parallel(**settings):
         n_jobs = int(settings.get("n_jobs") or -1)
         n_jobs = cpu_count() + 1 + n_jobs if n_jobs < 0 else n_jobs
         if not _POOL or settings.get("require") is not None or n_jobs != _POOL[0]._max_workers:  # noqa: SLF001
             stop_workers()
-            return LauncherParallel(**settings)
+            return launcher_parallel(**settings)
         settings = {k: v for k, v in settings.items() if k != "backend"}
-        return LauncherParallel(backend=ForkedWorkersBackend(_POOL[0]), **settings)
+        return launcher_parallel(backend=backend(_POOL[0]), **settings)
 
     parallel.uses_forked_workers = True
     _core.Parallel = parallel
