@@ -177,7 +177,6 @@ def _start_worker() -> None:
     — both workers at once, while the main process starts the sweep."""
     import signal
 
-
     # Ctrl-C reaches the whole process group: the main process ends the sweep (and these workers). SIGTERM
     # ends a worker; the inherited handler would release the sweep's directory lock, the main process's.
     signal.signal(signal.SIGINT, signal.SIG_IGN)
@@ -265,7 +264,6 @@ def joblib_classes() -> tuple[type, type]:
 
         def abort_everything(self, ensure_ready: bool = True) -> None:
             _kill_workers()  # a worker died, or Ctrl-C: the jobs still running end with their workers
-
 
     class LauncherParallel(Parallel):
         """The launcher's ``joblib.Parallel``: a worker process that dies (killed, out of memory, a crash in native
