@@ -138,3 +138,45 @@ def test_an_unknown_worker_start_is_refused_in_one_line(tmp_path):
     assert proc.returncode == 2 and proc.stderr.count("error:") == 1 and "Traceback" not in proc.stderr
     assert "FSMC_LAB_WORKERS='thread'" in proc.stderr and "fork" in proc.stderr and "spawn" in proc.stderr
     assert not (tmp_path / "sweep").exists()
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("to_group", [False, True], ids=["sigterm-to-main", "sigint-to-the-group"])
+def test_a_stopped_sweep_ends_its_forked_workers_and_releases_its_lock(tmp_path, to_group):
+    import signal
+    import time
+
+    from fsmc_lab.directories import LOCK_FILE
+
+    sweep = tmp_path / "sweep"
+    environ = {k: v for k, v in os.environ.items() if k not in ("HYDRA_FULL_ERROR", "FSMC_LAB_WORKERS")}
+    proc = subprocess.Popen([sys.executable, "-m", "fsmc_lab.cli", "run", "-m", "controller=smc,fsmc2",
+                             "sim.duration=1000", "record=false", "hydra/launcher=joblib", "hydra.launcher.n_jobs=2",
+                             f"hydra.sweep.dir={sweep}"], cwd=tmp_path, env=environ, stdout=subprocess.DEVNULL,
+                            stderr=subprocess.PIPE, text=True, stdin=subprocess.DEVNULL, start_new_session=True)
+
+    def group() -> list[str]:
+        out = subprocess.run(["ps", "-g", str(proc.pid), "-o", "pid="], capture_output=True, text=True).stdout
+        return out.split()
+
+    try:
+        deadline = time.monotonic() + 120
+        while not all((sweep / str(i) / "run.json").exists() for i in range(2)):
+            assert time.monotonic() < deadline and proc.poll() is None, "both jobs did not start"
+            time.sleep(0.05)
+        assert len(group()) == 3  # the main process and its two forked workers
+        if to_group:
+            os.killpg(proc.pid, signal.SIGINT)  # Ctrl-C in a terminal
+        else:
+            os.kill(proc.pid, signal.SIGTERM)
+        proc.wait(timeout=30)
+        deadline = time.monotonic() + 5
+        while group() and time.monotonic() < deadline:
+            time.sleep(0.1)
+        left = group()
+    finally:
+        if proc.poll() is None or group():
+            os.killpg(proc.pid, signal.SIGKILL)
+    assert proc.returncode == 128 + (signal.SIGINT if to_group else signal.SIGTERM)
+    assert left == [] and not (sweep / LOCK_FILE).exists()
+    assert not any((sweep / str(i) / "metrics.json").exists() for i in range(2))
