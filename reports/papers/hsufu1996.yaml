@@ -395,6 +395,12 @@ rows:
     value: 0.0
   pass: reproduced with a deviation
   deviation: only with gravity compensation ĝ added to HF96's law, which has no model terms (next row)
+  by_construction: 'what keeps contact is the gravity compensation we add, not the adaptive fuzzy term: with the fuzzy term
+    off and ĝ on (hsufu1996_afcf) afcf is {{ max time_out_of_contact @ experiment=hsufu1996_afcf, controller.fuzzy=false, controller.gravity_compensation=true
+    | sig=3 }} s out of contact as well, with the fuzzy term on and ĝ off {{ max time_out_of_contact @ experiment=hsufu1996_afcf,
+    controller.fuzzy=true, controller.gravity_compensation=false | sig=3 }} s; on the same runs smc ({{ time_out_of_contact
+    @ experiment=hsufu1996, controller=smc | sig=3 }} s) and hybrid_pi ({{ time_out_of_contact @ experiment=hsufu1996, controller=hybrid_pi
+    | sig=3 }} s) keep contact too'
 - claim: contact kept with HF96's own law (no model terms, controller.gravity_compensation=false) [s out of contact]
   source: HF96 §3, eq. (16)
   published: contact kept
