@@ -68,6 +68,22 @@ def test_the_no_reaching_ablation_differs_from_the_jafari_set_up_only_by_e():
     assert ablation.task.duration == reference.task.duration and ablation.sim == reference.sim
 
 
+def test_the_boundary_layer_ablation_matches_fsmc1s_slope_and_fsmc2s_sampling_figure():
+    """marques1999_boundary_layer: smc with phi 0.9 × the default (F1's slope 1/0.9 at the origin) and with the
+    phi whose loop figure K_d T equals FSMC2's (the M99 rows and notes quote both); everything else is the
+    marques1999 smc."""
+    period = 0.001
+    reference = _built("+experiment=marques1999", "controller=smc")
+    fsmc2 = _built("+experiment=marques1999", "controller=fsmc2")
+    narrow = _built("+experiment=marques1999_boundary_layer", "controller.phi=[0.0045,0.0045,0.0045]")
+    matched = _built("+experiment=marques1999_boundary_layer", "controller.phi=[0.00334,0.00334,0.00334]")
+    np.testing.assert_allclose(narrow.controller.gains.phi, 0.9 * reference.controller.gains.phi)
+    figure = np.max(matched.controller.sampling_figure(period))
+    assert figure == pytest.approx(np.max(fsmc2.controller.sampling_figure(period)), rel=0.01)
+    assert figure > 1.4 * np.max(reference.controller.sampling_figure(period))
+    assert matched.task.duration == reference.task.duration and matched.sim == reference.sim
+
+
 def test_reaching_start_sliding_error_is_twenty_normalizations():
     """jafari_reaching starts 20 mm off on both tangential axes with z(0) = 0: s_s(0) = F1 e(0) = 0.4 m/s,
     20 σ (the rows' and notes' figure), and D s_s(0) on those axes is ≈ 440 and 990 N against E = 20 N."""

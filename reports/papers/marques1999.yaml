@@ -9,6 +9,7 @@ experiments:
 - marques1999_sampling
 - marques1999_tables
 - marques1999_dgain_literal
+- marques1999_boundary_layer
 report: marques1999.md
 notes: notes/marques1999.md
 published:
@@ -100,6 +101,32 @@ rows:
     value:
     - 0.81
     - 0.03
+  by_construction: 'FSMC1 is boundary-layer SMC with a 0.9 times narrower layer: F1 has slope 1/0.9 at the origin, and smc
+    with phi = 0.0045 m/s (marques1999_boundary_layer) gives {{ force_sse @ experiment=marques1999_boundary_layer, controller.phi=[0.0045,
+    0.0045, 0.0045] | sig=4 }} N² against FSMC1''s {{ force_sse @ experiment=marques1999, controller=fsmc1 | sig=4 }} N²
+    (medians of the same five draws), so the ratio is 0.9² whatever the plant; the fuzzy rules add nothing measurable'
+- claim: FSMC2 beats boundary-layer SMC at the same sampling figure (smc with phi = 0.00334 m/s, K_d T = 1.67 as FSMC2's;
+    force SSE ratio < 1)
+  source: M99 §5–6 (the fuzzy surface as the reason for the lower SSE)
+  published: 'FSMC2 more accurate than SMC'
+  label: 'test ours: M99 compares with one boundary layer only; a narrower one also lowers the SSE. smc at K_d T = 1.67
+    moves its torque {{ chattering_index @ experiment=marques1999_boundary_layer, controller.phi=[0.00334, 0.00334, 0.00334]
+    | sig=3 }} N·m/s against FSMC2''s {{ chattering_index @ experiment=marques1999, controller=fsmc2 | sig=3 }}'
+  check:
+    ratio:
+      metric: force_sse
+      where:
+        controller: fsmc2
+        experiment: marques1999
+      over:
+        experiment: marques1999_boundary_layer
+        controller.phi: '[0.00334, 0.00334, 0.00334]'
+    op: <
+    value: 1.0
+  mechanism: 'measured, cause not isolated: at the same loop gain smc''s saturation is both more accurate and smoother than
+    FSMC2''s two-input surface, so what FSMC2 gains over the default smc (ratio {{ force_sse @ experiment=marques1999, controller=fsmc2
+    / force_sse @ experiment=marques1999, controller=smc | sig=3 }}) is its narrower effective boundary layer; candidates
+    are the surface''s slope away from s_p = 0 and the rows that cross s_p = 0 through PS|NS (docs/sampling.md)'
 - claim: FSMC2/SMC force SSE ratio on our default G_d = 1 (the literal normalization of d to [0, √2])
   source: M99 §5 (SSE 143.8 → 61.32, Figs. 4 and 6), §4.2
   published: '0.43'
