@@ -29,7 +29,10 @@ rows:
 - claim: force SSE ordering smc > fsmc1 > fsmc2 (medians, and on every perturbation draw)
   source: M99 §5, Figs. 4–6
   published: 143.8 / 116.5 / 61.32
-  label: 'our default sampling: RK4 0.5 ms, controller at 2 kHz with zero-order hold (M99: 1 ms, rows below)'
+  label: 'our default sampling: RK4 0.5 ms, controller at 2 kHz with zero-order hold (M99: 1 ms, rows below); the ordering
+    is that of the laws'' effective boundary layers: smc with FSMC1''s gives {{ force_sse @ experiment=marques1999_boundary_layer,
+    controller.phi=[0.0045, 0.0045, 0.0045] | sig=4 }} N², with FSMC2''s loop figure {{ force_sse @ experiment=marques1999_boundary_layer,
+    controller.phi=[0.00334, 0.00334, 0.00334] | sig=3 }} N² (rows below)'
   check:
     ordering:
       metric: force_sse
