@@ -8,6 +8,7 @@ experiments:
 - hsufu1995_tilt
 - hsufu1995_noadapt
 - hsufu1995_slope_bound
+- hsufu1995_tuned_baselines
 report: hsufu1995.md
 notes: notes/hsufu1995.md
 published:
@@ -113,7 +114,9 @@ rows:
 - claim: force error RMS in period 3 [N] (Fig. 3)
   source: HF95 §5, Fig. 3
   published: → 0 after the first period
-  label: 'target ours: 2 % of F_d'
+  label: 'target ours: 2 % of F_d; not met by the baselines, the Optuna-tuned hybrid PI included ({{ force_rms_per_period[2]
+    @ experiment=hsufu1995_tuned_baselines, controller=hybrid_pi | sig=3 }} N; default gains {{ force_rms_per_period[2] @ experiment=hsufu1995,
+    controller=hybrid_pi | sig=3 }} N)'
   check:
     metric: force_rms_per_period[2]
     where:
