@@ -1,7 +1,7 @@
 # @package _global_
 # Hsu & Fu 1995, the baselines at their Optuna-tuned gains (gain_set=tuned: the gain sets the benchmark tuned
-# on the circle, conf/gains/tuned/), on the hsufu1995 set-up: does a well-tuned practitioners' controller meet
-# the force targets HF95's afhc meets? (A check any tuned force controller passes is not evidence about afhc.)
+# on the circle, conf/gains/tuned/) on the hsufu1995 set-up, against the force targets HF95's afhc meets. A
+# check that a well-tuned practitioners' controller passes too would not be evidence about afhc.
 #   fsmc-lab run -m +experiment=hsufu1995_tuned_baselines hydra/launcher=joblib
 defaults:
   - override /task: circle
