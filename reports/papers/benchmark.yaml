@@ -49,49 +49,103 @@ rows:
     where: {controller: impedance, gain_set: tuned, task: plane}
     op: <
     value: 0.1
-- claim: the tuned hybrid_pi has a lower force error RMS than its default gains on the plane task (median over the draws)
+- claim: the tuned hybrid_pi has a force error RMS at least 10 % lower than its default gains on the plane task
+    (median over the draws)
   source: ours (issue 13; the study's objective also weighs lost contact, saturation, HF torque and path error)
   published: (not in any paper)
   check:
-    ordering: {metric: force_error_rms, by: gain_set, order: [default, tuned], where: {controller: hybrid_pi, task: plane}}
-- claim: the tuned hybrid_pi has a lower force error RMS than its default gains on the circle task (median over the draws)
+    ratio:
+      metric: force_error_rms
+      where: {controller: hybrid_pi, task: plane, gain_set: tuned}
+      over: {controller: hybrid_pi, task: plane, gain_set: default}
+    op: <=
+    value: 0.9
+- claim: the tuned hybrid_pi has a force error RMS at least 10 % lower than its default gains on the circle task
+    (median over the draws)
   source: ours (issue 13; the study's objective also weighs lost contact, saturation, HF torque and path error)
   published: (not in any paper)
   check:
-    ordering: {metric: force_error_rms, by: gain_set, order: [default, tuned], where: {controller: hybrid_pi, task: circle}}
-- claim: the tuned hybrid_pi has a lower force error RMS than its default gains on the ellipse task (median over the draws)
+    ratio:
+      metric: force_error_rms
+      where: {controller: hybrid_pi, task: circle, gain_set: tuned}
+      over: {controller: hybrid_pi, task: circle, gain_set: default}
+    op: <=
+    value: 0.9
+- claim: the tuned hybrid_pi has a force error RMS at least 10 % lower than its default gains on the ellipse task
+    (median over the draws)
   source: ours (issue 13; the study's objective also weighs lost contact, saturation, HF torque and path error)
   published: (not in any paper)
   check:
-    ordering: {metric: force_error_rms, by: gain_set, order: [default, tuned], where: {controller: hybrid_pi, task: ellipse}}
-- claim: the tuned hybrid_pi has a lower force error RMS than its default gains on the tilted_plane task (median over the draws)
+    ratio:
+      metric: force_error_rms
+      where: {controller: hybrid_pi, task: ellipse, gain_set: tuned}
+      over: {controller: hybrid_pi, task: ellipse, gain_set: default}
+    op: <=
+    value: 0.9
+- claim: the tuned hybrid_pi has a force error RMS at least 10 % lower than its default gains on the tilted_plane task
+    (median over the draws)
   source: ours (issue 13; the study's objective also weighs lost contact, saturation, HF torque and path error)
   published: (not in any paper)
   check:
-    ordering: {metric: force_error_rms, by: gain_set, order: [default, tuned], where: {controller: hybrid_pi, task: tilted_plane}}
-- claim: the tuned impedance has a lower force error RMS than its default gains on the plane task (median over the draws)
+    ratio:
+      metric: force_error_rms
+      where: {controller: hybrid_pi, task: tilted_plane, gain_set: tuned}
+      over: {controller: hybrid_pi, task: tilted_plane, gain_set: default}
+    op: <=
+    value: 0.9
+- claim: the tuned impedance has a force error RMS at least 10 % lower than its default gains on the plane task
+    (median over the draws)
   source: ours (issue 13; the study's objective also weighs lost contact, saturation, HF torque and path error)
   published: (not in any paper)
   check:
-    ordering: {metric: force_error_rms, by: gain_set, order: [default, tuned], where: {controller: impedance, task: plane}}
-- claim: the tuned impedance has a lower force error RMS than its default gains on the circle task (median over the draws)
+    ratio:
+      metric: force_error_rms
+      where: {controller: impedance, task: plane, gain_set: tuned}
+      over: {controller: impedance, task: plane, gain_set: default}
+    op: <=
+    value: 0.9
+- claim: the tuned impedance has a force error RMS at least 10 % lower than its default gains on the circle task
+    (median over the draws)
   source: ours (issue 13; the study's objective also weighs lost contact, saturation, HF torque and path error)
   published: (not in any paper)
   check:
-    ordering: {metric: force_error_rms, by: gain_set, order: [default, tuned], where: {controller: impedance, task: circle}}
+    ratio:
+      metric: force_error_rms
+      where: {controller: impedance, task: circle, gain_set: tuned}
+      over: {controller: impedance, task: circle, gain_set: default}
+    op: <=
+    value: 0.9
   mechanism: >-
     impedance control has no force feedback: on the circle the surface is 5 mm nearer than the controller is told
     (HF95), so the spring's equilibrium lies too deep by a fixed amount and the force error is set by that offset
     whatever K_n; the study's gains remove the lost contact instead
     ({{ time_out_of_contact @ controller=impedance, gain_set=default, task=circle }} s →
     {{ time_out_of_contact @ controller=impedance, gain_set=tuned, task=circle }} s), which its objective weighs
-- claim: the tuned impedance has a lower force error RMS than its default gains on the ellipse task (median over the draws)
+- claim: the tuned impedance has a force error RMS at least 10 % lower than its default gains on the ellipse task
+    (median over the draws)
   source: ours (issue 13; the study's objective also weighs lost contact, saturation, HF torque and path error)
   published: (not in any paper)
   check:
-    ordering: {metric: force_error_rms, by: gain_set, order: [default, tuned], where: {controller: impedance, task: ellipse}}
-- claim: the tuned impedance has a lower force error RMS than its default gains on the tilted_plane task (median over the draws)
+    ratio:
+      metric: force_error_rms
+      where: {controller: impedance, task: ellipse, gain_set: tuned}
+      over: {controller: impedance, task: ellipse, gain_set: default}
+    op: <=
+    value: 0.9
+  mechanism: >-
+    as on the circle, impedance control has no force feedback, and on the ellipse the study's gains leave the force error
+    where it was (ratio {{ force_error_rms @ controller=impedance, gain_set=tuned, task=ellipse / force_error_rms @ controller=impedance,
+    gain_set=default, task=ellipse | sig=3 }}) and the contact lost as well ({{ time_out_of_contact @ controller=impedance,
+    gain_set=default, task=ellipse | sig=2 }} s → {{ time_out_of_contact @ controller=impedance, gain_set=tuned, task=ellipse
+    | sig=2 }} s); the earlier ordering check called a 0.1 % difference a reproduction
+- claim: the tuned impedance has a force error RMS at least 10 % lower than its default gains on the tilted_plane task
+    (median over the draws)
   source: ours (issue 13; the study's objective also weighs lost contact, saturation, HF torque and path error)
   published: (not in any paper)
   check:
-    ordering: {metric: force_error_rms, by: gain_set, order: [default, tuned], where: {controller: impedance, task: tilted_plane}}
+    ratio:
+      metric: force_error_rms
+      where: {controller: impedance, task: tilted_plane, gain_set: tuned}
+      over: {controller: impedance, task: tilted_plane, gain_set: default}
+    op: <=
+    value: 0.9
