@@ -165,15 +165,22 @@ def _forked_worker_count(overrides: list[str]) -> int | None:
     return worker_pool.worker_count(overrides) if worker_pool.fork_wanted() else None
 
 
-def _fork_workers(workers: int) -> None:
-    """Fork the joblib launcher's workers from this process (:func:`fsmc_lab.worker_pool.fork_workers`) and have
-    the launcher run the jobs on them; where a fork is not safe now, loky starts its own, as without fsmc-lab."""
-    from fsmc_lab import worker_pool
-    from fsmc_lab.sweeps import share_job_arguments
+def _launch_sweep(workers: int | None) -> None:
+    """:func:`hydra_entry` for a sweep (or any Hydra command but a single run), with the sweep's long-lived objects
+    out of the garbage collector's way (:func:`fsmc_lab.sweeps.objects_frozen`) and, for ``workers``, the joblib
+    launcher's workers forked from this process first (:func:`fsmc_lab.worker_pool.fork_workers`; where a fork is
+    not safe now, loky starts its own, as without fsmc-lab). The caller ends them (:func:`_stop_workers`)."""
+    from fsmc_lab.sweeps import objects_frozen
 
-    share_job_arguments()  # the jobs' shared arguments go as one cloudpickle (the pool's pickler is pickle's)
-    worker_pool.use_forked_workers()
-    worker_pool.fork_workers(workers)
+    with objects_frozen():
+        if workers:
+            from fsmc_lab import worker_pool
+            from fsmc_lab.sweeps import share_job_arguments
+
+            share_job_arguments()  # the jobs' shared arguments go as one cloudpickle (the pool's pickler is pickle's)
+            worker_pool.use_forked_workers()
+            worker_pool.fork_workers(workers)
+        hydra_entry()
 
 
 def _stop_workers() -> None:
@@ -184,8 +191,6 @@ def _stop_workers() -> None:
 def _release_directories() -> None:
     if "fsmc_lab.directories" in sys.modules:
         sys.modules["fsmc_lab.directories"].release_all()
-
-
 
 
 def hydra_entry() -> None:
@@ -352,12 +357,7 @@ def run(ctx: typer.Context,
             _LAST_RUN["single"] = True
             single.launch(cfg)
         else:
-            from fsmc_lab.sweeps import objects_frozen
-
-            with objects_frozen():
-                if workers:
-                    _fork_workers(workers)
-                hydra_entry()
+            _launch_sweep(workers)
     except ValueError as err:  # Hydra's own argument checks (e.g. --cfg with -m)
         fail(str(err).splitlines()[0])
     finally:
@@ -577,16 +577,12 @@ def resume(sweep_dir: Path = typer.Argument(..., help="A sweep directory (holds 
     sys.argv = ["fsmc-lab", "--multirun", *base, f"hydra.sweep.dir={quote_override_value(str(sweep_dir))}",
                 f"hydra/launcher={launcher or state['launcher']}", "hydra/sweeper=fsmc_resume"]
     workers = _forked_worker_count(sys.argv[2:])
-    from fsmc_lab.sweeps import failure_message, objects_frozen
-
     try:
-        with objects_frozen():
-            if workers:
-                _fork_workers(workers)
-            hydra_entry()
+        _launch_sweep(workers)
     finally:
         _stop_workers()
         _release_directories()
+    from fsmc_lab.sweeps import failure_message
 
     if failure_message():  # the sweep as a whole, earlier jobs included
         fail(failure_message(), 1)

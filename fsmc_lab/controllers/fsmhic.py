@@ -503,7 +503,7 @@ class FsmhicController:
                "sliding_variable_rms": float(np.sqrt(np.mean(np.sum(s**2, axis=1))))}
         # J eq. (40) against the run: the bound needs E > 0 on every axis and a start off the surface.
         g = self.gains
-        t_r = reaching_time(np.asarray(series["t"])[:len(s)], s, g.s_normalization)
+        t_r = reaching_time(np.asarray(series["t"]), s, g.s_normalization)
         off = bool(np.any(np.abs(s[0]) > g.s_normalization))
         bound = (reaching_time_bound(self.inertia_r0, np.diag(self.sliding_damping), g.reaching_gain, s[0])
                  if off and np.min(g.reaching_gain) > 0.0 else None)
