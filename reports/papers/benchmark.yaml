@@ -53,6 +53,7 @@ rows:
     (median over the draws)
   source: ours (issue 13; the study's objective also weighs lost contact, saturation, HF torque and path error)
   published: (not in any paper)
+  label: 'margin ours, set after these runs had been read (the ordering check it replaces counted a 0.1 % difference)'
   check:
     ratio:
       metric: force_error_rms
@@ -64,6 +65,7 @@ rows:
     (median over the draws)
   source: ours (issue 13; the study's objective also weighs lost contact, saturation, HF torque and path error)
   published: (not in any paper)
+  label: 'margin ours, set after these runs had been read (the ordering check it replaces counted a 0.1 % difference)'
   check:
     ratio:
       metric: force_error_rms
@@ -75,6 +77,7 @@ rows:
     (median over the draws)
   source: ours (issue 13; the study's objective also weighs lost contact, saturation, HF torque and path error)
   published: (not in any paper)
+  label: 'margin ours, set after these runs had been read (the ordering check it replaces counted a 0.1 % difference)'
   check:
     ratio:
       metric: force_error_rms
@@ -86,6 +89,7 @@ rows:
     (median over the draws)
   source: ours (issue 13; the study's objective also weighs lost contact, saturation, HF torque and path error)
   published: (not in any paper)
+  label: 'margin ours, set after these runs had been read (the ordering check it replaces counted a 0.1 % difference)'
   check:
     ratio:
       metric: force_error_rms
@@ -97,6 +101,7 @@ rows:
     (median over the draws)
   source: ours (issue 13; the study's objective also weighs lost contact, saturation, HF torque and path error)
   published: (not in any paper)
+  label: 'margin ours, set after these runs had been read (the ordering check it replaces counted a 0.1 % difference)'
   check:
     ratio:
       metric: force_error_rms
@@ -108,6 +113,7 @@ rows:
     (median over the draws)
   source: ours (issue 13; the study's objective also weighs lost contact, saturation, HF torque and path error)
   published: (not in any paper)
+  label: 'margin ours, set after these runs had been read (the ordering check it replaces counted a 0.1 % difference)'
   check:
     ratio:
       metric: force_error_rms
@@ -125,6 +131,7 @@ rows:
     (median over the draws)
   source: ours (issue 13; the study's objective also weighs lost contact, saturation, HF torque and path error)
   published: (not in any paper)
+  label: 'margin ours, set after these runs had been read (the ordering check it replaces counted a 0.1 % difference)'
   check:
     ratio:
       metric: force_error_rms
@@ -142,6 +149,7 @@ rows:
     (median over the draws)
   source: ours (issue 13; the study's objective also weighs lost contact, saturation, HF torque and path error)
   published: (not in any paper)
+  label: 'margin ours, set after these runs had been read (the ordering check it replaces counted a 0.1 % difference)'
   check:
     ratio:
       metric: force_error_rms

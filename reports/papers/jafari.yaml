@@ -532,6 +532,11 @@ rows:
     value:
     - 1.0
     - 0.05
+  by_construction: 'fsmhic''s law reads neither k̂_e nor the nominal plane''s position, so its two runs are one simulation
+    ({{ force_error_rms_after_impact @ experiment=jafari, controller=fsmhic, uncertainty=surface | sig=10 }} and {{ force_error_rms_after_impact
+    @ experiment=jafari, controller=fsmhic, uncertainty=stiffness | sig=10 }} N): the ratio is 1 for any law that reads neither,
+    with or without its reaching term; the row shows that structure, which smc lacks, not a robustness measured against
+    a model error the law sees'
   label: the law uses neither (no K_d on the force axis, S drops r_d along the normal), with or without its reaching term
     (E = 0, jafari_no_reaching, ratio {{ force_error_rms_after_impact @ experiment=jafari_no_reaching, uncertainty=surface | sig=3
     }} / {{ force_error_rms_after_impact @ experiment=jafari_no_reaching, uncertainty=stiffness | sig=3 }}); smc, which does implicit

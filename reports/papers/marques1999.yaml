@@ -112,7 +112,8 @@ rows:
     force SSE ratio < 1)
   source: M99 §5–6 (the fuzzy surface as the reason for the lower SSE)
   published: 'FSMC2 more accurate than SMC'
-  label: 'test ours: M99 compares with one boundary layer only; a narrower one also lowers the SSE. smc at K_d T = 1.67
+  label: 'test ours, written after the ablation had run (phi set from FSMC2''s K_d T before the run, not from the SSE):
+    M99 compares with one boundary layer only; a narrower one also lowers the SSE. smc at K_d T = 1.67
     moves its torque {{ chattering_index @ experiment=marques1999_boundary_layer, controller.phi=[0.00334, 0.00334, 0.00334]
     | sig=3 }} N·m/s against FSMC2''s {{ chattering_index @ experiment=marques1999, controller=fsmc2 | sig=3 }}'
   check:
