@@ -15,11 +15,11 @@ from __future__ import annotations
 import argparse
 import time
 
-from fsmc_lab.controllers import make_controller
-from fsmc_lab.robots import load_robot
-from fsmc_lab.sim import SimConfig, simulate
-from fsmc_lab.tasks import make_task
-from fsmc_lab.uncertainty import make_uncertainty
+from fsmc_lab.core.controllers import make_controller
+from fsmc_lab.core.robots import load_robot
+from fsmc_lab.core.sim import SimConfig, simulate
+from fsmc_lab.core.tasks import make_task
+from fsmc_lab.core.uncertainty import make_uncertainty
 
 
 def measure(fuzzy: bool, duration: float) -> tuple[float, float]:

@@ -47,11 +47,11 @@ from pathlib import Path
 import numpy as np
 import pinocchio as pin
 
-from fsmc_lab.controllers import CONTROLLERS, make_controller
-from fsmc_lab.robots import load_robot
-from fsmc_lab.sim import SimConfig, rk4_step, simulate
-from fsmc_lab.tasks import TASKS, make_task
-from fsmc_lab.uncertainty import make_uncertainty
+from fsmc_lab.core.controllers import CONTROLLERS, make_controller
+from fsmc_lab.core.robots import load_robot
+from fsmc_lab.core.sim import SimConfig, rk4_step, simulate
+from fsmc_lab.core.tasks import TASKS, make_task
+from fsmc_lab.core.uncertainty import make_uncertainty
 
 CASES = (("smc", "plane"), ("fsmc1", "plane"), ("fsmc2", "plane"), ("afhc", "circle"), ("afcf", "ellipse"),
          ("fsmhic", "tilted_plane"), ("hybrid_pi", "plane"), ("impedance", "plane"))

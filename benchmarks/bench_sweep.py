@@ -9,7 +9,7 @@ run) for ``--duration`` seconds of simulated time, recordings off unless ``--rec
 validation and Hydra included). Efficiency = (time with 1 worker) / (2 × time with 2 workers); target ≥ 0.9
 (issue 12). joblib runs a 1-worker sweep in the main process (no worker process to start), so the 1-worker
 time is the serial one. On Linux the 2 workers are forked from the main process once it has validated the
-jobs (``fsmc_lab/worker_pool.py``); ``--spawn`` also times them as loky's spawned workers
+jobs (``fsmc_lab/experiment/workers.py``); ``--spawn`` also times them as loky's spawned workers
 (``FSMC_LAB_WORKERS=spawn``, the joblib launcher's own), side by side.
 
 Each sweep is run with ``--jobs`` and with twice as many jobs, which splits its time into a fixed part (the
@@ -26,7 +26,7 @@ figures are the medians over rounds, with their range. Every figure comes with i
 after. CPU (1 worker) / CPU (2 workers) measures the work the parallel sweep adds.
 
 The cost of starting loky's two workers is printed on its own (a fresh process: loky spawning two idle
-workers, then :func:`fsmc_lab.worker_pool.warm_worker` in each — the imports and kernel loads loky's workers do
+workers, then :func:`fsmc_lab.experiment.workers.warm_worker` in each — the imports and kernel loads loky's workers do
 before their first job), beside forking two from a process that has loaded everything.
 
 ``--suite`` also times ``fsmc-lab reproduce-papers`` (every paper's experiments; reports and sweeps go to
@@ -45,7 +45,7 @@ import tempfile
 import time
 from pathlib import Path
 
-CLI = [sys.executable, "-m", "fsmc_lab.cli"]
+CLI = [sys.executable, "-m", "fsmc_lab.cli.commands"]
 
 
 def children_cpu() -> float:
@@ -83,9 +83,9 @@ import json, os, time
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")  # as the CLI
 from joblib import Parallel, delayed
 from joblib.externals.loky import get_reusable_executor
-from fsmc_lab import worker_pool
-from fsmc_lab.progress import tree_cpu_seconds
-from fsmc_lab.worker_pool import warm_worker
+from fsmc_lab.experiment import workers as worker_pool
+from fsmc_lab.experiment.progress import tree_cpu_seconds
+from fsmc_lab.experiment.workers import warm_worker
 cpu0, wall0 = tree_cpu_seconds(), time.perf_counter()
 Parallel(n_jobs=2, batch_size=1)(delayed(os.getpid)() for _ in range(2))
 cpu1, wall1 = tree_cpu_seconds(), time.perf_counter()

@@ -13,11 +13,11 @@ k̂_e = k_e. It has no inertia model, like the baselines (docs/controllers.md#ba
 
 What a controller module holds, and what this file shows:
 
-1. its config schema, a dataclass whose fields carry type, default, unit and range (``fsmc_lab.schema.param``);
+1. its config schema, a dataclass whose fields carry type, default, unit and range (``fsmc_lab.core.schema.param``);
 2. the law: a class with constant gains, explicit state, ``reset()`` and ``step()``;
 3. its builder ``build(name, robot, nominal, task, control_period, params)``, taking the defaults from (1);
 4. registration under its name in the controller registry (a module inside the package does this in
-   ``fsmc_lab/controllers/__init__.py``; this file does it in :func:`register`).
+   ``fsmc_lab/core/controllers/__init__.py``; this file does it in :func:`register`).
 
 Its YAML option file is ``examples/conf/controller/pd_force.yaml``, its test ``tests/test_examples.py``.
 
@@ -30,14 +30,14 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from fsmc_lab.controllers import BUILDERS, SCHEMAS, make_controller
-from fsmc_lab.controllers.base import TaskSpaceModel
-from fsmc_lab.controllers.fsmhic import per_axis
-from fsmc_lab.robots import load_robot
-from fsmc_lab.schema import MISSING, defaults, param
-from fsmc_lab.sim import SimConfig, simulate
-from fsmc_lab.tasks import make_task
-from fsmc_lab.uncertainty import make_uncertainty
+from fsmc_lab.core.controllers import BUILDERS, SCHEMAS, make_controller
+from fsmc_lab.core.controllers.base import TaskSpaceModel
+from fsmc_lab.core.controllers.fsmhic import per_axis
+from fsmc_lab.core.robots import load_robot
+from fsmc_lab.core.schema import MISSING, defaults, param
+from fsmc_lab.core.sim import SimConfig, simulate
+from fsmc_lab.core.tasks import make_task
+from fsmc_lab.core.uncertainty import make_uncertainty
 
 #: Per-axis lists: the robot's task dimension, or the 6-DOF list (normal, 2 tangential, 3 rotations).
 AXES = ("task_dim", 6)

@@ -12,11 +12,11 @@ Model and choices: docs/tasks.md#tilted_plane, docs/controllers.md#fsmhic.
 import argparse
 import os
 
-from fsmc_lab.controllers import make_controller
-from fsmc_lab.robots import load_robot
-from fsmc_lab.sim import SimConfig, simulate
-from fsmc_lab.tasks import make_task
-from fsmc_lab.uncertainty import make_uncertainty
+from fsmc_lab.core.controllers import make_controller
+from fsmc_lab.core.robots import load_robot
+from fsmc_lab.core.sim import SimConfig, simulate
+from fsmc_lab.core.tasks import make_task
+from fsmc_lab.core.uncertainty import make_uncertainty
 
 
 def main(duration: float = 20.0) -> dict:

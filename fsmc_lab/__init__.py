@@ -10,9 +10,9 @@ __all__ = ["Result", "SimConfig", "simulate", "__version__"]
 
 def __getattr__(name: str):
     # The simulator (numpy, pandas, Pinocchio) loads on first use, not with the package: `fsmc-lab --help`
-    # imports fsmc_lab.cli, and so this file, without needing any of it.
+    # imports fsmc_lab.cli.commands, and so this file, without needing any of it.
     if name in ("Result", "SimConfig", "simulate"):
-        from fsmc_lab import sim
+        from fsmc_lab.core import sim
 
         return getattr(sim, name)
     raise AttributeError(f"module 'fsmc_lab' has no attribute {name!r}")

@@ -11,11 +11,11 @@ import pandas as pd
 import pytest
 from test_sim_numerics import START, ConstantTorque, FreeMotionTask
 
-from fsmc_lab.config import ConfigError, build
-from fsmc_lab.robots import load_robot
-from fsmc_lab.robots.puma560 import PUMA560_TORQUE_LIMITS
-from fsmc_lab.sim import SimConfig, saturate, simulate
-from fsmc_lab.uncertainty import Uncertainty
+from fsmc_lab.config.build import ConfigError, build
+from fsmc_lab.core.robots import load_robot
+from fsmc_lab.core.robots.puma560 import PUMA560_TORQUE_LIMITS
+from fsmc_lab.core.sim import SimConfig, saturate, simulate
+from fsmc_lab.core.uncertainty import Uncertainty
 
 
 @pytest.mark.parametrize(("name", "n"), [("puma560_3link", 3), ("arm5dof", 5), ("puma560", 6)])
@@ -79,7 +79,7 @@ def cfg_of():
     from hydra.core.global_hydra import GlobalHydra
 
     import fsmc_lab
-    from fsmc_lab.config import register_schemas
+    from fsmc_lab.config.build import register_schemas
 
     register_schemas()
     GlobalHydra.instance().clear()
@@ -105,7 +105,7 @@ def test_runs_that_saturate_say_so_in_metrics_json(tmp_path):
 
     out = tmp_path / "run"
     script = Path(sys.executable).parent / "fsmc-lab"
-    command = [str(script)] if script.is_file() else [sys.executable, "-m", "fsmc_lab.cli"]
+    command = [str(script)] if script.is_file() else [sys.executable, "-m", "fsmc_lab.cli.commands"]
     proc = subprocess.run([*command, "run", "record=false", "sim.duration=0.3",
                            "robot.torque_limits=[97.6,20.0,89.4]", f"hydra.run.dir={out}"],
                           capture_output=True, text=True)

@@ -17,14 +17,14 @@ import warnings
 import numpy as np
 import pytest
 
-from fsmc_lab.controllers import make_controller
-from fsmc_lab.controllers.afcf import AdaptiveFuzzyContourController
-from fsmc_lab.controllers.afhc import AdaptiveFuzzyHybridController
-from fsmc_lab.controllers.fuzzy_compensator import DecentralizedFuzzyCompensator
-from fsmc_lab.robots import load_robot
-from fsmc_lab.sim import SimConfig, simulate
-from fsmc_lab.tasks import make_task
-from fsmc_lab.uncertainty import make_uncertainty
+from fsmc_lab.core.controllers import make_controller
+from fsmc_lab.core.controllers.afcf import AdaptiveFuzzyContourController
+from fsmc_lab.core.controllers.afhc import AdaptiveFuzzyHybridController
+from fsmc_lab.core.controllers.fuzzy_compensator import DecentralizedFuzzyCompensator
+from fsmc_lab.core.robots import load_robot
+from fsmc_lab.core.sim import SimConfig, simulate
+from fsmc_lab.core.tasks import make_task
+from fsmc_lab.core.uncertainty import make_uncertainty
 
 OTHER_SHAPES = {
     "round_55x50_shifted": {"semi_axes": [0.055, 0.050], "center": [0.505, -0.004]},

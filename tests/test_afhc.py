@@ -16,13 +16,13 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from fsmc_lab.controllers import make_controller
-from fsmc_lab.controllers.fuzzy_compensator import DecentralizedFuzzyCompensator, uniform_cores
-from fsmc_lab.fuzzy import AdaptiveFuzzyTable
-from fsmc_lab.robots import load_robot
-from fsmc_lab.sim import SimConfig, simulate
-from fsmc_lab.tasks import make_task
-from fsmc_lab.uncertainty import make_uncertainty
+from fsmc_lab.core.controllers import make_controller
+from fsmc_lab.core.controllers.fuzzy_compensator import DecentralizedFuzzyCompensator, uniform_cores
+from fsmc_lab.core.fuzzy import AdaptiveFuzzyTable
+from fsmc_lab.core.robots import load_robot
+from fsmc_lab.core.sim import SimConfig, simulate
+from fsmc_lab.core.tasks import make_task
+from fsmc_lab.core.uncertainty import make_uncertainty
 
 KE_TRUE = 10_000.0
 
@@ -193,8 +193,8 @@ def test_compensator_update_touches_four_rules_and_respects_the_deadzone():
 def test_afhc_is_built_from_the_default_config_files():
     from hydra import compose, initialize_config_dir
 
-    from fsmc_lab.cli import CONF_DIR
-    from fsmc_lab.config import build
+    from fsmc_lab.cli.commands import CONF_DIR
+    from fsmc_lab.config.build import build
 
     with initialize_config_dir(str(CONF_DIR), version_base="1.3"):
         cfg = compose("config", overrides=["task=circle", "controller=afhc"])
@@ -228,7 +228,7 @@ def test_report_lists_the_hf95_claims_period_metrics_in_mm_and_plots_ep_and_ke_h
 
     import yaml
 
-    from fsmc_lab import runs
+    from fsmc_lab.store import runs
     from fsmc_lab.report import format_number, write_report
 
     result, _ = run(duration=0.3, task_params={"period": 0.1})

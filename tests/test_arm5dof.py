@@ -12,11 +12,11 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-from fsmc_lab.controllers.base import TaskSpaceModel
-from fsmc_lab.robots import load_robot
-from fsmc_lab.tasks import make_task
-from fsmc_lab.tasks.base import Reference
-from fsmc_lab.tasks.circle import TOOL_DOWN
+from fsmc_lab.core.controllers.base import TaskSpaceModel
+from fsmc_lab.core.robots import load_robot
+from fsmc_lab.core.tasks import make_task
+from fsmc_lab.core.tasks.base import Reference
+from fsmc_lab.core.tasks.circle import TOOL_DOWN
 
 H = 1e-6
 

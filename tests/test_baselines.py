@@ -2,7 +2,7 @@
 task whose robot fits (3-link plane, 6-DOF tilted plane, 5-DOF circle when registered) without diverging, and their
 laws do what their docstrings say (series equilibrium, integral action, reset).
 
-Runs are shortened (1.5–3 s) to keep the file fast; ``fsmc_lab/conf/experiment/jafari.yaml`` has the 20 s
+Runs are shortened (1.5–3 s) to keep the file fast; ``experiments/jafari.yaml`` has the 20 s
 tilted-plane runs.
 """
 
@@ -12,13 +12,13 @@ import numpy as np
 import pytest
 from hydra import compose, initialize_config_dir
 
-from fsmc_lab.cli import CONF_DIR
-from fsmc_lab.config import build, register_schemas
-from fsmc_lab.controllers import make_controller
-from fsmc_lab.robots import load_robot
-from fsmc_lab.sim import SimConfig, simulate
-from fsmc_lab.tasks import TASKS, make_task
-from fsmc_lab.uncertainty import make_uncertainty
+from fsmc_lab.cli.commands import CONF_DIR
+from fsmc_lab.config.build import build, register_schemas
+from fsmc_lab.core.controllers import make_controller
+from fsmc_lab.core.robots import load_robot
+from fsmc_lab.core.sim import SimConfig, simulate
+from fsmc_lab.core.tasks import TASKS, make_task
+from fsmc_lab.core.uncertainty import make_uncertainty
 
 BASELINES = ("hybrid_pi", "impedance")
 #: task → (robot, period, duration): each task's own robot and rate.

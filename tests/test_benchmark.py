@@ -13,12 +13,12 @@ import pytest
 import yaml
 from hydra import compose, initialize_config_dir
 
-from fsmc_lab.config import build, register_schemas
+from fsmc_lab.config.build import build, register_schemas
 from fsmc_lab.report.matrix import NOT_RUN, matrix_cells, matrix_section
-from fsmc_lab.tuning import draw_value, objective_value
+from fsmc_lab.experiment.tuning import draw_value, objective_value
 
 REPO = Path(__file__).resolve().parents[1]
-CONF = REPO / "fsmc_lab" / "conf"
+CONF = REPO / "conf"
 TUNED = sorted((CONF / "gains" / "tuned").glob("*.yaml"))
 TUNING_EXPERIMENTS = sorted(p.stem for p in (CONF / "experiment").glob("tune_*.yaml"))
 
@@ -26,7 +26,7 @@ TUNING_EXPERIMENTS = sorted(p.stem for p in (CONF / "experiment").glob("tune_*.y
 def fsmc_lab(*args: str, cwd: Path, timeout: float = 600) -> subprocess.CompletedProcess:
     env = {k: v for k, v in os.environ.items() if k not in ("HYDRA_FULL_ERROR", "FSMC_LAB_SWEEP_JOBS")}
     env["PYTHONIOENCODING"] = "utf-8"
-    return subprocess.run([sys.executable, "-m", "fsmc_lab.cli", *args], cwd=cwd, env=env, capture_output=True,
+    return subprocess.run([sys.executable, "-m", "fsmc_lab.cli.commands", *args], cwd=cwd, env=env, capture_output=True,
                           text=True, encoding="utf-8", timeout=timeout, stdin=subprocess.DEVNULL)
 
 
@@ -132,7 +132,7 @@ def test_matrix_marks_the_best_all_ok_median_per_column_and_says_failures_plainl
 @pytest.mark.slow
 def test_the_committed_plane_gain_set_is_what_its_study_gives_again(tmp_path):
     """The whole hybrid_pi plane study (24 trials, ~40 s of CPU) rerun: the committed gains come back."""
-    from fsmc_lab.tuning import gain_set_text
+    from fsmc_lab.experiment.tuning import gain_set_text
 
     sweep = tmp_path / "study"
     proc = fsmc_lab("run", "-m", "+experiment=tune_hybrid_pi_plane", f"hydra.sweep.dir={sweep}", cwd=tmp_path)

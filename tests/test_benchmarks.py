@@ -16,9 +16,9 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-from fsmc_lab.robots import load_robot
-from fsmc_lab.robots.puma560 import PUMA560_LINKS
-from fsmc_lab.tasks import make_task
+from fsmc_lab.core.robots import load_robot
+from fsmc_lab.core.robots.puma560 import PUMA560_LINKS
+from fsmc_lab.core.tasks import make_task
 
 REPO = Path(__file__).resolve().parents[1]
 BENCH_SIM = REPO / "benchmarks" / "bench_sim.py"

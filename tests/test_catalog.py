@@ -1,6 +1,6 @@
 """The run catalog (``fsmc-lab runs``, ``diff``, ``tag``) and the provenance of a run directory.
 
-Most tests build run directories by hand (the files ``fsmc_lab.runs`` writes, with known values), so each
+Most tests build run directories by hand (the files ``fsmc_lab.store.runs`` writes, with known values), so each
 filter, sort and diff is checked against numbers chosen here; the CLI tests run the real command.
 """
 
@@ -16,7 +16,11 @@ from pathlib import Path
 
 import pytest
 
-from fsmc_lab import catalog, rundiff, runs
+from fsmc_lab.store import catalog
+
+from fsmc_lab.store import rundiff
+
+from fsmc_lab.store import runs
 
 BIN = Path(sys.executable).parent
 COMMIT = "0123456789abcdef0123456789abcdef01234567"
@@ -63,7 +67,7 @@ def sweep(tmp_path) -> Path:
 
 def fsmc_lab(*args: str, cwd: Path) -> subprocess.CompletedProcess:
     script = BIN / "fsmc-lab"
-    command = [str(script)] if script.is_file() else [sys.executable, "-m", "fsmc_lab.cli"]
+    command = [str(script)] if script.is_file() else [sys.executable, "-m", "fsmc_lab.cli.commands"]
     return subprocess.run([*command, *args], cwd=cwd, capture_output=True, text=True, timeout=120,
                           env={**os.environ, "PYTHONIOENCODING": "utf-8"}, stdin=subprocess.DEVNULL)
 
@@ -346,7 +350,7 @@ HEAVY = ("pandas", "pinocchio", "pyarrow", "rerun", "numba", "hydra", "omegaconf
 
 def test_cli_and_catalog_import_no_simulation_stack():
     """`fsmc-lab --help`, `list` and `runs` import neither Hydra nor the simulation stack."""
-    code = ("import sys, fsmc_lab.cli, fsmc_lab.catalog; "
+    code = ("import sys, fsmc_lab.cli.commands, fsmc_lab.store.catalog; "
             f"print(sorted(m for m in {HEAVY!r} if m in sys.modules))")
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60, check=True)
     assert done.stdout.strip() == "[]", done.stdout
@@ -354,7 +358,7 @@ def test_cli_and_catalog_import_no_simulation_stack():
 
 @pytest.mark.slow
 def test_run_without_recording_does_not_import_rerun(tmp_path):
-    code = ("import sys; from fsmc_lab.cli import main; sys.argv = ['fsmc-lab', 'run', 'sim.duration=0.05', "
+    code = ("import sys; from fsmc_lab.cli.commands import main; sys.argv = ['fsmc-lab', 'run', 'sim.duration=0.05', "
             f"'record=false', 'hydra.run.dir={tmp_path / 'r'}']\n"
             "try:\n    main()\nexcept SystemExit:\n    pass\n"
             "print('RERUN', 'rerun' in sys.modules)")
@@ -366,7 +370,7 @@ def test_run_without_recording_does_not_import_rerun(tmp_path):
 def test_summary_keeps_units_and_failed_rows_have_no_none(tmp_path, monkeypatch):
     import rich.console
 
-    from fsmc_lab import progress
+    from fsmc_lab.experiment import progress
 
     console = rich.console.Console(file=io.StringIO(), width=300)
     monkeypatch.setattr(rich.console, "Console", lambda *args, **kwargs: console)

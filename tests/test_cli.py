@@ -21,9 +21,9 @@ import pandas as pd
 import pytest
 import yaml
 
-from fsmc_lab.metrics import compute_metrics
-from fsmc_lab.recording import read_scalar_columns
-from fsmc_lab.runs import METRICS_FILE, RECORDING_FILE, RUN_FILE, TIMESERIES_FILE
+from fsmc_lab.core.metrics import compute_metrics
+from fsmc_lab.store.recording import read_scalar_columns
+from fsmc_lab.store.runs import METRICS_FILE, RECORDING_FILE, RUN_FILE, TIMESERIES_FILE
 
 REPO = Path(__file__).resolve().parents[1]
 BIN = Path(sys.executable).parent
@@ -40,7 +40,7 @@ PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
 def fsmc_lab(*args: str, cwd: Path, timeout: float = 300) -> subprocess.CompletedProcess:
     """Run the installed CLI (the ``fsmc-lab`` script of this environment) and capture its output."""
     script = BIN / "fsmc-lab"
-    command = [str(script)] if script.is_file() else [sys.executable, "-m", "fsmc_lab.cli"]
+    command = [str(script)] if script.is_file() else [sys.executable, "-m", "fsmc_lab.cli.commands"]
     env = {k: v for k, v in os.environ.items() if k not in ("HYDRA_FULL_ERROR", "FSMC_LAB_SWEEP_JOBS")}
     env["PYTHONIOENCODING"] = "utf-8"  # rich draws its tables with box characters
     return subprocess.run([*command, *args], cwd=cwd, env=env, capture_output=True, text=True, encoding="utf-8",
@@ -77,7 +77,7 @@ def job_overrides(run_dir: Path) -> list[str]:
 
 
 def core_metric_names() -> set[str]:
-    """Every metric the core computes (from :func:`fsmc_lab.metrics.compute_metrics` on a tiny series)."""
+    """Every metric the core computes (from :func:`fsmc_lab.core.metrics.compute_metrics` on a tiny series)."""
     n = 4
     series = {"t": np.arange(n) * 1e-3, "f_n": np.ones(n), "f_d": np.ones(n), "tau": np.zeros((n, 3)),
               "e_task": np.zeros((n, 3)), "depth": np.zeros(n)}
@@ -284,7 +284,7 @@ def test_list_shows_every_option(tmp_path):
             assert current is not None, line
             sections[current].append(line.split()[0])
     for group in ("robot", "task", "controller", "uncertainty", "sim", "experiment"):
-        expected = sorted(p.stem for p in (REPO / "fsmc_lab" / "conf" / group).glob("*.yaml")
+        expected = sorted(p.stem for p in (REPO / "conf" / group).glob("*.yaml")
                           if p.stem != "task_default")  # an alias for the task's robot, not a robot
         assert expected and sorted(sections.get(group, [])) == expected, group
     assert "marques1999" in sections["experiment"]

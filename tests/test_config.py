@@ -1,5 +1,5 @@
 """Config layer: every option of conf/ composes (Hydra compose API) and builds; public keys reach the core
-objects; out-of-range values raise :class:`fsmc_lab.config.ConfigError` naming the key (issue 3)."""
+objects; out-of-range values raise :class:`fsmc_lab.config.build.ConfigError` naming the key (issue 3)."""
 
 from __future__ import annotations
 
@@ -16,10 +16,10 @@ from hypothesis import strategies as st
 from omegaconf import OmegaConf
 from omegaconf.errors import ValidationError
 
-from fsmc_lab.config import MAX_STEPS, ConfigError, Experiment, build, register_schemas, validate
+from fsmc_lab.config.build import MAX_STEPS, ConfigError, Experiment, build, register_schemas, validate
 
 REPO = Path(__file__).resolve().parents[1]
-CONF_DIR = REPO / "fsmc_lab" / "conf"
+CONF_DIR = REPO / "conf"
 EXPERIMENTS_DIR = CONF_DIR / "experiment"
 GROUPS = ("robot", "task", "controller", "uncertainty")
 PUBLIC_KEYS = ("sim.dt", "sim.duration", "task.ke", "controller.lam", "controller.phi", "uncertainty.scale",
@@ -121,7 +121,7 @@ def test_task_default_robot_is_the_tasks():
 def test_every_experiment_composes_and_builds(experiment):
     """The experiment's base config builds, and so do the first and last value of each swept key (both ends
     of an Optuna interval)."""
-    from fsmc_lab.sweeps import basic_sweep_jobs
+    from fsmc_lab.experiment.sweeps import basic_sweep_jobs
 
     cfg = cfg_of(f"+experiment={experiment}", hydra=True)
     params = dict(cfg.hydra.sweeper.get("params") or {})

@@ -14,7 +14,7 @@ from hypothesis import assume, given
 from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 
-from fsmc_lab.contact import ContactModel, EllipticCylinder, ForceSensor, Plane
+from fsmc_lab.core.contact import ContactModel, EllipticCylinder, ForceSensor, Plane
 
 KE = 10_000.0
 finite = st.floats(-1.0, 1.0, allow_nan=False)

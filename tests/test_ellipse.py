@@ -22,12 +22,12 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from fsmc_lab.controllers import make_controller
-from fsmc_lab.robots import load_robot
-from fsmc_lab.sim import SimConfig, simulate
-from fsmc_lab.tasks import make_task
-from fsmc_lab.tasks.ellipse import curvature_check
-from fsmc_lab.uncertainty import make_uncertainty
+from fsmc_lab.core.controllers import make_controller
+from fsmc_lab.core.robots import load_robot
+from fsmc_lab.core.sim import SimConfig, simulate
+from fsmc_lab.core.tasks import make_task
+from fsmc_lab.core.tasks.ellipse import curvature_check
+from fsmc_lab.core.uncertainty import make_uncertainty
 
 KE = 10_000.0
 #: Truths of other shapes than the default, with the nominal centre left at (0.50, 0): shifted, and rotated.
@@ -237,7 +237,7 @@ def test_curvature_check_margins_and_contact_speed_of_the_documented_shapes():
 
 
 def test_curvature_check_is_the_medial_axis_condition_on_a_centred_circle():
-    from fsmc_lab.contact import EllipticCylinder
+    from fsmc_lab.core.contact import EllipticCylinder
 
     surface = EllipticCylinder((0.0, 0.0), (0.060, 0.030), (0.0, 1.0))  # a − b²/a = 45 mm
     theta = np.linspace(0.0, 2.0 * math.pi, 720, endpoint=False)
@@ -295,7 +295,7 @@ def test_recording_paths_hold_the_true_ellipse_each_lap_and_the_contact_path():
 def test_user_example_command_runs_from_the_cli(tmp_path):
     """``fsmc-lab run controller=fsmc2 task=ellipse`` (shortened), with the contours in the recording."""
     script = Path(sys.executable).parent / "fsmc-lab"
-    command = [str(script)] if script.is_file() else [sys.executable, "-m", "fsmc_lab.cli"]
+    command = [str(script)] if script.is_file() else [sys.executable, "-m", "fsmc_lab.cli.commands"]
     run_dir = tmp_path / "run"
     env = {**os.environ, "PYTHONIOENCODING": "utf-8"}
     proc = subprocess.run([*command, "run", "controller=fsmc2", "task=ellipse", "sim.duration=0.3",

@@ -34,7 +34,7 @@ def assert_finite(metrics: dict, keys) -> None:
 def test_examples_use_the_core_api_without_hydra():
     for path in sorted(EXAMPLES.glob("*.py")):
         text = path.read_text()
-        for outer in ("hydra", "omegaconf", "typer", "fsmc_lab.config", "fsmc_lab.cli"):
+        for outer in ("hydra", "omegaconf", "typer", "fsmc_lab.config.build", "fsmc_lab.cli.commands"):
             assert f"import {outer}" not in text and f"from {outer}" not in text, (path.name, outer)
 
 
@@ -93,7 +93,7 @@ def test_jafari_example_impact_is_bounded_and_the_fuzzy_law_does_not_chatter():
 @pytest.fixture
 def custom_controller(monkeypatch):
     """examples/custom_controller.py, registered for the test only (the registry is restored after)."""
-    from fsmc_lab.controllers import BUILDERS, SCHEMAS
+    from fsmc_lab.core.controllers import BUILDERS, SCHEMAS
 
     module = load_example("custom_controller")
     monkeypatch.setitem(BUILDERS, "pd_force", module.build_pd_force)
@@ -115,11 +115,11 @@ def test_custom_controller_presses_exactly_f_d_through_the_registry(custom_contr
 def test_custom_controller_without_the_friction_model_creeps(custom_controller):
     """mass30's model has no joint friction: the smooth Coulomb zone acts as a stiff damper and the
     1 mm approach to f_d is slow (docs/sampling.md#j-at-1-khz has the same mechanism)."""
-    from fsmc_lab.controllers import make_controller
-    from fsmc_lab.robots import load_robot
-    from fsmc_lab.sim import SimConfig, simulate
-    from fsmc_lab.tasks import make_task
-    from fsmc_lab.uncertainty import make_uncertainty
+    from fsmc_lab.core.controllers import make_controller
+    from fsmc_lab.core.robots import load_robot
+    from fsmc_lab.core.sim import SimConfig, simulate
+    from fsmc_lab.core.tasks import make_task
+    from fsmc_lab.core.uncertainty import make_uncertainty
 
     robot, unc = load_robot("puma560_3link"), make_uncertainty("mass30")
     task = make_task("plane", duration=1.0, radius=0.0)
@@ -132,9 +132,9 @@ def test_custom_controller_runs_from_its_yaml_through_the_config_layer(custom_co
     from hydra import compose, initialize_config_dir
     from hydra.core.config_store import ConfigStore
 
-    from fsmc_lab import config
-    from fsmc_lab.schema import schema_name
-    from fsmc_lab.sim import simulate
+    from fsmc_lab.config import build as config
+    from fsmc_lab.core.schema import schema_name
+    from fsmc_lab.core.sim import simulate
 
     config.register_schemas()
     ConfigStore.instance().store(name=schema_name(custom_controller.PdForceConf), group="controller",

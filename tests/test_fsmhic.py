@@ -9,7 +9,7 @@ the same E — for the exact model and ±30 % mass/inertia errors. Plus the iden
 Each case is simulated once per module on **6 s** instead of the published 20 s (a 20 s run takes ~10 s
 of wall time; ten of them would not fit the suite's two-minute budget on the shared machine): 6 s covers
 the approach, the impact (0.29 s), the settling, the circle's 1 s speed ramp and one full lap at speed.
-The 20 s runs are in ``fsmc_lab/conf/experiment/jafari.yaml`` and ``reports/jafari.md``.
+The 20 s runs are in ``experiments/jafari.yaml`` and ``reports/jafari.md``.
 """
 
 from __future__ import annotations
@@ -21,8 +21,8 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from fsmc_lab.controllers import make_controller
-from fsmc_lab.controllers.fsmhic import (
+from fsmc_lab.core.controllers import make_controller
+from fsmc_lab.core.controllers.fsmhic import (
     FSMHIC_DEFAULTS,
     JAFARI_OUTPUT_SETS,
     JAFARI_TABLE,
@@ -31,11 +31,11 @@ from fsmc_lab.controllers.fsmhic import (
     reaching_time_bound,
     resolve_jafari_table,
 )
-from fsmc_lab.fuzzy import FuzzySystem2
-from fsmc_lab.robots import load_robot
-from fsmc_lab.sim import SimConfig, simulate
-from fsmc_lab.tasks import make_task
-from fsmc_lab.uncertainty import make_uncertainty
+from fsmc_lab.core.fuzzy import FuzzySystem2
+from fsmc_lab.core.robots import load_robot
+from fsmc_lab.core.sim import SimConfig, simulate
+from fsmc_lab.core.tasks import make_task
+from fsmc_lab.core.uncertainty import make_uncertainty
 
 DURATION = 6.0
 PERIOD = 1e-3

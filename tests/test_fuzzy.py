@@ -13,7 +13,7 @@ import pytest
 from hypothesis import assume, given
 from hypothesis import strategies as st
 
-from fsmc_lab.controllers.sliding_mode import (
+from fsmc_lab.core.controllers.sliding_mode import (
     FSMC1_DEFAULT,
     FSMC2_DEFAULT,
     FSMC2_OUTPUT_SETS,
@@ -22,7 +22,7 @@ from fsmc_lab.controllers.sliding_mode import (
     make_switching_law,
     resolve_table,
 )
-from fsmc_lab.fuzzy import AdaptiveFuzzyTable, FuzzyPartition, FuzzySystem1, FuzzySystem2, deadzone
+from fsmc_lab.core.fuzzy import AdaptiveFuzzyTable, FuzzyPartition, FuzzySystem1, FuzzySystem2, deadzone
 
 EPS = np.finfo(float).eps
 reals = st.floats(-20.0, 20.0, allow_nan=False)

@@ -18,9 +18,9 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from fsmc_lab.contact import ContactModel, EllipticCylinder, Plane
-from fsmc_lab.controllers import make_controller
-from fsmc_lab.controllers.sliding_mode import (
+from fsmc_lab.core.contact import ContactModel, EllipticCylinder, Plane
+from fsmc_lab.core.controllers import make_controller
+from fsmc_lab.core.controllers.sliding_mode import (
     FSMC1_DEFAULT,
     FSMC2_DEFAULT,
     FuzzyLaw1,
@@ -28,11 +28,11 @@ from fsmc_lab.controllers.sliding_mode import (
     SaturationLaw,
     resolve_table,
 )
-from fsmc_lab.fuzzy import FuzzySystem1, FuzzySystem2
-from fsmc_lab.robots import load_robot
-from fsmc_lab.sim import Plant, SimConfig, rk4_step, simulate
-from fsmc_lab.tasks import make_task
-from fsmc_lab.uncertainty import make_uncertainty
+from fsmc_lab.core.fuzzy import FuzzySystem1, FuzzySystem2
+from fsmc_lab.core.robots import load_robot
+from fsmc_lab.core.sim import Plant, SimConfig, rk4_step, simulate
+from fsmc_lab.core.tasks import make_task
+from fsmc_lab.core.uncertainty import make_uncertainty
 
 kc = pytest.importorskip("fsmc_lab.kernels.contact")
 from fsmc_lab.kernels import friction as kf  # noqa: E402
@@ -362,7 +362,7 @@ def test_a_cached_kernel_loads_without_the_registries_and_a_compilation_still_in
 def test_warmup_command_compiles_the_kernels_and_names_the_cache():
     from typer.testing import CliRunner
 
-    from fsmc_lab.cli import app
+    from fsmc_lab.cli.commands import app
 
     result = CliRunner().invoke(app, ["warmup"])
     assert result.exit_code == 0, result.output
@@ -375,7 +375,9 @@ def test_warmup_writes_the_packages_bytecode_even_where_python_would_not(monkeyp
     import importlib.util
     import sys
 
-    from fsmc_lab import cli, compose_cache
+    from fsmc_lab.cli import commands as cli
+
+    from fsmc_lab.experiment import compose_cache
 
     monkeypatch.setattr(sys, "dont_write_bytecode", True)  # as PYTHONDONTWRITEBYTECODE=1
     assert cli.write_bytecode()
@@ -385,7 +387,7 @@ def test_warmup_writes_the_packages_bytecode_even_where_python_would_not(monkeyp
 
 
 def test_run_provenance_names_the_blas_kernel():
-    from fsmc_lab.runs import blas_kernel
+    from fsmc_lab.store.runs import blas_kernel
 
     blas = blas_kernel()
     assert set(blas) == {"internal_api", "version", "architecture", "num_threads"}

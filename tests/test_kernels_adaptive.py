@@ -22,19 +22,19 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from fsmc_lab.controllers import make_controller
-from fsmc_lab.controllers.afhc import AFHC_DEFAULTS
-from fsmc_lab.controllers.fuzzy_compensator import (
+from fsmc_lab.core.controllers import make_controller
+from fsmc_lab.core.controllers.afhc import AFHC_DEFAULTS
+from fsmc_lab.core.controllers.fuzzy_compensator import (
     DecentralizedFuzzyCompensator,
     build_compensator,
     merged_params,
     uniform_cores,
 )
-from fsmc_lab.fuzzy import deadzone
-from fsmc_lab.robots import load_robot
-from fsmc_lab.sim import SimConfig, simulate
-from fsmc_lab.tasks import make_task
-from fsmc_lab.uncertainty import make_uncertainty
+from fsmc_lab.core.fuzzy import deadzone
+from fsmc_lab.core.robots import load_robot
+from fsmc_lab.core.sim import SimConfig, simulate
+from fsmc_lab.core.tasks import make_task
+from fsmc_lab.core.uncertainty import make_uncertainty
 
 ka = pytest.importorskip("fsmc_lab.kernels.adaptive")
 
@@ -193,7 +193,7 @@ def test_task_inertia_inverse_equals_inverse_of_the_controllers_task_inertia():
 def test_slope_bounds_kernel_equals_sampling_slope_bounds(mode, world):
     """The bounds in the compensator's axes P (afcf world: R_t on the position block), against
     sampling_slope_bounds(P Ĥ_t Pᵀ, diag(P diag(base) Pᵀ)) as afcf calls it."""
-    from fsmc_lab.controllers.fuzzy_compensator import sampling_slope_bounds
+    from fsmc_lab.core.controllers.fuzzy_compensator import sampling_slope_bounds
 
     rng = np.random.default_rng(17)
     work = np.zeros((ka.ROWS, 20))

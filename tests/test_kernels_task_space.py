@@ -18,13 +18,13 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-from fsmc_lab.controllers import make_controller
-from fsmc_lab.controllers.base import TaskSpaceModel
-from fsmc_lab.controllers.baselines import HybridPIController
-from fsmc_lab.robots import load_robot
-from fsmc_lab.sim import SimConfig, simulate
-from fsmc_lab.tasks import make_task
-from fsmc_lab.uncertainty import make_uncertainty
+from fsmc_lab.core.controllers import make_controller
+from fsmc_lab.core.controllers.base import TaskSpaceModel
+from fsmc_lab.core.controllers.baselines import HybridPIController
+from fsmc_lab.core.robots import load_robot
+from fsmc_lab.core.sim import SimConfig, simulate
+from fsmc_lab.core.tasks import make_task
+from fsmc_lab.core.uncertainty import make_uncertainty
 
 ks = pytest.importorskip("fsmc_lab.kernels.task_space")
 from fsmc_lab.kernels import baselines as kb  # noqa: E402

@@ -11,9 +11,9 @@ from pathlib import Path
 
 import pytest
 
-import fsmc_lab.papers as papers
-from fsmc_lab.directories import LOCK_FILE, DirectoryLock, moved_aside, remove_moved_aside
-from fsmc_lab.registry import REPORTS_DIR, load_registry
+import fsmc_lab.report.papers as papers
+from fsmc_lab.experiment.directories import LOCK_FILE, DirectoryLock, moved_aside, remove_moved_aside
+from fsmc_lab.report.registry import REPORTS_DIR, load_registry
 
 
 # ------------------------------------------------------------------------------- moved-aside sweeps
@@ -58,7 +58,7 @@ def _fake_sweep(moved: list[str], code: int):
         moved.append(arguments)
         sweep_dir = Path(next(a for a in arguments if a.startswith("hydra.sweep.dir=")).split("=", 1)[1].strip("'"))
         if sweep_dir.exists():
-            from fsmc_lab.directories import move_aside
+            from fsmc_lab.experiment.directories import move_aside
 
             move_aside(sweep_dir)  # its contents: the directory stays
         sweep_dir.mkdir(exist_ok=True)
@@ -159,9 +159,9 @@ def test_two_sweeps_in_one_process_share_the_joblib_workers(tmp_path, start):
     script = f"""
 import json, sys
 from joblib.externals.loky import reusable_executor as loky
-from fsmc_lab import worker_pool
-from fsmc_lab.cli import app
-from fsmc_lab.papers import in_process_invoke
+from fsmc_lab.experiment import workers as worker_pool
+from fsmc_lab.cli.commands import app
+from fsmc_lab.report.papers import in_process_invoke
 invoke, workers = in_process_invoke(app), []
 with worker_pool.kept_across_commands():
     for k in range(2):
@@ -193,7 +193,7 @@ def test_reports_written_two_at_a_time_equal_the_ones_written_one_after_the_othe
     sweeps = tmp_path / "sweeps"
     # The second paper has more runs: written first, so the index must be put back in registry order.
     for experiment, controllers in (("small_a", "fsmc1"), ("small_b", "smc,fsmc2")):
-        proc = subprocess.run([sys.executable, "-m", "fsmc_lab.cli", "run", "-m", f"controller={controllers}",
+        proc = subprocess.run([sys.executable, "-m", "fsmc_lab.cli.commands", "run", "-m", f"controller={controllers}",
                                "sim.duration=0.05", "record=false", f"hydra.sweep.dir={sweeps / experiment}"],
                               capture_output=True, text=True, timeout=300, stdin=subprocess.DEVNULL)
         assert proc.returncode == 0, proc.stderr[-2000:]

@@ -12,10 +12,10 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-from fsmc_lab.controllers.base import TaskSpaceModel
-from fsmc_lab.robots import load_robot
-from fsmc_lab.tasks import make_task
-from fsmc_lab.tasks.tilted_plane import PAPER_Q0
+from fsmc_lab.core.controllers.base import TaskSpaceModel
+from fsmc_lab.core.robots import load_robot
+from fsmc_lab.core.tasks import make_task
+from fsmc_lab.core.tasks.tilted_plane import PAPER_Q0
 
 H = 1e-6
 

@@ -12,13 +12,13 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from fsmc_lab.controllers import make_controller
-from fsmc_lab.recording import read_recording_id, read_scalar_columns, write_recording
-from fsmc_lab.robots import load_robot
-from fsmc_lab.sim import SimConfig, simulate
-from fsmc_lab.tasks import make_task
-from fsmc_lab.uncertainty import make_uncertainty
-from fsmc_lab.viewer import find_recordings, rerun_binary, start_web_viewer, stop_viewer, view
+from fsmc_lab.core.controllers import make_controller
+from fsmc_lab.store.recording import read_recording_id, read_scalar_columns, write_recording
+from fsmc_lab.core.robots import load_robot
+from fsmc_lab.core.sim import SimConfig, simulate
+from fsmc_lab.core.tasks import make_task
+from fsmc_lab.core.uncertainty import make_uncertainty
+from fsmc_lab.cli.viewer import find_recordings, rerun_binary, start_web_viewer, stop_viewer, view
 
 # Times go through integer nanoseconds: equal to the float seconds within a rounding of the last bit.
 TIME_ATOL_S = 1e-12
@@ -188,7 +188,7 @@ def test_drawn_plane_lies_on_the_contact_surface(run, recording):
 
 
 def test_drawn_elliptic_cylinder_lies_on_the_contact_surface(run, tmp_path):
-    from fsmc_lab.contact import EllipticCylinder
+    from fsmc_lab.core.contact import EllipticCylinder
 
     _, _, frame = run
     surface = EllipticCylinder(center=(0.4, 0.1), semi_axes=(0.15, 0.08), z_range=(0.2, 0.5), angle_rad=0.3)

@@ -15,9 +15,9 @@ import pytest
 from hydra import compose, initialize_config_dir
 from hydra.core.global_hydra import GlobalHydra
 
-from fsmc_lab.config import build, register_schemas
+from fsmc_lab.config.build import build, register_schemas
 
-CONF_DIR = Path(__file__).resolve().parents[1] / "fsmc_lab" / "conf"
+CONF_DIR = Path(__file__).resolve().parents[1] / "conf"
 
 
 @pytest.fixture(scope="module", autouse=True)

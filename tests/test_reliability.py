@@ -23,13 +23,13 @@ from hypothesis import given
 from hypothesis import strategies as st
 from typer.testing import CliRunner
 
-from fsmc_lab.cli import app
-from fsmc_lab.directories import LOCK_FILE, DirectoryError, DirectoryLock, claim, previous_results, read_lock
-from fsmc_lab.runs import METRICS_FILE, RUN_FILE, TIMESERIES_FILE
-from fsmc_lab.sweeps import quote_override_value
+from fsmc_lab.cli.commands import app
+from fsmc_lab.experiment.directories import LOCK_FILE, DirectoryError, DirectoryLock, claim, previous_results, read_lock
+from fsmc_lab.store.runs import METRICS_FILE, RUN_FILE, TIMESERIES_FILE
+from fsmc_lab.experiment.sweeps import quote_override_value
 
 REPO = Path(__file__).resolve().parents[1]
-CLI = [sys.executable, "-m", "fsmc_lab.cli"]
+CLI = [sys.executable, "-m", "fsmc_lab.cli.commands"]
 SHORT = ["sim.duration=0.05", "record=false"]
 #: Simulated time that keeps a job busy for many seconds of wall time (jobs are killed long before).
 LONG = ["sim.duration=60", "record=false"]
@@ -187,7 +187,7 @@ def test_quoted_override_values_parse_back_to_the_same_text(value):
 
 @pytest.mark.slow
 def test_a_lock_held_by_another_process_is_refused_then_stale_after_its_sigkill(tmp_path):
-    holder = subprocess.Popen([sys.executable, "-c", "import sys, time; from fsmc_lab.directories import "
+    holder = subprocess.Popen([sys.executable, "-c", "import sys, time; from fsmc_lab.experiment.directories import "
                                "DirectoryLock; DirectoryLock(sys.argv[1]).acquire(); print('held', flush=True); "
                                "time.sleep(60)", str(tmp_path)], stdout=subprocess.PIPE, text=True,
                               start_new_session=True)
@@ -549,27 +549,27 @@ def test_resume_refuses_a_file(good_sweep):
 
 
 def test_reproduce_papers_outside_a_checkout_says_it_needs_one(tmp_path, monkeypatch):
-    import fsmc_lab.runs
+    import fsmc_lab.store.runs
 
-    monkeypatch.setattr(fsmc_lab.runs, "PROJECT_ROOT", tmp_path)  # an installed package: no pyproject.toml
+    monkeypatch.setattr(fsmc_lab.store.runs, "PROJECT_ROOT", tmp_path)  # an installed package: no pyproject.toml
     refused(*invoke("reproduce-papers", "--no-run"), "source checkout")
 
 
 def test_reproduce_papers_no_run_on_a_fresh_checkout_says_to_run_first(tmp_path, monkeypatch):
-    import fsmc_lab.runs
+    import fsmc_lab.store.runs
 
     (tmp_path / "pyproject.toml").write_text("")  # a checkout with no multirun/papers/ yet
-    monkeypatch.setattr(fsmc_lab.runs, "PROJECT_ROOT", tmp_path)
+    monkeypatch.setattr(fsmc_lab.store.runs, "PROJECT_ROOT", tmp_path)
     line = refused(*invoke("reproduce-papers", "--no-run"), "--no-run: no sweep", str(tmp_path / "multirun"))
     assert "without --no-run first" in line
 
 
 def test_reproduce_papers_no_run_names_a_damaged_run_of_a_sweep(tmp_path, monkeypatch):
-    import fsmc_lab.runs
-    from fsmc_lab.registry import load_registry
+    import fsmc_lab.store.runs
+    from fsmc_lab.report.registry import load_registry
 
     (tmp_path / "pyproject.toml").write_text("")
-    monkeypatch.setattr(fsmc_lab.runs, "PROJECT_ROOT", tmp_path)
+    monkeypatch.setattr(fsmc_lab.store.runs, "PROJECT_ROOT", tmp_path)
     for index, experiment in enumerate(load_registry()["marques1999"]["experiments"]):
         job = tmp_path / "multirun" / "papers" / experiment / "0"
         job.mkdir(parents=True)
@@ -595,6 +595,6 @@ def test_a_wheel_carries_every_data_file_and_plugin_of_the_package(tmp_path):
     shipped = set(zipfile.ZipFile(wheel).namelist())
     expected = {p.relative_to(src).as_posix() for package in ("fsmc_lab", "hydra_plugins")
                 for p in (src / package).rglob("*") if p.is_file()}
-    assert {"fsmc_lab/conf/config.yaml", "fsmc_lab/conf/experiment/marques1999.yaml",
+    assert {"conf/config.yaml", "experiments/marques1999.yaml",
             "hydra_plugins/fsmc_lab_sweeper/validated_sweeper.py"} <= expected
     assert sorted(expected - shipped) == []

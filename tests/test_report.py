@@ -17,7 +17,7 @@ import pandas as pd
 import pytest
 import yaml
 
-from fsmc_lab.registry import find_paper
+from fsmc_lab.report.registry import find_paper
 from fsmc_lab.report import find_run_dirs, format_number, load_runs, write_report
 
 PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
@@ -37,7 +37,7 @@ FAKE_SWEEP = [
 
 def make_run(run_dir: Path, overrides: list[str], controller: str, seed: int, metrics: dict | None,
              timeseries: pd.DataFrame | None = None, d_gain: float | None = None) -> Path:
-    """A run directory as fsmc_lab.runs writes it; ``metrics=None`` leaves it incomplete."""
+    """A run directory as fsmc_lab.store.runs writes it; ``metrics=None`` leaves it incomplete."""
     (run_dir / ".hydra").mkdir(parents=True)
     config = {
         "robot": {"name": "puma560_3link"},
@@ -249,11 +249,11 @@ def test_format_number_keeps_significant_figures(value, sig, text):
 
 
 def test_report_of_real_runs_prints_the_simulated_force_sse(tmp_path: Path):
-    from fsmc_lab.controllers import make_controller
-    from fsmc_lab.robots import load_robot
-    from fsmc_lab.sim import SimConfig, simulate
-    from fsmc_lab.tasks import make_task
-    from fsmc_lab.uncertainty import make_uncertainty
+    from fsmc_lab.core.controllers import make_controller
+    from fsmc_lab.core.robots import load_robot
+    from fsmc_lab.core.sim import SimConfig, simulate
+    from fsmc_lab.core.tasks import make_task
+    from fsmc_lab.core.uncertainty import make_uncertainty
 
     robot, unc = load_robot("puma560_3link"), make_uncertainty("mass30")
     task = make_task("plane", duration=0.2)

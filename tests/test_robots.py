@@ -17,8 +17,8 @@ from hypothesis import given
 from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 
-from fsmc_lab.robots import load_robot
-from fsmc_lab.robots.puma560 import PUMA560_LINKS, WRIST_OFFSET, dh_fixed_transform
+from fsmc_lab.core.robots import load_robot
+from fsmc_lab.core.robots.puma560 import PUMA560_LINKS, WRIST_OFFSET, dh_fixed_transform
 
 REFERENCE_DIR = Path(__file__).parent / "data" / "rtb_reference"
 #: Number of links -> (registered robot, load_robot options reproducing rtb's subset).

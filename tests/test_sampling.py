@@ -12,8 +12,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from fsmc_lab.controllers import make_controller
-from fsmc_lab.controllers.sliding_mode import (
+from fsmc_lab.core.controllers import make_controller
+from fsmc_lab.core.controllers.sliding_mode import (
     FSMC2_DEFAULT,
     FSMC2_TABLE,
     FSMC2_TABLE_LITERAL,
@@ -21,11 +21,11 @@ from fsmc_lab.controllers.sliding_mode import (
     make_switching_law,
     resolve_table,
 )
-from fsmc_lab.metrics import chattering_index, high_frequency_torque, period2_share, torque_metrics
-from fsmc_lab.robots import load_robot
-from fsmc_lab.sim import SimConfig, check_sampling, simulate
-from fsmc_lab.tasks import make_task
-from fsmc_lab.uncertainty import make_uncertainty
+from fsmc_lab.core.metrics import chattering_index, high_frequency_torque, period2_share, torque_metrics
+from fsmc_lab.core.robots import load_robot
+from fsmc_lab.core.sim import SimConfig, check_sampling, simulate
+from fsmc_lab.core.tasks import make_task
+from fsmc_lab.core.uncertainty import make_uncertainty
 
 SMOOTH, CHATTERING = 0.3, 0.5
 
@@ -276,7 +276,7 @@ def test_fsmc2_on_the_ellipse_defaults_to_the_smaller_d_gain_and_the_command_lin
     from hydra.core.global_hydra import GlobalHydra
 
     import fsmc_lab
-    from fsmc_lab.config import register_schemas
+    from fsmc_lab.config.build import register_schemas
 
     register_schemas()
     GlobalHydra.instance().clear()

@@ -1,5 +1,5 @@
 """The simulator's numerics (docs/sampling.md): RK4 convergence order, energy conservation, determinism and
-divergence handling, all through :func:`fsmc_lab.sim.simulate`.
+divergence handling, all through :func:`fsmc_lab.core.sim.simulate`.
 
 Free motion uses a task defined here whose plane is 10 m away (no contact), a zero-torque controller
 and no uncertainty, so the plant integrates M q̈ + C q̇ + g = τ_f (friction switched off where energy
@@ -15,14 +15,14 @@ import pandas as pd
 import pinocchio as pin
 import pytest
 
-from fsmc_lab.contact import ContactModel, Plane
-from fsmc_lab.controllers import make_controller
-from fsmc_lab.metrics import WALL_CLOCK_FIELDS
-from fsmc_lab.robots import load_robot
-from fsmc_lab.sim import Plant, SimConfig, simulate
-from fsmc_lab.tasks import make_task
-from fsmc_lab.tasks.base import Reference
-from fsmc_lab.uncertainty import Uncertainty, make_uncertainty
+from fsmc_lab.core.contact import ContactModel, Plane
+from fsmc_lab.core.controllers import make_controller
+from fsmc_lab.core.metrics import WALL_CLOCK_FIELDS
+from fsmc_lab.core.robots import load_robot
+from fsmc_lab.core.sim import Plant, SimConfig, simulate
+from fsmc_lab.core.tasks import make_task
+from fsmc_lab.core.tasks.base import Reference
+from fsmc_lab.core.uncertainty import Uncertainty, make_uncertainty
 
 #: Free-motion initial states: away from singularities, joints moving at 1–2 rad/s.
 START = {

@@ -1,8 +1,8 @@
 """Start-up of a single ``fsmc-lab run`` (issue 12, item 4): the config composed once, the same run directory.
 
-A run without ``-m`` is composed once (:class:`fsmc_lab.cli.SingleRun`), validated on that config
-(:func:`fsmc_lab.validation.check_composed`) and launched with it; these tests check it against Hydra's own
-``@hydra.main`` route (:func:`fsmc_lab.cli.hydra_entry`, which composes it twice more) on the same command.
+A run without ``-m`` is composed once (:class:`fsmc_lab.cli.commands.SingleRun`), validated on that config
+(:func:`fsmc_lab.experiment.validation.check_composed`) and launched with it; these tests check it against Hydra's own
+``@hydra.main`` route (:func:`fsmc_lab.cli.commands.hydra_entry`, which composes it twice more) on the same command.
 Timings are in ``benchmarks/bench_startup.py``, not here.
 """
 
@@ -16,8 +16,8 @@ from pathlib import Path
 
 import pytest
 
-from fsmc_lab import runs
-from fsmc_lab.validation import UsageError, check_composed, check_run
+from fsmc_lab.store import runs
+from fsmc_lab.experiment.validation import UsageError, check_composed, check_run
 
 SHORT = ("record=false", "sim.duration=0.02")
 
@@ -33,7 +33,7 @@ def counted(self, *args, **kwargs):
     return original(self, *args, **kwargs)
 ConfigLoaderImpl.load_configuration = counted
 
-from fsmc_lab import cli
+from fsmc_lab.cli import commands as cli
 route, arguments = sys.argv[1], sys.argv[2:]
 code = 0
 if route == "cli":
@@ -117,7 +117,7 @@ def test_a_python_backend_run_does_not_import_numba(tmp_path):
 
 def test_the_directory_guard_still_refuses_a_directory_holding_a_run(both_routes):
     root, _, _ = both_routes
-    proc = subprocess.run([sys.executable, "-m", "fsmc_lab.cli", "run", *SHORT,
+    proc = subprocess.run([sys.executable, "-m", "fsmc_lab.cli.commands", "run", *SHORT,
                            f"hydra.run.dir={root / 'single' / 'run'}"], cwd=root, capture_output=True, text=True,
                           timeout=300, stdin=subprocess.DEVNULL)
     assert proc.returncode == 2
@@ -127,10 +127,10 @@ def test_the_directory_guard_still_refuses_a_directory_holding_a_run(both_routes
 
 # --------------------------------------------------------------------------- check_composed, in this process
 class Composer:
-    """The CLI's composition (:meth:`fsmc_lab.cli.SingleRun.compose`), counted."""
+    """The CLI's composition (:meth:`fsmc_lab.cli.commands.SingleRun.compose`), counted."""
 
     def __init__(self) -> None:
-        from fsmc_lab.cli import SingleRun
+        from fsmc_lab.cli.commands import SingleRun
 
         self.single, self.calls = SingleRun(), []
 
@@ -204,7 +204,7 @@ class Teardown:
 
 KEPT = Teardown()
 atexit.register(lambda: (marks / "atexit").write_text("ran"))
-from fsmc_lab import cli
+from fsmc_lab.cli import commands as cli
 sys.argv = ["fsmc-lab", "run", *sys.argv[2:]]
 cli.entry()
 """

@@ -10,7 +10,7 @@ import sys
 
 import pytest
 
-import fsmc_lab.sweeps as sweeps
+import fsmc_lab.experiment.sweeps as sweeps
 
 
 @pytest.mark.parametrize("overrides", [
@@ -30,8 +30,8 @@ def test_the_sweep_runs_on_the_workers_started_before_validation(tmp_path):
     script = f"""
 import json
 from joblib.externals.loky import reusable_executor as loky
-import fsmc_lab.sweeps as sweeps
-from fsmc_lab.cli import app
+import fsmc_lab.experiment.sweeps as sweeps
+from fsmc_lab.cli.commands import app
 sweeps.start_workers(["hydra/launcher=joblib", "hydra.launcher.n_jobs=2"])
 sweeps.wait_for_workers()
 early = sorted(loky._executor._processes)

@@ -15,10 +15,10 @@ from pathlib import Path
 import pandas as pd
 import pytest
 
-from fsmc_lab.runs import comparable_metrics
-from fsmc_lab.sweeps import basic_sweep_jobs
+from fsmc_lab.store.runs import comparable_metrics
+from fsmc_lab.experiment.sweeps import basic_sweep_jobs
 
-CLI = [sys.executable, "-m", "fsmc_lab.cli"]
+CLI = [sys.executable, "-m", "fsmc_lab.cli.commands"]
 
 
 def fsmc_lab(*args: str, **kwargs) -> subprocess.CompletedProcess:

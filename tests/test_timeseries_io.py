@@ -1,6 +1,6 @@
 """The time series without pandas on the run path (issue 12, item 4): ``Result.timeseries`` is built on first
 access from the logged columns, and ``timeseries.parquet`` is written by pyarrow from those columns
-(:func:`fsmc_lab.runs.write_timeseries`). The file must be the one pandas wrote before
+(:func:`fsmc_lab.store.runs.write_timeseries`). The file must be the one pandas wrote before
 (``DataFrame.to_parquet(index=False)``): read back with pandas it gives the same DataFrame bit for bit, and
 ``fsmc-lab reproduce`` accepts new run directories and the ones pandas wrote alike."""
 
@@ -17,14 +17,14 @@ import pandas as pd
 import pyarrow.parquet as pq
 import pytest
 
-from fsmc_lab import runs
-from fsmc_lab.controllers import make_controller
-from fsmc_lab.robots import load_robot
-from fsmc_lab.sim import Result, SimConfig, simulate
-from fsmc_lab.tasks import make_task
-from fsmc_lab.uncertainty import make_uncertainty
+from fsmc_lab.store import runs
+from fsmc_lab.core.controllers import make_controller
+from fsmc_lab.core.robots import load_robot
+from fsmc_lab.core.sim import Result, SimConfig, simulate
+from fsmc_lab.core.tasks import make_task
+from fsmc_lab.core.uncertainty import make_uncertainty
 
-CLI = [sys.executable, "-m", "fsmc_lab.cli"]
+CLI = [sys.executable, "-m", "fsmc_lab.cli.commands"]
 
 
 def old_and_new(tmp_path: Path, columns: dict) -> tuple[Path, Path]:
@@ -120,7 +120,7 @@ def test_columns_the_writer_cannot_store_as_pandas_would_are_refused_and_nothing
 #: One `fsmc-lab run` in this process, as the console script runs it; then what it imported.
 DRIVER = r"""
 import json, sys
-from fsmc_lab import cli
+from fsmc_lab.cli import commands as cli
 sys.argv = ["fsmc-lab", "run", *sys.argv[1:]]
 try:
     cli.main()
@@ -167,7 +167,7 @@ def test_a_run_directory_written_by_pandas_still_reproduces_and_holds_the_same_f
     # What write_results did before: the DataFrame of the rerun written by pandas.
     from omegaconf import OmegaConf
 
-    from fsmc_lab.config import build, register_schemas
+    from fsmc_lab.config.build import build, register_schemas
 
     register_schemas()
     experiment = build(OmegaConf.load(run_dir / ".hydra" / "config.yaml"))

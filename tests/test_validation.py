@@ -29,7 +29,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from omegaconf import OmegaConf
 
-from fsmc_lab.config import (
+from fsmc_lab.config.build import (
     FIXED_SCHEMAS,
     GROUP_SCHEMAS,
     ConfigError,
@@ -41,17 +41,17 @@ from fsmc_lab.config import (
     register_schemas,
     validate,
 )
-from fsmc_lab.controllers.sliding_mode import FSMC1_DEFAULT, FSMC2_DEFAULT, FSMC2_TABLE_LITERAL
-from fsmc_lab.robots import ROBOTS
-from fsmc_lab.robots.robot import RobotSpec
-from fsmc_lab.schema import Range, defaults, fields_of, param, schema_name
-from fsmc_lab.sim import SimConfig
-from fsmc_lab.tasks import TASKS
-from fsmc_lab.uncertainty import PRESETS, Uncertainty
-from fsmc_lab.validation import UsageError, _Parser, check_run
+from fsmc_lab.core.controllers.sliding_mode import FSMC1_DEFAULT, FSMC2_DEFAULT, FSMC2_TABLE_LITERAL
+from fsmc_lab.core.robots import ROBOTS
+from fsmc_lab.core.robots.robot import RobotSpec
+from fsmc_lab.core.schema import Range, defaults, fields_of, param, schema_name
+from fsmc_lab.core.sim import SimConfig
+from fsmc_lab.core.tasks import TASKS
+from fsmc_lab.core.uncertainty import PRESETS, Uncertainty
+from fsmc_lab.experiment.validation import UsageError, _Parser, check_run
 
 REPO = Path(__file__).resolve().parents[1]
-CONF_DIR = REPO / "fsmc_lab" / "conf"
+CONF_DIR = REPO / "conf"
 #: A task on which each option of the other groups builds (the first that fits, found once).
 TASKS_TO_TRY = ("plane", "circle", "ellipse", "tilted_plane")
 
@@ -221,7 +221,7 @@ def test_range_membership(text, inside, outside_value):
 
 def _all_numeric_fields():
     """(schema, field name, spec, shape) of every numeric field of every registered schema."""
-    from fsmc_lab.config import all_schemas
+    from fsmc_lab.config.build import all_schemas
 
     seen = []
     for _, schema in all_schemas().values():
@@ -241,7 +241,7 @@ NUMERIC_FIELDS = _all_numeric_fields()
 def test_a_number_is_accepted_exactly_when_finite_and_in_its_declared_range(field, value):
     """Property over every numeric key of every schema: check() refuses a value iff it is NaN, ±inf or
     outside the declared range, and the refusal names the key."""
-    from fsmc_lab.schema import check
+    from fsmc_lab.core.schema import check
 
     schema, name, spec, shape = field
     allowed = math.isfinite(value) and (spec.range is None or value in spec.range)
@@ -257,7 +257,7 @@ def test_message_names_key_value_range_and_unit():
         radius: float = param(0.05, "m", "> 0")
 
     (name, spec, shape), = fields_of(Demo)
-    from fsmc_lab.schema import check
+    from fsmc_lab.core.schema import check
 
     assert check("task.radius", -1.0, spec, shape=shape) == "task.radius=-1: must be > 0 (m)"
     assert check("task.radius", math.nan, spec, shape=shape) == "task.radius=nan: must be finite and > 0 (m)"
@@ -358,11 +358,11 @@ def test_yaml_agrees_with_schema_and_core_key_by_key(group, option):
 
 
 def test_core_defaults_are_the_schema_defaults():
-    from fsmc_lab.controllers.afcf import AFCF_DEFAULTS, AfcfConf
-    from fsmc_lab.controllers.afhc import AFHC_DEFAULTS, AfhcConf
-    from fsmc_lab.controllers.baselines import HYBRID_PI_DEFAULTS, IMPEDANCE_DEFAULTS, HybridPiConf, ImpedanceConf
-    from fsmc_lab.controllers.fsmhic import FSMHIC_DEFAULTS, FsmhicConf
-    from fsmc_lab.controllers.sliding_mode import M99_GAINS, ROTATION_GAINS, SlidingModeConf
+    from fsmc_lab.core.controllers.afcf import AFCF_DEFAULTS, AfcfConf
+    from fsmc_lab.core.controllers.afhc import AFHC_DEFAULTS, AfhcConf
+    from fsmc_lab.core.controllers.baselines import HYBRID_PI_DEFAULTS, IMPEDANCE_DEFAULTS, HybridPiConf, ImpedanceConf
+    from fsmc_lab.core.controllers.fsmhic import FSMHIC_DEFAULTS, FsmhicConf
+    from fsmc_lab.core.controllers.sliding_mode import M99_GAINS, ROTATION_GAINS, SlidingModeConf
 
     for core, schema in ((AFHC_DEFAULTS, AfhcConf), (AFCF_DEFAULTS, AfcfConf), (FSMHIC_DEFAULTS, FsmhicConf),
                          (HYBRID_PI_DEFAULTS, HybridPiConf), (IMPEDANCE_DEFAULTS, ImpedanceConf)):
@@ -429,7 +429,7 @@ def test_every_experiment_sweep_validates(experiment):
     """Every job of every shipped experiment passes the declared ranges (they are the papers' values); an
     experiment with a sweeper that picks its jobs as it runs (the Optuna tuning studies) has its fixed part
     checked and counts no jobs in advance."""
-    from fsmc_lab.cli import sweeper_override
+    from fsmc_lab.cli.commands import sweeper_override
 
     _, n = check_run([f"+experiment={experiment}"], True, progress=False)
     picks_own_jobs = not sweeper_override([f"+experiment={experiment}"])
@@ -499,7 +499,7 @@ def test_fast_override_parser_reads_as_hydra(line):
 
 # ------------------------------------------------------------------------------------ failed jobs
 def test_sweep_with_failed_jobs_is_reported(tmp_path):
-    from fsmc_lab.sweeps import LAST_SWEEP, SweepOutcome, failure_message
+    from fsmc_lab.experiment.sweeps import LAST_SWEEP, SweepOutcome, failure_message
 
     for i, status in enumerate(["ok", "diverged", "failed", None]):
         job = tmp_path / str(i)
@@ -521,7 +521,7 @@ BIN = Path(sys.executable).parent
 
 def fsmc_lab(*args: str, cwd: Path) -> subprocess.CompletedProcess:
     script = BIN / "fsmc-lab"
-    command = [str(script)] if script.is_file() else [sys.executable, "-m", "fsmc_lab.cli"]
+    command = [str(script)] if script.is_file() else [sys.executable, "-m", "fsmc_lab.cli.commands"]
     env = {k: v for k, v in os.environ.items() if k not in ("HYDRA_FULL_ERROR", "FSMC_LAB_SWEEP_JOBS")}
     return subprocess.run([*command, *args], cwd=cwd, env=env, capture_output=True, text=True, timeout=300,
                           stdin=subprocess.DEVNULL)

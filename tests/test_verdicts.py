@@ -1,4 +1,4 @@
-"""Verdict logic of the index (fsmc_lab.report.checks, fsmc_lab.registry, fsmc_lab.papers) on synthetic metric
+"""Verdict logic of the index (fsmc_lab.report.checks, fsmc_lab.report.registry, fsmc_lab.report.papers) on synthetic metric
 tables: no simulation. A check that must fail fails, `by construction` never counts as evidence, a missing
 metric is `not studied` and never `reproduced`, labels are printed; plus the robustness pairing by draw and the
 note placeholders.
@@ -13,8 +13,8 @@ import pandas as pd
 import pytest
 import yaml
 
-from fsmc_lab.papers import index_section
-from fsmc_lab.registry import (
+from fsmc_lab.report.papers import index_section
+from fsmc_lab.report.registry import (
     BY_CONSTRUCTION,
     DEVIATION,
     NOT_REPRODUCED,
@@ -274,7 +274,7 @@ def test_every_placeholder_of_the_committed_notes_and_rows_parses():
 
 
 def test_index_overview_counts_each_verdict_of_each_section(m99):
-    from fsmc_lab.papers import overview
+    from fsmc_lab.report.papers import overview
 
     rows = [{"claim": "a", "check": {**RATIO, "op": "<", "value": 1.0}},
             {"claim": "b", "check": {**RATIO, "op": "<", "value": 0.5}, "mechanism": "m"},
@@ -341,8 +341,8 @@ def test_layers_registry_below_the_engine_below_the_orchestration():
 
     assert imports(root / "registry.py") == set()
     engine = set().union(*(imports(p) for p in (root / "report").glob("*.py")))
-    assert not engine & {"fsmc_lab.papers", "fsmc_lab.cli"}
-    assert "fsmc_lab.registry" in engine
+    assert not engine & {"fsmc_lab.report.papers", "fsmc_lab.cli.commands"}
+    assert "fsmc_lab.report.registry" in engine
     # and no engine code names a paper (docstring examples may)
     for path in (root / "report").glob("*.py"):
         tree = ast.parse(path.read_text())

@@ -24,8 +24,8 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from fsmc_lab.recording import read_recording_id, read_scalar_columns, write_recording
-from fsmc_lab.viewer import DEFAULT_WEB_PORT, choose_ports, rerun_binary, stop_viewer
+from fsmc_lab.store.recording import read_recording_id, read_scalar_columns, write_recording
+from fsmc_lab.cli.viewer import DEFAULT_WEB_PORT, choose_ports, rerun_binary, stop_viewer
 
 pytestmark = pytest.mark.slow
 
@@ -36,7 +36,7 @@ URL_LINE = re.compile(r"^(http://127\.0\.0\.1:(\d+)/\?url=rerun%2Bhttp%3A%2F%2F1
 
 def _command() -> list[str]:
     script = BIN / "fsmc-lab"
-    return [str(script)] if script.is_file() else [sys.executable, "-m", "fsmc_lab.cli"]
+    return [str(script)] if script.is_file() else [sys.executable, "-m", "fsmc_lab.cli.commands"]
 
 
 @pytest.fixture

@@ -1,25 +1,25 @@
-"""Compiled kernels of the fast backend (numba, ``@njit(cache=True)``): the hot path of :func:`fsmc_lab.sim.simulate`.
+"""Compiled kernels of the fast backend (numba, ``@njit(cache=True)``): the hot path of :func:`fsmc_lab.core.sim.simulate`.
 
 Everything the RK4 loop does per stage and per control sample that is not a Pinocchio call, one module per
 topic, each kernel beside the name of the readable Python it reproduces (the reference, run by
 ``sim.backend=python``):
 
 - :mod:`~fsmc_lab.kernels.contact`: penetration and penalty force with Coulomb friction of every surface
-  (plane, rotated plane, elliptic cylinder with its closest point) — :mod:`fsmc_lab.contact`;
-- :mod:`~fsmc_lab.kernels.friction`: joint friction — :meth:`fsmc_lab.robots.robot.Robot.friction_torque`;
+  (plane, rotated plane, elliptic cylinder with its closest point) — :mod:`fsmc_lab.core.contact`;
+- :mod:`~fsmc_lab.kernels.friction`: joint friction — :meth:`fsmc_lab.core.robots.robot.Robot.friction_torque`;
 - :mod:`~fsmc_lab.kernels.plant`: torque sum, RK4 stage arithmetic and the plant that
-  drives them around ``pinocchio.aba`` — :class:`fsmc_lab.sim.Plant`, :func:`fsmc_lab.sim.rk4_step`;
+  drives them around ``pinocchio.aba`` — :class:`fsmc_lab.core.sim.Plant`, :func:`fsmc_lab.core.sim.rk4_step`;
 - :mod:`~fsmc_lab.kernels.task_space`: the nominal model's task coordinates (position, tilt, rotation vector)
-  and torque map every task-space law shares — :class:`fsmc_lab.controllers.base.TaskSpaceModel`;
+  and torque map every task-space law shares — :class:`fsmc_lab.core.controllers.base.TaskSpaceModel`;
 - :mod:`~fsmc_lab.kernels.laws`: the sliding-mode family's law per sample (smc, fsmc1, fsmc2) on every robot —
-  :mod:`fsmc_lab.controllers.sliding_mode`, :mod:`fsmc_lab.fuzzy`;
+  :mod:`fsmc_lab.core.controllers.sliding_mode`, :mod:`fsmc_lab.core.fuzzy`;
 - :mod:`~fsmc_lab.kernels.baselines`: the ``hybrid_pi`` and ``impedance`` laws per sample —
-  :mod:`fsmc_lab.controllers.baselines`;
+  :mod:`fsmc_lab.core.controllers.baselines`;
 - :mod:`~fsmc_lab.kernels.adaptive`: the decentralized adaptive fuzzy compensator and the afhc / afcf laws per
-  sample — :mod:`fsmc_lab.controllers.fuzzy_compensator`, :mod:`fsmc_lab.controllers.afhc`,
-  :mod:`fsmc_lab.controllers.afcf`;
+  sample — :mod:`fsmc_lab.core.controllers.fuzzy_compensator`, :mod:`fsmc_lab.core.controllers.afhc`,
+  :mod:`fsmc_lab.core.controllers.afcf`;
 - :mod:`~fsmc_lab.kernels.references`: every task's reference per sample (plane, circle, tilted plane, the
-  ellipse's contour tracking) — the tasks' ``update_reference`` (:mod:`fsmc_lab.tasks`).
+  ellipse's contour tracking) — the tasks' ``update_reference`` (:mod:`fsmc_lab.core.tasks`).
 
 Importing this package imports numba (≈ 0.2 s), so the simulator imports it only when the fast backend runs.
 The compiled code is cached per CPU in a user cache directory, never in the checkout: ``NUMBA_CACHE_DIR``
@@ -105,6 +105,6 @@ def warmup() -> list[str]:
     Runs a short fast-backend simulation per surface kind and sliding-mode law, so the signatures are
     exactly the loop's. Returns the names of what ran.
     """
-    from fsmc_lab.kernels.warm import run_all
+    from fsmc_lab.core.warmup import run_all
 
     return run_all()

@@ -1,9 +1,9 @@
 """Adaptive-law kernels: the decentralized adaptive fuzzy compensator and the afhc / afcf laws per sample.
 
-The compiled twins of :class:`fsmc_lab.controllers.fuzzy_compensator.DecentralizedFuzzyCompensator` with its
-tables (:class:`fsmc_lab.fuzzy.AdaptiveFuzzyTable`), of
-:meth:`fsmc_lab.controllers.afhc.AdaptiveFuzzyHybridController.step` (HF95 §3–§4) and of
-:meth:`fsmc_lab.controllers.afcf.AdaptiveFuzzyContourController.step` (HF96 §3), the references; the law is
+The compiled twins of :class:`fsmc_lab.core.controllers.fuzzy_compensator.DecentralizedFuzzyCompensator` with its
+tables (:class:`fsmc_lab.core.fuzzy.AdaptiveFuzzyTable`), of
+:meth:`fsmc_lab.core.controllers.afhc.AdaptiveFuzzyHybridController.step` (HF95 §3–§4) and of
+:meth:`fsmc_lab.core.controllers.afcf.AdaptiveFuzzyContourController.step` (HF96 §3), the references; the law is
 described in ``docs/controllers.md#afhc`` and ``#afcf``. Per task axis j, in HF's signs (e = x_d − x):
 
     s = ė + Λe,  f_sj = Θ_jᵀ ξ_j(x_cj, s_j),  Θ_j += T γ_j s_Δj ξ_j (then the slope projection),
@@ -72,7 +72,7 @@ KE_HAT, XI_HAT = 0, 1
 # ---------------------------------------------------------------------------------------------- compensator
 @njit(cache=True)
 def deadzone(s, lower, upper):
-    """s_Δ = s − α below α, s − β above β, 0 between (HF95 eq. 35; :func:`fsmc_lab.fuzzy.deadzone`)."""
+    """s_Δ = s − α below α, s − β above β, 0 between (HF95 eq. 35; :func:`fsmc_lab.core.fuzzy.deadzone`)."""
     if s < lower:
         return s - lower
     if s > upper:
@@ -327,7 +327,7 @@ def compensator_axes(work, frame, m):
 
 @njit(cache=True)
 def slope_bounds_at(work, tables, inverse_inertia, axes, base):
-    """The slope bounds at this pose into the packed tables (:func:`fsmc_lab.controllers.fuzzy_compensator.
+    """The slope bounds at this pose into the packed tables (:func:`fsmc_lab.core.controllers.fuzzy_compensator.
     sampling_slope_bounds` in the compensator's axes, Ĥ_c⁻¹ = P Ĥ_t⁻¹ Pᵀ, base_c = diag(P diag(base) Pᵀ)):
     m_j = 1/(Ĥ_c⁻¹)_jj, c = 2·fraction/(T λ_max(Ĥ_c⁻¹ diag(m))) (coupled) or 2·fraction/T (axis),
     bound_j = max(c m_j − base_j, 0)."""

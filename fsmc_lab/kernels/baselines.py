@@ -1,7 +1,7 @@
 """Baseline law kernels: ``hybrid_pi`` and ``impedance`` per control sample, on every robot.
 
-The compiled twins of :class:`fsmc_lab.controllers.baselines.HybridPIController` (Raibert & Craig 1981) and
-:class:`~fsmc_lab.controllers.baselines.ImpedanceController` (Hogan 1985), the references
+The compiled twins of :class:`fsmc_lab.core.controllers.baselines.HybridPIController` (Raibert & Craig 1981) and
+:class:`~fsmc_lab.core.controllers.baselines.ImpedanceController` (Hogan 1985), the references
 (``docs/controllers.md#baselines``). Both command a task-space wrench F in task coordinates from the errors
 of :mod:`fsmc_lab.kernels.task_space` and apply τ = J_rᵀ(T F) + ĝ(q):
 
@@ -104,7 +104,7 @@ def baseline_pose(law, ts, jac6, qd, p, rot, x_d, v_d, a_d, frame, rot_d, w_d, f
 
 def pack_baseline(controller) -> np.ndarray:
     """The gains and settings of a HybridPIController or ImpedanceController in one array (rows above)."""
-    from fsmc_lab.controllers.baselines import HybridPIController, ImpedanceController
+    from fsmc_lab.core.controllers.baselines import HybridPIController, ImpedanceController
 
     if type(controller) not in (HybridPIController, ImpedanceController):
         raise TypeError(f"no baseline kernel for {type(controller).__name__}")
@@ -129,7 +129,7 @@ class CompiledBaseline:
     this law's arrays, so the log, ``controller.integral`` and ``reset()`` see the kernel's values."""
 
     def __init__(self, controller) -> None:
-        from fsmc_lab.controllers.baselines import HybridPIController
+        from fsmc_lab.core.controllers.baselines import HybridPIController
 
         self.law = pack_baseline(controller)
         self.task = CompiledTaskSpace(controller.model)

@@ -1,6 +1,6 @@
 """Contact kernels: penetration of every surface and the penalty force with Coulomb friction.
 
-The compiled twins of :mod:`fsmc_lab.contact` (the reference; the model is described in
+The compiled twins of :mod:`fsmc_lab.core.contact` (the reference; the model is described in
 ``docs/contact.md``): δ and the inward normal n1 of a plane (any orientation, so the tilted plane too) and of
 the elliptic cylinder with its exact closest point, then f_n = k_e δ + b_e δ̇ (> 0 only in contact) and
 F_env = −f_n n1 − μ f_n v_t/√(‖v_t‖² + v_ε²).
@@ -11,7 +11,7 @@ cylinder (geometry c_x, c_y, a, b, cos θ, sin θ, z_min, z_max).
 
 Same arithmetic as the reference, operation by operation, except the 3-vector dot products (numpy's go
 through BLAS, which may fuse and reorder) and ``hypot`` (numba's and CPython's differ in the last bit for
-~0.2 % of inputs): the kernels agree with :mod:`fsmc_lab.contact` to a few ulps, not bit for bit.
+~0.2 % of inputs): the kernels agree with :mod:`fsmc_lab.core.contact` to a few ulps, not bit for bit.
 """
 
 from __future__ import annotations
@@ -28,8 +28,8 @@ SURFACE_WIDTH = GEOMETRY + 8
 
 
 def pack_surface(contact) -> np.ndarray:
-    """A :class:`fsmc_lab.contact.ContactModel` as the float array the kernels read."""
-    from fsmc_lab.contact import EllipticCylinder, Plane
+    """A :class:`fsmc_lab.core.contact.ContactModel` as the float array the kernels read."""
+    from fsmc_lab.core.contact import EllipticCylinder, Plane
 
     packed = np.zeros(SURFACE_WIDTH)
     packed[STIFFNESS:GEOMETRY] = (contact.stiffness, contact.damping, contact.friction_coefficient,
@@ -49,7 +49,7 @@ def pack_surface(contact) -> np.ndarray:
 
 @njit(cache=True)
 def plane_penetration(surface, p, n1):
-    """δ = n1·p − n1·p₀ of :meth:`fsmc_lab.contact.Plane.penetration`; writes n1."""
+    """δ = n1·p − n1·p₀ of :meth:`fsmc_lab.core.contact.Plane.penetration`; writes n1."""
     g = GEOMETRY
     n1[0], n1[1], n1[2] = surface[g], surface[g + 1], surface[g + 2]
     return n1[0] * p[0] + n1[1] * p[1] + n1[2] * p[2] - surface[g + 3]
@@ -58,7 +58,7 @@ def plane_penetration(surface, p, n1):
 @njit(cache=True)
 def ellipse_root(n0, d, z1, g):
     """Root σ > 0 of F(σ) = (n0/(σ + d))² + (z1/σ)² − 1: safeguarded Newton
-    (:meth:`fsmc_lab.contact.EllipticCylinder._root`, Eberly 2013)."""
+    (:meth:`fsmc_lab.core.contact.EllipticCylinder._root`, Eberly 2013)."""
     lo = z1
     hi = 1.0 if g < 0.0 else math.hypot(n0, z1)
     sigma = min(max(1.0, lo), hi)
@@ -86,7 +86,7 @@ def ellipse_root(n0, d, z1, g):
 @njit(cache=True)
 def ellipse_closest_point(a, b, u, v):
     """Closest point of the ellipse (a cos t, b sin t) to local (u, v), inside or outside
-    (:meth:`fsmc_lab.contact.EllipticCylinder._closest_point_local`, Eberly 2013)."""
+    (:meth:`fsmc_lab.core.contact.EllipticCylinder._closest_point_local`, Eberly 2013)."""
     swap = a < b
     e0, e1 = (b, a) if swap else (a, b)
     y0, y1 = (abs(v), abs(u)) if swap else (abs(u), abs(v))
@@ -117,7 +117,7 @@ def ellipse_closest_point(a, b, u, v):
 
 @njit(cache=True)
 def elliptic_cylinder_penetration(surface, p, n1):
-    """δ (closest-point distance, positive inside) of :meth:`fsmc_lab.contact.EllipticCylinder.penetration`;
+    """δ (closest-point distance, positive inside) of :meth:`fsmc_lab.core.contact.EllipticCylinder.penetration`;
     writes the inward normal n1 at the closest point."""
     g = GEOMETRY
     cx, cy, a, b, cos, sin = surface[g], surface[g + 1], surface[g + 2], surface[g + 3], surface[g + 4], \
@@ -144,7 +144,7 @@ def elliptic_cylinder_penetration(surface, p, n1):
 
 @njit(cache=True)
 def penalty_force(surface, depth, n1, v, force):
-    """F_env on the robot and f_n (:meth:`fsmc_lab.contact.ContactModel.force`): f_n = k_e δ + b_e n1·v when
+    """F_env on the robot and f_n (:meth:`fsmc_lab.core.contact.ContactModel.force`): f_n = k_e δ + b_e n1·v when
     δ > 0 and positive, F_env = −f_n n1 − μ f_n v_t/√(‖v_t‖² + v_ε²). Writes ``force`` (zero out of
     contact) and returns f_n (0 out of contact)."""
     force[0], force[1], force[2] = 0.0, 0.0, 0.0

@@ -1,5 +1,5 @@
 """Joint friction kernel: τ_f(q̇) = −|G|(B|G|q̇ + Tc(q̇)), the compiled twin of
-:meth:`fsmc_lab.robots.robot.Robot.friction_torque` (PUMA 560 friction, ``docs/robots.md``).
+:meth:`fsmc_lab.core.robots.robot.Robot.friction_torque` (PUMA 560 friction, ``docs/robots.md``).
 
 The coefficients are packed as a (4, n) array (:func:`pack_friction`): link-side viscous B G², the odd and
 even parts of the asymmetric Coulomb torque (Tc(σ) = odd σ + even |σ|), and 1/ω_ε of the smooth sign
@@ -19,7 +19,7 @@ VISCOUS, COULOMB_ODD, COULOMB_EVEN, INV_WIDTH = 0, 1, 2, 3
 
 
 def pack_friction(robot) -> np.ndarray:
-    """The friction coefficients of a :class:`~fsmc_lab.robots.robot.Robot` (zeros when not modelled)."""
+    """The friction coefficients of a :class:`~fsmc_lab.core.robots.robot.Robot` (zeros when not modelled)."""
     packed = np.zeros((4, robot.n))
     if robot.friction_modelled:
         packed[VISCOUS], packed[COULOMB_ODD], packed[COULOMB_EVEN] = (

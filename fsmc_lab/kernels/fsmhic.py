@@ -1,6 +1,6 @@
 """Law kernels: Jafari's fuzzy sliding mode hybrid impedance control (VSMRC, J §III) per control sample.
 
-The compiled twin of :meth:`fsmc_lab.controllers.fsmhic.FsmhicController.step` (the reference; its module
+The compiled twin of :meth:`fsmc_lab.core.controllers.fsmhic.FsmhicController.step` (the reference; its module
 docstring and ``docs/controllers.md#fsmhic`` give the law and our choices where J is silent). Per sample,
 in task coordinates r (task frame R_t = ref.frame, J's sign e = x − x_d), with S the selection:
 
@@ -17,7 +17,7 @@ in task coordinates r (task frame R_t = ref.frame, J's sign e = x − x_d), with
   τ = rnea(q, q̇, q̈_eq) − Ĉ(q̇ − q̇_eq) − τ̂_f + J_pᵀf + J_rᵀ(−D s_s + E τ_fs + K τ_df) (:func:`vsmrc_torque`);
 - cond(J) for the log (:func:`jacobian_condition`).
 
-The task coordinates (J, J̇q̇, e, ė, ẍ_d of :class:`~fsmc_lab.controllers.base.TaskSpaceModel`), T a, the
+The task coordinates (J, J̇q̇, e, ė, ẍ_d of :class:`~fsmc_lab.core.controllers.base.TaskSpaceModel`), T a, the
 solve of J a = b and the map rnea − τ̂_f + J_pᵀf are :mod:`fsmc_lab.kernels.task_space`'s, called from
 :func:`vsmrc_command`. Pinocchio calls (:class:`CompiledFsmhic`): ``computeCoriolisMatrix`` (which also
 fills the joint Jacobians and their time variation), ``updateFramePlacement``, ``getFrameJacobian``,
@@ -354,7 +354,7 @@ def vsmrc_torque(tau, ts, law, force):
 
 
 def pack_gains(controller) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """(gains, matrices, fuzzy) of an :class:`~fsmc_lab.controllers.fsmhic.FsmhicController`: the rows
+    """(gains, matrices, fuzzy) of an :class:`~fsmc_lab.core.controllers.fsmhic.FsmhicController`: the rows
     named above, the eight m×m matrices, and the reaching system's cores (row 0) above its table."""
     g, m = controller.gains, controller.m
     gains = np.zeros((GAIN_ROWS, m))
@@ -377,11 +377,11 @@ def pack_gains(controller) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
 
 
 class CompiledFsmhic:
-    """The per-sample law of a :class:`~fsmc_lab.controllers.fsmhic.FsmhicController` on the kernels.
+    """The per-sample law of a :class:`~fsmc_lab.core.controllers.fsmhic.FsmhicController` on the kernels.
 
     :meth:`step` has the controller's signature. The controller's state arrays (``z``, ``_s_prev``,
     ``_sdot``), ``signals`` and ``task.e`` are rebound to views of this law's packed arrays, so
-    :meth:`~fsmc_lab.controllers.fsmhic.FsmhicController.reset`, the log and the metrics read and write them
+    :meth:`~fsmc_lab.core.controllers.fsmhic.FsmhicController.reset`, the log and the metrics read and write them
     as they do the Python law's. D and σ̇ are read from the controller at its first sample (it sets them
     there when it was built without a task).
     """
@@ -440,7 +440,7 @@ class CompiledFsmhic:
 def compiled_law(controller):
     """The compiled per-sample law of an fsmhic controller, or None when its robot has no task-space kernel
     (task dimension not 3, 5 or 6, or J not square): it then runs in Python."""
-    from fsmc_lab.controllers.fsmhic import FsmhicController
+    from fsmc_lab.core.controllers.fsmhic import FsmhicController
 
     if type(controller) is not FsmhicController:
         return None

@@ -1,7 +1,7 @@
 """Law kernels: the sliding-mode family (smc, fsmc1, fsmc2) per control sample, on every robot.
 
-The compiled twin of :class:`fsmc_lab.controllers.sliding_mode.SlidingModeController` with its switching
-laws (M99 §3–§4, eqs. (13)–(21); ``docs/controllers.md``) and the fuzzy systems of :mod:`fsmc_lab.fuzzy`
+The compiled twin of :class:`fsmc_lab.core.controllers.sliding_mode.SlidingModeController` with its switching
+laws (M99 §3–§4, eqs. (13)–(21); ``docs/controllers.md``) and the fuzzy systems of :mod:`fsmc_lab.core.fuzzy`
 (the reference). Per task axis i, in task coordinates (e = x − x_d; :mod:`fsmc_lab.kernels.task_space`):
 
     s_i = ė_i + λ_i e_i,  ū_i = G_i (ẍ_di − λ_i ė_i + k_i y_i),  τ = M̂ J⁻¹(T ū − J̇q̇) + ĥ − τ̂_f + J_pᵀ f_e,
@@ -46,7 +46,7 @@ SQRT2 = math.sqrt(2.0)
 
 @njit(cache=True)
 def fuzzy_locate(cores, x):
-    """(i, w): sets i and i+1 fire with memberships 1 − w and w (:meth:`fsmc_lab.fuzzy.FuzzyPartition.locate`)."""
+    """(i, w): sets i and i+1 fire with memberships 1 − w and w (:meth:`fsmc_lab.core.fuzzy.FuzzyPartition.locate`)."""
     last = cores.shape[0] - 2
     if x <= cores[0]:
         return 0, 0.0
@@ -140,7 +140,7 @@ def sliding_mode_pose(law, ts, jac6, acc6, qd, p, rot, x_d, v_d, a_d, frame, rot
 def pack_sliding_mode(controller) -> np.ndarray:
     """The gains, law kind and fuzzy tables of a SlidingModeController in one array (rows above).
     Raises TypeError for a switching law without a kernel."""
-    from fsmc_lab.controllers.sliding_mode import FuzzyLaw1, FuzzyLaw2, SaturationLaw
+    from fsmc_lab.core.controllers.sliding_mode import FuzzyLaw1, FuzzyLaw2, SaturationLaw
 
     law, gains, m = controller.law, controller.gains, controller.model.task_dim
     cores_x, cores_y, table = np.zeros(0), np.zeros(0), np.zeros((0, 0))
@@ -165,7 +165,7 @@ def pack_sliding_mode(controller) -> np.ndarray:
 
 
 class CompiledSlidingMode:
-    """The per-sample law of a :class:`~fsmc_lab.controllers.sliding_mode.SlidingModeController` on the kernels.
+    """The per-sample law of a :class:`~fsmc_lab.core.controllers.sliding_mode.SlidingModeController` on the kernels.
 
     :meth:`step` has the controller's signature. The controller's ``signals`` and ``task.e`` are rebound to
     views of this law's arrays, so the log reads them as it reads the Python law's.
@@ -203,7 +203,7 @@ def compiled_law(controller):
     """The compiled per-sample law of ``controller``, or None when it has no kernel (it then runs in Python):
     a subclass of SlidingModeController, a switching law other than smc/fsmc1/fsmc2, or a robot whose task
     Jacobian is not square with task_dim 3, 5 or 6."""
-    from fsmc_lab.controllers.sliding_mode import SlidingModeController
+    from fsmc_lab.core.controllers.sliding_mode import SlidingModeController
 
     if type(controller) is not SlidingModeController:
         return None

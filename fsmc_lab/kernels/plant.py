@@ -1,6 +1,6 @@
 """Plant kernels: the torque sum, the RK4 stage arithmetic, and the fast plant.
 
-The compiled twin of :class:`fsmc_lab.sim.Plant` and :func:`fsmc_lab.sim.rk4_step` (the reference): the
+The compiled twin of :class:`fsmc_lab.core.sim.Plant` and :func:`fsmc_lab.core.sim.rk4_step` (the reference): the
 plant M(q)q̈ + C q̇ + g = τ + τ_f(q̇) + J_pᵀF_env + τ_dist (``docs/architecture.md``) integrated by classical
 RK4 with the contact at every stage. Pinocchio stays the dynamics: :class:`FastPlant` calls
 ``computeFrameJacobian`` and ``aba`` on preallocated rows of one work array, and the kernels do the rest.
@@ -53,7 +53,7 @@ def stage_contact(work, jac, p, surface):
 @njit(cache=True)
 def plant_torque(work, jac, friction):
     """Σ τ = τ_held + τ_f(q̇) + J_pᵀF_env (+ τ_dist) at the stage state into row TOTAL
-    (:meth:`fsmc_lab.sim.Plant.acceleration_after_contact`)."""
+    (:meth:`fsmc_lab.core.sim.Plant.acceleration_after_contact`)."""
     total, tau, tau_f, force = work[TOTAL], work[TAU_HELD], work[FRICTION], work[FORCE]
     joint_friction(friction, work[QD_STAGE], tau_f)
     in_contact = work[SCALARS, F_N] > 0.0
@@ -84,7 +84,7 @@ def contact_torque_sum(work, jac, p, surface, friction):
 @njit(cache=True)
 def rk4_stage(work, a, stage, dt):
     """Store the acceleration of RK4 stage ``stage`` (0–3) and form the next stage state, or, after the last
-    stage, the new state (:func:`fsmc_lab.sim.rk4_step`, the same operations in the same order).
+    stage, the new state (:func:`fsmc_lab.core.sim.rk4_step`, the same operations in the same order).
 
     Returns max |q̇| after the last stage (NaN if the state is not finite), else 0."""
     half = 0.5 * dt
@@ -113,7 +113,7 @@ def rk4_stage(work, a, stage, dt):
 
 
 class FastPlant:
-    """:class:`fsmc_lab.sim.Plant` on the kernels: the same interface for a control sample
+    """:class:`fsmc_lab.core.sim.Plant` on the kernels: the same interface for a control sample
     (:meth:`contact`, ``position``, ``force``, ``normal_force``, ``depth``) and one RK4 step per
     :meth:`advance`. The state lives in the work array: ``q`` and ``qd`` are views, updated in place.
     """
@@ -144,7 +144,7 @@ class FastPlant:
 
     def contact(self, q=None, qd=None) -> None:
         """Tool point, Jacobian and contact force at the current state (``q``/``qd`` are the plant's own views;
-        the arguments are accepted for :class:`~fsmc_lab.sim.Plant`'s interface)."""
+        the arguments are accepted for :class:`~fsmc_lab.core.sim.Plant`'s interface)."""
         self._jac = pin.computeFrameJacobian(self.model, self.data, self._q_stage, self.frame,
                                              pin.LOCAL_WORLD_ALIGNED)
         stage_contact(self.work, self._jac, self._position, self.surface)
@@ -163,7 +163,7 @@ class FastPlant:
 
     @property
     def force(self) -> np.ndarray | None:
-        """F_env (None out of contact, as :meth:`fsmc_lab.contact.ContactModel.force`)."""
+        """F_env (None out of contact, as :meth:`fsmc_lab.core.contact.ContactModel.force`)."""
         return self.work[FORCE, :3].copy() if self.work[SCALARS, F_N] > 0.0 else None
 
     def _disturbance(self, t: float) -> None:

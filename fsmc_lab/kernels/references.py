@@ -2,13 +2,13 @@
 
 The compiled twins of the tasks' ``update_reference`` (the readable reference; models in ``docs/tasks.md``):
 
-- :func:`plane_reference` — :meth:`fsmc_lab.tasks.plane.PlaneTask.update_reference` (M99 §5: cycloidal force
+- :func:`plane_reference` — :meth:`fsmc_lab.core.tasks.plane.PlaneTask.update_reference` (M99 §5: cycloidal force
   ramp-hold-release, one rest-to-rest circle, implicit force control x_d1 = x_c1 + f_d/k̂_e, M99 §2);
-- :func:`circle_reference` — :meth:`fsmc_lab.tasks.circle.CircleTask.update_reference` (HF95 §5:
+- :func:`circle_reference` — :meth:`fsmc_lab.core.tasks.circle.CircleTask.update_reference` (HF95 §5:
   f_d = F(1 − e^(−t/τ_f)), the circle with its ``jump`` or ``ramp`` start);
-- :func:`tilted_plane_reference` — :meth:`fsmc_lab.tasks.tilted_plane.TiltedPlaneTask.update_reference`
+- :func:`tilted_plane_reference` — :meth:`fsmc_lab.core.tasks.tilted_plane.TiltedPlaneTask.update_reference`
   (J §IV: constant F_d, the circle on the tilted plane after ``circle_start`` with a cycloidal speed ramp);
-- :func:`ellipse_reference` — :meth:`fsmc_lab.tasks.ellipse.EllipseTask.update_reference` (HF96 §2,
+- :func:`ellipse_reference` — :meth:`fsmc_lab.core.tasks.ellipse.EllipseTask.update_reference` (HF96 §2,
   eqs. (4)–(12): moving frame from the measured force, contact point x_s = x_p − f/k̂_e, x_pd =
   x_s + e_t + (f_d/k̂_e) n1 on the virtual contour of the lap, recording of the contact points by polar
   angle). The least-squares fit of the next lap's contour stays in Python (once per lap).
@@ -45,7 +45,7 @@ TWO_PI = 2.0 * math.pi
 
 
 class PackedReference:
-    """A :class:`fsmc_lab.tasks.base.Reference`'s arrays as views of one float array, with the task's settings.
+    """A :class:`fsmc_lab.core.tasks.base.Reference`'s arrays as views of one float array, with the task's settings.
 
     Parameters
     ----------
@@ -153,7 +153,7 @@ def python_square(x):
 
 @njit(cache=True)
 def cycloid(tau):
-    """s(τ) = τ − sin(2πτ)/2π on [0, 1] and its τ-derivatives (:func:`fsmc_lab.tasks.base.cycloid`)."""
+    """s(τ) = τ − sin(2πτ)/2π on [0, 1] and its τ-derivatives (:func:`fsmc_lab.core.tasks.base.cycloid`)."""
     if tau <= 0.0:
         return 0.0, 0.0, 0.0
     if tau >= 1.0:
@@ -180,7 +180,7 @@ def implicit_force_target(ref, point, velocity, acceleration, n1, depth, rate, a
 
 
 def pack_plane(task) -> np.ndarray:
-    """Settings of :func:`plane_reference` from a :class:`fsmc_lab.tasks.plane.PlaneTask`."""
+    """Settings of :func:`plane_reference` from a :class:`fsmc_lab.core.tasks.plane.PlaneTask`."""
     return np.array([task.force_peak, task.force_rise, task.force_release_start, task.force_release,
                      task.force_rise**2, task.force_release**2, task.center[0], task.center[1], task.radius,
                      task.duration, task.duration**2], dtype=float)
@@ -189,7 +189,7 @@ def pack_plane(task) -> np.ndarray:
 @njit(cache=True)
 def force_ramp_hold_release(t, peak, rise, release_start, release, rise_squared, release_squared):
     """f_d, ḟ_d, f̈_d: 0 → peak over [0, rise], hold, → 0 over [release_start, +release]
-    (:func:`fsmc_lab.tasks.base.force_ramp_hold_release`; M99 §5)."""
+    (:func:`fsmc_lab.core.tasks.base.force_ramp_hold_release`; M99 §5)."""
     if t < rise:
         s, ds, dds = cycloid(t / rise)
         return peak * s, peak * ds / rise, peak * dds / rise_squared
@@ -201,7 +201,7 @@ def force_ramp_hold_release(t, peak, rise, release_start, release, rise_squared,
 
 @njit(cache=True)
 def plane_reference(work, t, ke_nominal):
-    """M99 §5 plane task at t (:meth:`fsmc_lab.tasks.plane.PlaneTask.update_reference`): the rest-to-rest
+    """M99 §5 plane task at t (:meth:`fsmc_lab.core.tasks.plane.PlaneTask.update_reference`): the rest-to-rest
     circle in (y, z), x_d1 = x_c1 + f_d/k̂_e. Writes the reference block; returns (f_d, ḟ_d, lap 0, phase)."""
     p = work[SETTINGS:]
     f_d, df_d, ddf_d = force_ramp_hold_release(t, p[PLANE_FORCE_PEAK], p[PLANE_FORCE_RISE], p[PLANE_RELEASE_START],
@@ -235,7 +235,7 @@ def plane_reference(work, t, ke_nominal):
 
 
 def pack_circle(task) -> np.ndarray:
-    """Settings of :func:`circle_reference` from a :class:`fsmc_lab.tasks.circle.CircleTask`."""
+    """Settings of :func:`circle_reference` from a :class:`fsmc_lab.core.tasks.circle.CircleTask`."""
     return np.array([task.speed_profile == "ramp", task.ramp_time, task.period, task.radius, *task.center,
                      task.force_final, task.force_time_constant], dtype=float)
 
@@ -243,7 +243,7 @@ def pack_circle(task) -> np.ndarray:
 @njit(cache=True)
 def circle_angle(p, t):
     """θ, θ̇, θ̈ of the HF95 circle: θ = ωt (``jump``) or the cycloidal speed ramp θ̇ = ω S(t/T_r) then
-    θ = ω(t − T_r/2) (``ramp``) (:meth:`fsmc_lab.tasks.circle.CircleTask.angle`)."""
+    θ = ω(t − T_r/2) (``ramp``) (:meth:`fsmc_lab.core.tasks.circle.CircleTask.angle`)."""
     omega = 2.0 * math.pi / p[CIRCLE_PERIOD]
     ramp, ramp_time = p[CIRCLE_RAMP] != 0.0, p[CIRCLE_RAMP_TIME]
     if not ramp or t >= ramp_time:
@@ -261,7 +261,7 @@ def circle_angle(p, t):
 
 @njit(cache=True)
 def circle_reference(work, t, ke_nominal):
-    """HF95 §5 circle task at t (:meth:`fsmc_lab.tasks.circle.CircleTask.update_reference`): the circle, its
+    """HF95 §5 circle task at t (:meth:`fsmc_lab.core.tasks.circle.CircleTask.update_reference`): the circle, its
     normal coordinate moved to the nominal surface + f_d/k̂_e, f_d = F(1 − e^(−t/τ_f)). Writes the reference
     block; returns (f_d, ḟ_d, lap, phase)."""
     p = work[SETTINGS:]
@@ -297,7 +297,7 @@ def circle_reference(work, t, ke_nominal):
 
 
 def pack_tilted_plane(task) -> np.ndarray:
-    """Settings of :func:`tilted_plane_reference` from a :class:`fsmc_lab.tasks.tilted_plane.TiltedPlaneTask`."""
+    """Settings of :func:`tilted_plane_reference` from a :class:`fsmc_lab.core.tasks.tilted_plane.TiltedPlaneTask`."""
     return np.array([task.circle_start, task.circle_ramp, task.omega, task.radius, *task.center_point,
                      *task.frame[:, 1], *task.frame[:, 2], *task.normal, task.force], dtype=float)
 
@@ -305,7 +305,7 @@ def pack_tilted_plane(task) -> np.ndarray:
 @njit(cache=True)
 def tilted_plane_angle(p, t):
     """φ, φ̇, φ̈ of J's circle: 0 until ``circle_start``, then the cycloidal speed ramp to ω over T_r, then
-    φ = ω(t − t_c − T_r/2) (:meth:`fsmc_lab.tasks.tilted_plane.TiltedPlaneTask.angle_at`)."""
+    φ = ω(t − t_c − T_r/2) (:meth:`fsmc_lab.core.tasks.tilted_plane.TiltedPlaneTask.angle_at`)."""
     tau = t - p[TILTED_START]
     if tau <= 0.0:
         return 0.0, 0.0, 0.0
@@ -321,7 +321,7 @@ def tilted_plane_angle(p, t):
 
 @njit(cache=True)
 def tilted_plane_reference(work, t, ke_nominal):
-    """J §IV tilted-plane task at t (:meth:`fsmc_lab.tasks.tilted_plane.TiltedPlaneTask.update_reference`):
+    """J §IV tilted-plane task at t (:meth:`fsmc_lab.core.tasks.tilted_plane.TiltedPlaneTask.update_reference`):
     the circle c + r(cos φ n2 + sin φ n3) moved to the nominal plane + F_d/k̂_e along n1. Writes the
     reference block; returns (F_d, 0, lap, phase)."""
     p = work[SETTINGS:]
@@ -359,7 +359,7 @@ RECORD_T, RECORD_X, RECORD_PHI, RECORD_WIDTH = 0, 1, 4, 5
 
 
 def pack_ellipse(task) -> np.ndarray:
-    """Settings of :func:`ellipse_reference` from an :class:`fsmc_lab.tasks.ellipse.EllipseTask` (the contour
+    """Settings of :func:`ellipse_reference` from an :class:`fsmc_lab.core.tasks.ellipse.EllipseTask` (the contour
     part left empty: :func:`pack_contour` fills it per lap)."""
     settings = np.zeros(ELLIPSE_SETTINGS_WIDTH)
     settings[:CONTOUR_KIND] = (task.omega, task.z0, task.height_amplitude, task.force_final, task.force_step,
@@ -368,8 +368,8 @@ def pack_ellipse(task) -> np.ndarray:
 
 
 def pack_contour(work: np.ndarray, contour) -> None:
-    """Write a lap's virtual contour (:class:`~fsmc_lab.tasks.ellipse.PolarContour` or
-    :class:`~fsmc_lab.tasks.ellipse.PhaseContour` about the nominal centre) into a work array."""
+    """Write a lap's virtual contour (:class:`~fsmc_lab.core.tasks.ellipse.PolarContour` or
+    :class:`~fsmc_lab.core.tasks.ellipse.PhaseContour` about the nominal centre) into a work array."""
     settings = work[SETTINGS:]
     series = [contour.radius] if hasattr(contour, "radius") else [contour.x, contour.y]
     harmonics = series[0].harmonics
@@ -384,7 +384,7 @@ def pack_contour(work: np.ndarray, contour) -> None:
 
 @njit(cache=True)
 def fourier_series(coefficients, harmonics, theta, terms):
-    """f, f′, f″ of f(θ) = a_0 + Σ_h (a_h cos hθ + b_h sin hθ) (:meth:`fsmc_lab.tasks.ellipse.FourierSeries.__call__`,
+    """f, f′, f″ of f(θ) = a_0 + Σ_h (a_h cos hθ + b_h sin hθ) (:meth:`fsmc_lab.core.tasks.ellipse.FourierSeries.__call__`,
     its sums in numpy's order); ``terms`` (3, ≥ H) is scratch."""
     if harmonics == 0:
         return coefficients[0], 0.0, 0.0
@@ -403,7 +403,7 @@ def fourier_series(coefficients, harmonics, theta, terms):
 @njit(cache=True)
 def virtual_contour(p, t, terms):
     """x̂(t), ẋ̂, ẍ̂ of the lap's virtual contour with the nominal height z_0 + A(1 − cos θ), θ = ωt
-    (:meth:`fsmc_lab.tasks.ellipse.EllipseTask.virtual`; polar P = c + r(θ)(cos θ, sin θ) or phase
+    (:meth:`fsmc_lab.core.tasks.ellipse.EllipseTask.virtual`; polar P = c + r(θ)(cos θ, sin θ) or phase
     P = c + (X(ψ), Y(ψ)), docs/tasks.md#ellipse)."""
     w = p[ELLIPSE_OMEGA]
     theta = w * t
@@ -429,7 +429,7 @@ def virtual_contour(p, t, terms):
 @njit(cache=True)
 def record_contact_point(p, t, x_s, records, n_records, phi_raw):
     """Append (t, x_s, φ) to the recorded contact points, φ the polar angle about the nominal centre unwrapped
-    against the previous point (:meth:`fsmc_lab.tasks.ellipse.EllipseTask._record`). Returns the new count
+    against the previous point (:meth:`fsmc_lab.core.tasks.ellipse.EllipseTask._record`). Returns the new count
     and the raw (wrapped) angle."""
     raw = math.atan2(x_s[1] - p[ELLIPSE_CENTER + 1], x_s[0] - p[ELLIPSE_CENTER])
     if n_records > 0:
@@ -446,7 +446,7 @@ def record_contact_point(p, t, x_s, records, n_records, phi_raw):
 
 @njit(cache=True)
 def ellipse_reference(work, t, ke_nominal, tool_position, measured_force, records, n_records, phi_raw):
-    """HF96 contour tracking at one measured sample (:meth:`fsmc_lab.tasks.ellipse.EllipseTask.update_reference`
+    """HF96 contour tracking at one measured sample (:meth:`fsmc_lab.core.tasks.ellipse.EllipseTask.update_reference`
     with a measurement; HF96 eqs. (4)–(12), docs/tasks.md#ellipse).
 
     n1 = f/‖f‖ when ‖f‖ > threshold (then x_s is recorded), else the last n1; x_s = x_p − f/k̂_e;

@@ -1,6 +1,6 @@
 """Task-space kernels: the nominal model's task coordinates and torque map, shared by every task-space law.
 
-The compiled twin of :class:`fsmc_lab.controllers.base.TaskSpaceModel` (the reference;
+The compiled twin of :class:`fsmc_lab.core.controllers.base.TaskSpaceModel` (the reference;
 ``docs/controllers.md#common-form``) for task dimension m = 3 (position), 5 (position and tool-axis tilt)
 and 6 (position and rotation). With the task frame R_t = ref.frame (axis 1 = contact normal into the
 surface), the error convention e = x − x_d (M99, J) and the tool rotation R = [r_1 r_2 a]:
@@ -151,7 +151,7 @@ def log3(rot, out):
 def task_kinematics(ts, jac6, acc6, rot, qd):
     """The task Jacobian J, J̇q̇ and J q̇ of the robot's task vector from the 6×n frame Jacobian and the
     frame's classical acceleration (world-aligned): position rows, then UᵀJ_ω (5 DOF, U = R[:, :2]) or J_ω
-    (6 DOF) (:meth:`fsmc_lab.robots.robot.Robot.task_kinematics`). Copies q̇ into row QD."""
+    (6 DOF) (:meth:`fsmc_lab.core.robots.robot.Robot.task_kinematics`). Copies q̇ into row QD."""
     m, n = ts.shape[1], qd.shape[0]
     for j in range(n):
         ts[QD, j] = qd[j]
@@ -286,7 +286,7 @@ def jacobian_transpose_wrench(ts, wrench, out):
 
 class CompiledTaskSpace:
     """Pinocchio's side of the task-space kernels for one nominal model (a
-    :class:`~fsmc_lab.robots.robot.Robot`, n = m ∈ {3, 5, 6}): the packed state ``state`` (rows of this
+    :class:`~fsmc_lab.core.robots.robot.Robot`, n = m ∈ {3, 5, 6}): the packed state ``state`` (rows of this
     module), views of the tool pose that Pinocchio rewrites in place, and the per-sample calls.
 
     ``e``, ``ed``, ``xdd_d`` and ``command`` are views of rows of ``state`` (what the log reads as

@@ -1,7 +1,7 @@
 """Run directories → a pandas table → a Markdown report with PNG plots; generic over experiments.
 
 The engine knows no paper by name: a paper's published values, claims with their checks, figure choices and
-notes live in its registry file ``reports/papers/<paper>.yaml`` (read by :mod:`fsmc_lab.registry`, below
+notes live in its registry file ``reports/papers/<paper>.yaml`` (read by :mod:`fsmc_lab.report.registry`, below
 this package). One module per step, imports pointing one way:
 
 - :mod:`~fsmc_lab.report.common` — missing values, cell normalisation, grouping, selection, formatting;

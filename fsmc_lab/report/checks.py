@@ -2,7 +2,7 @@
 
 A paper's registry file (``reports/papers/<paper>.yaml``; format in ``reports/papers/README.md``) lists its
 claims as rows. Each row's ``check`` names a metric of the runs a ``where`` mapping selects; the verdict is
-one word of :data:`fsmc_lab.registry.VERDICTS`:
+one word of :data:`fsmc_lab.report.registry.VERDICTS`:
 
 - ``not studied`` when the row has no check (``not_studied`` says why) or the check finds no value (no ok
   run matches, or the runs lack the metric) — never ``reproduced``;
@@ -32,7 +32,7 @@ import numpy as np
 import pandas as pd
 import yaml
 
-from fsmc_lab.registry import BY_CONSTRUCTION, DEVIATION, NOT_REPRODUCED, NOT_STUDIED, REPRODUCED, VERDICTS
+from fsmc_lab.report.registry import BY_CONSTRUCTION, DEVIATION, NOT_REPRODUCED, NOT_STUDIED, REPRODUCED, VERDICTS
 from fsmc_lab.report.common import DASH, format_number, md_table
 
 OPS = {"<": operator.lt, "<=": operator.le, ">": operator.gt, ">=": operator.ge}
@@ -190,7 +190,7 @@ def evaluate_row(df: pd.DataFrame, row: Mapping) -> dict:
     """One registry row → its verdict over ``df`` (see the module docstring for the rules).
 
     Returns the row's texts (``claim``, ``source``, ``published``, ``label``; placeholders filled from ``df``),
-    ``ours``, ``target``, ``holds``, ``verdict`` (one of :data:`~fsmc_lab.registry.VERDICTS`), ``why`` (the
+    ``ours``, ``target``, ``holds``, ``verdict`` (one of :data:`~fsmc_lab.report.registry.VERDICTS`), ``why`` (the
     deviation, mechanism or reason, or "") and ``evidence`` (whether the verdict says something about the
     controller: never for ``by construction`` or ``not studied``).
     """
@@ -224,7 +224,7 @@ def evaluate_rows(df: pd.DataFrame, rows) -> list[dict]:
 
 
 def verdict_counts(results: list[dict]) -> dict[str, int]:
-    """Rows per verdict, in the order of :data:`~fsmc_lab.registry.VERDICTS`."""
+    """Rows per verdict, in the order of :data:`~fsmc_lab.report.registry.VERDICTS`."""
     return {verdict: sum(r["verdict"] == verdict for r in results) for verdict in VERDICTS}
 
 

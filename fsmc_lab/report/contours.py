@@ -65,7 +65,7 @@ def contour_laps_plot(df: pd.DataFrame, spec: Mapping, plots_dir: Path) -> list[
     panel's title names the keys its mapping selects on)."""
     from matplotlib.figure import Figure
 
-    from fsmc_lab.contact import EllipticCylinder
+    from fsmc_lab.core.contact import EllipticCylinder
 
     chosen = []
     ok = df[df["status"] == "ok"]

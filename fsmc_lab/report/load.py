@@ -1,6 +1,6 @@
 """Finding run directories and loading them into one pandas table (one row per run).
 
-A run directory is what ``fsmc_lab.runs`` writes: ``.hydra/config.yaml`` and ``.hydra/overrides.yaml``
+A run directory is what ``fsmc_lab.store.runs`` writes: ``.hydra/config.yaml`` and ``.hydra/overrides.yaml``
 (Hydra), ``run.json`` (provenance), ``timeseries.parquet`` and, written last, ``metrics.json``. A run
 without ``metrics.json`` is *incomplete* (still running, killed or crashed): it is listed, never fatal.
 A sweep directory (Hydra multirun) holds numbered run directories.
@@ -16,14 +16,14 @@ from pathlib import Path
 import pandas as pd
 import yaml
 
-from fsmc_lab.catalog import PROVENANCE_COLUMNS, provenance_row
-from fsmc_lab.catalog import find_run_dirs as catalog_find_run_dirs
+from fsmc_lab.store.catalog import PROVENANCE_COLUMNS, provenance_row
+from fsmc_lab.store.catalog import find_run_dirs as catalog_find_run_dirs
 from fsmc_lab.report.common import BOOKKEEPING, GROUP_KEYS, varying_keys
 
 
 def find_run_dirs(paths) -> list[Path]:
     """The run directories at or beneath ``paths`` (a path or an iterable of them), sorted naturally
-    (``2`` before ``10``): :func:`fsmc_lab.catalog.find_run_dirs`, which also raises ``FileNotFoundError``
+    (``2`` before ``10``): :func:`fsmc_lab.store.catalog.find_run_dirs`, which also raises ``FileNotFoundError``
     for a path that does not exist or is not a directory."""
     return catalog_find_run_dirs([paths] if isinstance(paths, (str, os.PathLike)) else paths)
 
@@ -166,7 +166,7 @@ def load_runs(paths) -> pd.DataFrame:
     Columns: ``run_dir``, ``status`` (``ok``, ``diverged`` or ``incomplete`` when there is no
     ``metrics.json``), ``reason``; the provenance columns ``started`` (ISO 8601, UTC), ``commit``, ``dirty``
     and ``tags`` (``{key: value}``: the config's labels and those added by ``fsmc-lab tag``, see
-    :mod:`fsmc_lab.catalog`); one column per override key (leading ``+``/``++`` stripped, values typed
+    :mod:`fsmc_lab.store.catalog`); one column per override key (leading ``+``/``++`` stripped, values typed
     as Hydra parsed them); ``controller``, ``task``, ``robot``, ``uncertainty`` from the composed config
     when no override names them, and ``experiment``; a key that only some runs override is filled from the
     others' composed config; then every metric (list-valued metrics stay lists).

@@ -11,7 +11,7 @@ from collections.abc import Mapping
 import numpy as np
 import pandas as pd
 
-from fsmc_lab.registry import find_paper
+from fsmc_lab.report.registry import find_paper
 from fsmc_lab.report.common import (
     DASH,
     STATUSES,

@@ -13,7 +13,7 @@ from pathlib import Path
 
 import pandas as pd
 
-from fsmc_lab.registry import find_paper, load_registry
+from fsmc_lab.report.registry import find_paper, load_registry
 from fsmc_lab.report.checks import evaluate_rows, fill_template
 from fsmc_lab.report.common import STATUSES, cell_keys, configuration_keys, is_seed_key, varying_keys
 from fsmc_lab.report.contours import contour_laps_plot, contour_plot

@@ -2,7 +2,7 @@
 
 BasicSweeper composes each job in the main process before launching ("validate_batch_is_legal"),
 about 0.1 s per job and serial, which caps the parallel efficiency of large sweeps. ``fsmc-lab run``
-has already composed and validated every job (``fsmc_lab.validation.check_run``) before Hydra starts, so this
+has already composed and validated every job (``fsmc_lab.experiment.validation.check_run``) before Hydra starts, so this
 sweeper skips that second pass. Job order and numbering are BasicSweeper's own.
 """
 

@@ -1,4 +1,4 @@
-# One paper of the registry read by fsmc_lab/registry.py; format and verdict rules: reports/papers/README.md.
+# One paper of the registry read by fsmc_lab/report/registry.py; format and verdict rules: reports/papers/README.md.
 title: Hsu & Fu 1995 — adaptive fuzzy hybrid force/position control, 5-DOF arm, circle, unknown k_e and surface
 order: 40
 experiments:

@@ -1,4 +1,4 @@
-# One paper of the registry read by fsmc_lab/registry.py; format and verdict rules: reports/papers/README.md.
+# One paper of the registry read by fsmc_lab/report/registry.py; format and verdict rules: reports/papers/README.md.
 title: Hsu & Fu 1996 — adaptive fuzzy contour following of an unknown ellipse, 5-DOF arm, repetitive contour correction
 order: 50
 experiments:

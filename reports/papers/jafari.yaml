@@ -1,4 +1,4 @@
-# One paper of the registry read by fsmc_lab/registry.py; format and verdict rules: reports/papers/README.md.
+# One paper of the registry read by fsmc_lab/report/registry.py; format and verdict rules: reports/papers/README.md.
 title: Jafari et al. — VSMRC fuzzy sliding mode hybrid impedance control, 6-DOF PUMA 560, tilted plane
 order: 30
 experiments:

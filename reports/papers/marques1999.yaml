@@ -1,4 +1,4 @@
-# One paper of the registry read by fsmc_lab/registry.py; format and verdict rules: reports/papers/README.md.
+# One paper of the registry read by fsmc_lab/report/registry.py; format and verdict rules: reports/papers/README.md.
 title: Marques & Sá da Costa 1999 — SMC vs FSMC1 vs FSMC2, PUMA 560 3-link, plane
 order: 10
 experiments:

@@ -1,4 +1,4 @@
-# One paper of the registry read by fsmc_lab/registry.py; format and verdict rules: reports/papers/README.md.
+# One paper of the registry read by fsmc_lab/report/registry.py; format and verdict rules: reports/papers/README.md.
 title: Monte Carlo robustness of the M99 ordering over 50 perturbation draws
 order: 20
 experiments: [robustness]

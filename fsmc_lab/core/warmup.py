@@ -1,0 +1,32 @@
+"""Fill the kernel cache: one short fast-backend run per controller on a task it is written for.
+
+Numba compiles per argument-type signature, not per branch: a run's calls carry exactly the loop's types,
+so these runs compile every kernel of the plant (each surface), of every law and of every task reference
+that has one. A kernel added to a controller or a task is warmed here without listing it.
+"""
+
+from __future__ import annotations
+
+#: (controller, task): every controller once, every task at least once.
+CASES = (("fsmc2", "plane"), ("smc", "circle"), ("afhc", "circle"), ("afcf", "ellipse"), ("fsmc2", "ellipse"),
+         ("fsmhic", "tilted_plane"), ("hybrid_pi", "plane"), ("impedance", "plane"))
+
+
+def run_all() -> list[str]:
+    from fsmc_lab.core.controllers import make_controller
+    from fsmc_lab.core.robots import load_robot
+    from fsmc_lab.core.sim import SimConfig, simulate
+    from fsmc_lab.core.tasks import make_task
+    from fsmc_lab.core.uncertainty import make_uncertainty
+
+    done = []
+    for controller, task_name in CASES:
+        task, uncertainty = make_task(task_name, duration=0.005), make_uncertainty("mass30")
+        robot = load_robot(task.default_robot)
+        result = simulate(robot, task, make_controller(controller, robot, uncertainty, task=task), uncertainty,
+                          SimConfig(backend="fast"))
+        if result.info["backend"] != "fast":  # pragma: no cover
+            raise RuntimeError("warmup: the fast backend did not run")
+        done.append(f"{controller} on {task_name}: law {result.info['law_backend']}, "
+                    f"reference {result.info['reference_backend']}")
+    return done
