@@ -68,8 +68,8 @@ def phases() -> dict:
     from hydra.types import RunMode
 
     import fsmc_lab.cli.commands
-    from fsmc_lab.store import runs
     from fsmc_lab.config.build import build, plain, register_schemas
+    from fsmc_lab.store import runs
 
     t_import = clock()
     register_schemas()

@@ -83,7 +83,7 @@ def cfg_of():
 
     register_schemas()
     GlobalHydra.instance().clear()
-    with initialize_config_dir(str(Path(fsmc_lab.__file__).parent / "conf"), version_base="1.3"):
+    with initialize_config_dir(str(fsmc_lab.locations.CONF_DIR), version_base="1.3"):
         yield lambda *overrides: compose("config", overrides=list(overrides))
     GlobalHydra.instance().clear()
 

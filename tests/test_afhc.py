@@ -228,8 +228,8 @@ def test_report_lists_the_hf95_claims_period_metrics_in_mm_and_plots_ep_and_ke_h
 
     import yaml
 
-    from fsmc_lab.store import runs
     from fsmc_lab.report import format_number, write_report
+    from fsmc_lab.store import runs
 
     result, _ = run(duration=0.3, task_params={"period": 0.1})
     run_dir = tmp_path / "sweep" / "0"

@@ -14,8 +14,8 @@ import yaml
 from hydra import compose, initialize_config_dir
 
 from fsmc_lab.config.build import build, register_schemas
-from fsmc_lab.report.matrix import NOT_RUN, matrix_cells, matrix_section
 from fsmc_lab.experiment.tuning import draw_value, objective_value
+from fsmc_lab.report.matrix import NOT_RUN, matrix_cells, matrix_section
 
 REPO = Path(__file__).resolve().parents[1]
 CONF = REPO / "conf"

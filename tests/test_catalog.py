@@ -16,11 +16,7 @@ from pathlib import Path
 
 import pytest
 
-from fsmc_lab.store import catalog
-
-from fsmc_lab.store import rundiff
-
-from fsmc_lab.store import runs
+from fsmc_lab.store import catalog, rundiff, runs
 
 BIN = Path(sys.executable).parent
 COMMIT = "0123456789abcdef0123456789abcdef01234567"

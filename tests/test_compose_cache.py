@@ -17,8 +17,8 @@ from hydra.core.global_hydra import GlobalHydra
 from hydra.types import RunMode
 from omegaconf import OmegaConf
 
-from fsmc_lab.experiment import compose_cache
 from fsmc_lab.config.build import register_schemas
+from fsmc_lab.experiment import compose_cache
 from fsmc_lab.experiment.validation import CONF_DIR
 
 BASE = ["record=false", "hydra.run.dir=/tmp/fsmc-compose-test", "hydra.sweep.dir=/tmp/fsmc-compose-test-m"]

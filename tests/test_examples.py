@@ -139,7 +139,7 @@ def test_custom_controller_runs_from_its_yaml_through_the_config_layer(custom_co
     config.register_schemas()
     ConfigStore.instance().store(name=schema_name(custom_controller.PdForceConf), group="controller",
                                  node=custom_controller.PdForceConf)
-    conf_dir = Path(config.__file__).parent / "conf"
+    from fsmc_lab.locations import CONF_DIR as conf_dir
     search = f"hydra.searchpath=[file://{EXAMPLES / 'conf'}]"
 
     def composed(*overrides):

@@ -35,16 +35,18 @@ from fsmc_lab.core.tasks import make_task
 from fsmc_lab.core.uncertainty import make_uncertainty
 
 kc = pytest.importorskip("fsmc_lab.kernels.contact")
+from fsmc_lab.core import plant as core_plant  # noqa: E402
 from fsmc_lab.kernels import friction as kf  # noqa: E402
 from fsmc_lab.kernels import laws as kl  # noqa: E402
-from fsmc_lab.kernels import plant as kp  # noqa: E402
+from fsmc_lab.kernels import plant as kp  # noqa: E402, F401
+from fsmc_lab.kernels import task_space as kts  # noqa: E402
 
 
 def test_joint_friction_kernel_equals_robot_friction_torque_bit_for_bit():
     rng = np.random.default_rng(0)
     for name in ("puma560_3link", "puma560"):
         robot = load_robot(name)
-        coefficients = kf.pack_friction(robot)
+        coefficients = core_plant.pack_friction(robot)
         for _ in range(200):
             qd = rng.normal(0.0, 0.05, robot.n) * rng.choice([1e-3, 1.0, 30.0])
             out = np.empty(robot.n)
@@ -56,16 +58,16 @@ def test_joint_friction_kernel_with_exact_sign_and_unmodelled_friction():
     robot = load_robot("puma560_3link", coulomb_smoothing=0.0)
     qd = np.array([0.2, 0.0, -0.3])
     out = np.empty(3)
-    kf.joint_friction(kf.pack_friction(robot), qd, out)
+    kf.joint_friction(core_plant.pack_friction(robot), qd, out)
     assert np.array_equal(out, robot.friction_torque(qd))
     nominal = robot.perturbed(np.ones(3), friction_modelled=False)
-    kf.joint_friction(kf.pack_friction(nominal), qd, out)
+    kf.joint_friction(core_plant.pack_friction(nominal), qd, out)
     assert np.array_equal(out, np.zeros(3))
 
 
 def _contact_pair(contact, p, v):
     expected_force, f_n, depth, n1 = contact.force(p, v)
-    packed = kc.pack_surface(contact)
+    packed = core_plant.pack_surface(contact)
     n1_k, force_k = np.empty(3), np.empty(3)
     f_n_k, depth_k = kc.contact_force(packed, p, v, n1_k, force_k)
     return (expected_force, f_n, depth, n1), (force_k, f_n_k, depth_k, n1_k)
@@ -163,7 +165,7 @@ def test_fast_plant_step_equals_plant_with_rk4_step(robot_name, task_name):
     uncertainty = make_uncertainty("mass30", disturbance_amplitude=2.0)
     q0, _ = task.initial_state(robot)
     reference, fast = Plant(robot, task.contact_model(), uncertainty), \
-        kp.FastPlant(robot, task.contact_model(), uncertainty)
+        core_plant.FastPlant(robot, task.contact_model(), uncertainty)
     dt = 0.5e-3
     for _ in range(20):
         q, qd = q0 + rng.normal(0.0, 2e-3, robot.n), rng.normal(0.0, 0.05, robot.n)
@@ -219,7 +221,7 @@ def test_solve_kernel_equals_numpy_solve():
     for _ in range(100):
         jac, rhs = rng.normal(size=(3, 3)), rng.normal(size=3)
         out = np.empty(3)
-        kl.solve_small(jac, rhs, out)
+        kts.solve_small(jac, rhs, out)
         np.testing.assert_allclose(out, np.linalg.solve(jac, rhs), rtol=1e-9, atol=1e-12)
 
 
@@ -229,7 +231,7 @@ def test_compiled_sliding_mode_step_equals_controller_step(name):
     robot, task, uncertainty = load_robot("puma560_3link"), make_task("plane"), make_uncertainty("mass30")
     reference = make_controller(name, robot, uncertainty, task=task)
     compiled_controller = make_controller(name, robot, uncertainty, task=task)
-    step = kl.compiled_law(compiled_controller)
+    step = compiled_controller.compiled_step()
     assert step is not None
     ref = task.new_reference(uncertainty)
     q0, _ = task.initial_state(robot)
@@ -250,11 +252,16 @@ def test_compiled_law_is_none_for_controllers_without_kernel():
     # a switching law the kernel does not know: the Python law
     custom = make_controller("smc", load_robot("puma560_3link"), uncertainty, task=make_task("plane"))
     custom.law = lambda e, ed, lam, phi: -math.tanh((ed + lam * e) / phi)
-    assert kl.compiled_law(custom) is None
+    assert custom.compiled_step() is None
     # orientation axes (5-DOF task vector) have one now
-    assert kl.compiled_law(make_controller("smc", load_robot("arm5dof"), uncertainty, task=make_task("plane")))
-    circle = make_task("circle")
-    assert kl.compiled_law(make_controller("afhc", load_robot(circle.default_robot), uncertainty, task=circle)) is None
+    assert make_controller("smc", load_robot("arm5dof"), uncertainty, task=make_task("plane")).compiled_step()
+
+    class Subclass(type(custom)):
+        pass
+
+    subclass = make_controller("smc", load_robot("puma560_3link"), uncertainty, task=make_task("plane"))
+    subclass.__class__ = Subclass  # a subclass may change the law: it runs in Python
+    assert subclass.compiled_step() is None
 
 
 def test_unknown_backend_is_refused():
@@ -376,7 +383,6 @@ def test_warmup_writes_the_packages_bytecode_even_where_python_would_not(monkeyp
     import sys
 
     from fsmc_lab.cli import commands as cli
-
     from fsmc_lab.experiment import compose_cache
 
     monkeypatch.setattr(sys, "dont_write_bytecode", True)  # as PYTHONDONTWRITEBYTECODE=1

@@ -20,9 +20,11 @@ sensitivity, not the kernel's.
 from __future__ import annotations
 
 import numpy as np
+import pinocchio as pin
 import pytest
 
 from fsmc_lab.core.controllers import make_controller
+from fsmc_lab.core.controllers.adaptive_compiled import load_slope_bounds, pack_compensator
 from fsmc_lab.core.controllers.afhc import AFHC_DEFAULTS
 from fsmc_lab.core.controllers.fuzzy_compensator import (
     DecentralizedFuzzyCompensator,
@@ -30,6 +32,7 @@ from fsmc_lab.core.controllers.fuzzy_compensator import (
     merged_params,
     uniform_cores,
 )
+from fsmc_lab.core.controllers.task_space import CompiledTaskSpace
 from fsmc_lab.core.fuzzy import deadzone
 from fsmc_lab.core.robots import load_robot
 from fsmc_lab.core.sim import SimConfig, simulate
@@ -63,7 +66,7 @@ def _inputs(rng, comp) -> tuple[np.ndarray, np.ndarray]:
 
 def _kernel_arrays(comp):
     """A copy of the compensator's packed arrays (theta, tables) and the kernel's scratch."""
-    theta, tables = ka.pack_compensator(comp)
+    theta, tables = pack_compensator(comp)
     return theta.copy(), tables, np.zeros((4, comp.m)), np.zeros(comp.m)
 
 
@@ -116,7 +119,7 @@ def test_compensator_adapt_kernel_equals_python_bit_for_bit(bounded):
     for _ in range(400):
         bounds = list(rng.uniform(0.0, 3000.0, comp.m)) if bounded else None
         comp.set_slope_bounds(bounds)
-        ka.load_slope_bounds(tables, comp.slope_bounds())
+        load_slope_bounds(tables, comp.slope_bounds())
         x, s = _inputs(rng, comp)
         before = comp.theta.copy()
         comp.evaluate(x, s)
@@ -174,14 +177,14 @@ def test_largest_mode_equals_numpy_eig_of_the_loop_matrix():
 def test_task_inertia_inverse_equals_inverse_of_the_controllers_task_inertia():
     rng = np.random.default_rng(16)
     robot, task, uncertainty, controller, _ = _pair("afhc", "circle")
-    space = ka.CompiledTaskSpace(controller.model)
+    space = CompiledTaskSpace(controller.model)
     ref = task.new_reference(uncertainty)
     q0, _ = task.initial_state(robot)
     for k in range(50):
         q, qd = q0 + rng.normal(0.0, 0.05, 5), rng.normal(0.0, 0.1, 5)
         task.update_reference(ref, 0.01 * k)
         space.evaluate(q, qd, ref)
-        mass = ka.pin.crba(space.model, space.data, q)
+        mass = pin.crba(space.model, space.data, q)
         got = np.empty((5, 5))
         ka.task_inertia_inverse(space.state, mass, ref.frame, got)
         expected = np.linalg.inv(controller._sampling_inertia(q, qd, ref.frame))

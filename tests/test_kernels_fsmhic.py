@@ -52,7 +52,7 @@ def test_compiled_fsmhic_step_equals_controller_step_on_random_states(robot_name
     """A sequence of samples at random states near q0 (the compensator, ṡ_s filter and z(0) carried from
     sample to sample): τ, the signals (s_s, E τ_fs, z, cond J), z, ṡ_s and e agree to rounding."""
     robot, task, uncertainty, reference, compiled_controller = _pair(robot_name, task_name, params)
-    step = kh.compiled_law(compiled_controller)
+    step = compiled_controller.compiled_step()
     assert step is not None
     reference.reset()
     compiled_controller.reset()
@@ -78,7 +78,7 @@ def test_compiled_fsmhic_without_a_task_sets_the_model_scales_at_the_first_sampl
     """Built without a task, D and σ̇ come from the first sample's pose; reset() clears them and the next
     first sample sets them again (as the Python law does)."""
     robot, task, uncertainty, reference, compiled_controller = _pair("puma560", "tilted_plane", {}, with_task=False)
-    step = kh.compiled_law(compiled_controller)
+    step = compiled_controller.compiled_step()
     ref = task.new_reference(uncertainty)
     task.update_reference(ref, 0.0)
     q0, _ = task.initial_state(robot)
@@ -124,9 +124,16 @@ def test_jacobian_condition_kernel_equals_numpy_cond():
     assert kh.jacobian_condition(np.diag([1.0, 0.0, 2.0])) == np.inf
 
 
-def test_compiled_law_is_none_for_other_controllers():
+def test_compiled_law_is_none_for_a_subclass():
     robot, uncertainty = load_robot("puma560_3link"), make_uncertainty("mass30")
-    assert kh.compiled_law(make_controller("smc", robot, uncertainty, task=make_task("plane"))) is None
+    controller = make_controller("fsmhic", robot, uncertainty, task=make_task("plane"))
+    assert controller.compiled_step() is not None
+
+    class Subclass(type(controller)):
+        pass
+
+    controller.__class__ = Subclass  # a subclass may change the law: it runs in Python
+    assert controller.compiled_step() is None
 
 
 def _run(task_name: str, backend: str, duration: float, **params):

@@ -2,9 +2,11 @@
 
 Bit for bit on this machine: the kernels repeat the reference's scalar arithmetic in its order, numpy's
 pairwise sums and CPython's ``x ** 2`` (libm ``pow``); numpy's 3-vector dot products go to OpenBLAS's ``ddot``,
-which fuses multiply-adds on FMA CPUs, and :func:`~fsmc_lab.kernels.references.dot3` does the same. Where
-``ddot`` does not fuse (:func:`_blas_dot_fuses` is False) the dot products, hence the references, differ
-in the last bit, and the comparisons allow a few ulps of each signal's scale. Whole runs: the force and
+which fuses multiply-adds on some CPUs (Intel's), and :func:`~fsmc_lab.kernels.references.dot3` does the
+same. Where ``ddot`` does not fuse (:func:`_blas_dot_fuses` is False, e.g. AMD EPYC) each 3-term dot product
+may differ by ≤ 2u‖a‖‖b‖ (u = 2⁻⁵³), and the comparisons allow what that perturbation can become
+(:func:`_frame_tolerance`): a few ulps of each signal's scale, and for the frame the condition of normalizing
+the tangential velocity. Whole runs: the force and
 torque series of the fast backend (kernels for the plant, the law where it has one and the reference) and
 of the python backend agree to 1e-9 of their largest value (none of these runs chatters, so ulps stay
 ulps); the fast backend with the compiled reference equals, bit for bit, the fast backend running the
@@ -42,14 +44,38 @@ def _blas_dot_fuses() -> bool:
 EXACT = _blas_dot_fuses()
 
 
-def _assert_same_reference(expected, got, where: str) -> None:
+U = 2.0**-53  # unit roundoff of a double
+
+
+def _assert_same_reference(expected, got, where: str, frame_tolerance: float | None = None) -> None:
+    """Bit for bit where numpy's dot fuses like the kernel's; else within 64 ulps of each signal's scale (a
+    reference is a few dozen operations deep from the dot products) and, for the frame, ``frame_tolerance``."""
     for name in ARRAYS + SCALARS:
         want, have = getattr(expected, name), getattr(got, name)
         if EXACT:
             assert np.array_equal(want, have), f"{where}: {name} {want!r} != {have!r}"
         else:
             scale = max(1.0, float(np.max(np.abs(want))))
-            assert np.allclose(have, want, rtol=0.0, atol=1e-14 * scale), f"{where}: {name}"
+            atol = frame_tolerance if name == "frame" and frame_tolerance is not None else 64 * U * scale
+            assert np.allclose(have, want, rtol=0.0, atol=atol), f"{where}: {name} off by " \
+                f"{float(np.max(np.abs(np.asarray(have) - np.asarray(want)))):.3g} > {atol:.3g}"
+
+
+def _frame_tolerance(task: EllipseTask, ref, t: float, previous_frame: np.ndarray, previous: float) -> float:
+    """What a last-bit change of the dot products can do to the ellipse's frame at this sample.
+
+    n2 = v_t/‖v_t‖ with v_t = v̂ − (v̂·n1) n1: a rounding δ ≈ u‖v̂‖ of v̂·n1 moves n2 by δ/‖v_t‖, so the
+    entries move by ≤ c u (1 + ‖v̂‖/‖v_t‖), c = 8 for the few roundings of the subtraction, the norm and the
+    cross product. When v_t vanishes (‖v_t‖ ≤ 1e-9) n2 is the last n2 made orthogonal to n1, w = n2' −
+    (n2'·n1) n1: the last frame's allowance grows by 1/‖w‖, plus c u."""
+    v_hat = task.virtual(t, None)[1]
+    n1 = ref.frame[:, 0]
+    v_t = v_hat - float(v_hat @ n1) * n1
+    speed = float(np.linalg.norm(v_t))
+    if speed > 1e-9:
+        return 8 * U * (1.0 + float(np.linalg.norm(v_hat)) / speed)
+    w = previous_frame[:, 1] - float(previous_frame[:, 1] @ n1) * n1
+    return (previous + 8 * U) / float(np.linalg.norm(w)) + 8 * U
 
 
 def _fma(a: float, b: float, c: float) -> float:
@@ -182,10 +208,13 @@ def test_ellipse_reference_kernel_equals_update_reference(options):
     expected, got = python.new_reference(told), compiled.new_reference(told)
     update = compiled.compiled_update_reference()
     python.reset(), compiled.reset()
+    frame_tolerance, previous_frame = 0.0, expected.frame.copy()
     for t, p, f in _ellipse_samples(python, 600, np.random.default_rng(4)):
         python.update_reference(expected, t, p, f)
         update(got, t, p.copy(), f.copy())
-        _assert_same_reference(expected, got, f"t={t}")
+        frame_tolerance = _frame_tolerance(python, expected, t, previous_frame, frame_tolerance)
+        previous_frame = expected.frame.copy()
+        _assert_same_reference(expected, got, f"t={t}", frame_tolerance)
         _assert_same_ellipse_state(python, compiled)
     assert python._lap == 2 and python._n_records > 400
     if options.get("min_coverage", 0.75) < 1.0:

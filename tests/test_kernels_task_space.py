@@ -27,8 +27,7 @@ from fsmc_lab.core.tasks import make_task
 from fsmc_lab.core.uncertainty import make_uncertainty
 
 ks = pytest.importorskip("fsmc_lab.kernels.task_space")
-from fsmc_lab.kernels import baselines as kb  # noqa: E402
-from fsmc_lab.kernels import laws as kl  # noqa: E402
+from fsmc_lab.core.controllers.task_space import CompiledTaskSpace  # noqa: E402
 
 #: (robot, task) pairs covering task_dim 3, 5 and 6.
 ROBOT_TASKS = [("puma560_3link", "plane"), ("arm5dof", "circle"), ("arm5dof", "ellipse"),
@@ -62,7 +61,7 @@ def test_task_space_kernel_equals_task_space_model(robot_name, task_name):
     nominal = robot.perturbed(np.full(robot.n, 1.3), friction_modelled=True)
     task = make_task(task_name)
     ref = task.new_reference()
-    reference, kernel = TaskSpaceModel(nominal), ks.CompiledTaskSpace(nominal)
+    reference, kernel = TaskSpaceModel(nominal), CompiledTaskSpace(nominal)
     q0, _ = task.initial_state(robot)
     m = robot.task_dim
     for _ in range(60):
@@ -86,7 +85,7 @@ def test_task_torque_without_friction_model_adds_nothing_for_friction():
     """A nominal model without friction packs zeros: τ̂_f contributes −0.0, i.e. exactly nothing."""
     robot = load_robot("puma560_3link")
     nominal = robot.perturbed(np.ones(3), friction_modelled=False)
-    kernel = ks.CompiledTaskSpace(nominal)
+    kernel = CompiledTaskSpace(nominal)
     assert not kernel.state[ks.FRICTION:ks.FRICTION + 4].any()
     tau, force = np.array([1.0, -2.0, 3.0]), np.zeros(3)
     kernel.state[ks.QD] = (0.4, -0.2, 0.1)
@@ -94,7 +93,7 @@ def test_task_torque_without_friction_model_adds_nothing_for_friction():
     out = tau.copy()
     ks.task_torque(out, kernel.state, force)
     assert np.array_equal(out, tau)
-    with_friction = ks.CompiledTaskSpace(robot)  # the plant's own model: friction modelled
+    with_friction = CompiledTaskSpace(robot)  # the plant's own model: friction modelled
     with_friction.state[ks.QD] = kernel.state[ks.QD]
     with_friction.state[ks.JAC:ks.JAC + 3] = np.eye(3)
     out = tau.copy()
@@ -116,7 +115,7 @@ def test_task_space_kernel_refuses_a_non_square_task():
     robot = load_robot("puma560")
     robot.task_dim = 3  # 6 joints, 3 task rows: no square Jacobian
     with pytest.raises(ValueError, match="no task-space kernel for task_dim=3 with 6 joints"):
-        ks.CompiledTaskSpace(robot)
+        CompiledTaskSpace(robot)
 
 
 def _random_inputs(rng, task, ref, q0, n):
@@ -133,7 +132,7 @@ def test_compiled_sliding_mode_step_equals_controller_step_on_5_and_6_dof(name, 
     robot, task, uncertainty = load_robot(robot_name), make_task(task_name), make_uncertainty("mass30")
     reference = make_controller(name, robot, uncertainty, task=task)
     compiled = make_controller(name, robot, uncertainty, task=task)
-    step = kl.compiled_law(compiled)
+    step = compiled.compiled_step()
     assert step is not None
     ref = task.new_reference(uncertainty)
     q0, _ = task.initial_state(robot)
@@ -185,7 +184,6 @@ def test_baseline_kernel_is_none_for_a_subclass():
     robot = load_robot("puma560_3link")
     controller = Custom(robot, [0, 1, 1], 1000.0, 10.0, 1.0, 10.0, 100.0, 50.0, 0.5e-3)
     assert controller.compiled_step() is None
-    assert kb.compiled_baseline(make_controller("smc", robot, make_uncertainty("none"))) is None
 
 
 def _run(controller: str, task_name: str, backend: str, duration: float):

@@ -12,13 +12,13 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from fsmc_lab.cli.viewer import find_recordings, rerun_binary, start_web_viewer, stop_viewer, view
 from fsmc_lab.core.controllers import make_controller
-from fsmc_lab.store.recording import read_recording_id, read_scalar_columns, write_recording
 from fsmc_lab.core.robots import load_robot
 from fsmc_lab.core.sim import SimConfig, simulate
 from fsmc_lab.core.tasks import make_task
 from fsmc_lab.core.uncertainty import make_uncertainty
-from fsmc_lab.cli.viewer import find_recordings, rerun_binary, start_web_viewer, stop_viewer, view
+from fsmc_lab.store.recording import read_recording_id, read_scalar_columns, write_recording
 
 # Times go through integer nanoseconds: equal to the float seconds within a rounding of the last bit.
 TIME_ATOL_S = 1e-12

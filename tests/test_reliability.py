@@ -25,8 +25,8 @@ from typer.testing import CliRunner
 
 from fsmc_lab.cli.commands import app
 from fsmc_lab.experiment.directories import LOCK_FILE, DirectoryError, DirectoryLock, claim, previous_results, read_lock
-from fsmc_lab.store.runs import METRICS_FILE, RUN_FILE, TIMESERIES_FILE
 from fsmc_lab.experiment.sweeps import quote_override_value
+from fsmc_lab.store.runs import METRICS_FILE, RUN_FILE, TIMESERIES_FILE
 
 REPO = Path(__file__).resolve().parents[1]
 CLI = [sys.executable, "-m", "fsmc_lab.cli.commands"]

@@ -17,8 +17,8 @@ import pandas as pd
 import pytest
 import yaml
 
-from fsmc_lab.report.registry import find_paper
 from fsmc_lab.report import find_run_dirs, format_number, load_runs, write_report
+from fsmc_lab.report.registry import find_paper
 
 PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
 

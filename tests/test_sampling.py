@@ -270,7 +270,6 @@ def test_visited_state_figure_is_quiet_for_the_smooth_plane_run_and_warns_for_th
 
 
 def test_fsmc2_on_the_ellipse_defaults_to_the_smaller_d_gain_and_the_command_line_wins():
-    from pathlib import Path
 
     from hydra import compose, initialize_config_dir
     from hydra.core.global_hydra import GlobalHydra
@@ -280,7 +279,7 @@ def test_fsmc2_on_the_ellipse_defaults_to_the_smaller_d_gain_and_the_command_lin
 
     register_schemas()
     GlobalHydra.instance().clear()
-    with initialize_config_dir(str(Path(fsmc_lab.__file__).parent / "conf"), version_base="1.3"):
+    with initialize_config_dir(str(fsmc_lab.locations.CONF_DIR), version_base="1.3"):
         ellipse = compose("config", overrides=["controller=fsmc2", "task=ellipse"])
         plane = compose("config", overrides=["controller=fsmc2", "task=plane"])
         literal = compose("config", overrides=["controller=fsmc2", "task=ellipse", "controller.d_gain=1.0"])

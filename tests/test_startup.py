@@ -16,8 +16,8 @@ from pathlib import Path
 
 import pytest
 
-from fsmc_lab.store import runs
 from fsmc_lab.experiment.validation import UsageError, check_composed, check_run
+from fsmc_lab.store import runs
 
 SHORT = ("record=false", "sim.duration=0.02")
 

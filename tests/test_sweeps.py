@@ -15,8 +15,8 @@ from pathlib import Path
 import pandas as pd
 import pytest
 
-from fsmc_lab.store.runs import comparable_metrics
 from fsmc_lab.experiment.sweeps import basic_sweep_jobs
+from fsmc_lab.store.runs import comparable_metrics
 
 CLI = [sys.executable, "-m", "fsmc_lab.cli.commands"]
 

@@ -17,12 +17,12 @@ import pandas as pd
 import pyarrow.parquet as pq
 import pytest
 
-from fsmc_lab.store import runs
 from fsmc_lab.core.controllers import make_controller
 from fsmc_lab.core.robots import load_robot
 from fsmc_lab.core.sim import Result, SimConfig, simulate
 from fsmc_lab.core.tasks import make_task
 from fsmc_lab.core.uncertainty import make_uncertainty
+from fsmc_lab.store import runs
 
 CLI = [sys.executable, "-m", "fsmc_lab.cli.commands"]
 

@@ -13,6 +13,8 @@ import pandas as pd
 import pytest
 import yaml
 
+from fsmc_lab.report import compare_published, evaluate_check, evaluate_row, fill_template, robustness_table
+from fsmc_lab.report.checks import claims_table, evaluate_rows, verdict_counts, verdict_summary
 from fsmc_lab.report.papers import index_section
 from fsmc_lab.report.registry import (
     BY_CONSTRUCTION,
@@ -27,8 +29,6 @@ from fsmc_lab.report.registry import (
     load_registry,
     validate_paper,
 )
-from fsmc_lab.report import compare_published, evaluate_check, evaluate_row, fill_template, robustness_table
-from fsmc_lab.report.checks import claims_table, evaluate_rows, verdict_counts, verdict_summary
 
 
 def table(rows: list[dict]) -> pd.DataFrame:
@@ -329,6 +329,7 @@ def test_layers_registry_below_the_engine_below_the_orchestration():
     import fsmc_lab
 
     root = Path(fsmc_lab.__file__).parent
+    engine_files = [p for p in (root / "report").glob("*.py") if p.name not in ("registry.py", "papers.py")]
 
     def imports(path: Path) -> set[str]:
         names = set()
@@ -339,12 +340,12 @@ def test_layers_registry_below_the_engine_below_the_orchestration():
                 names.update(alias.name for alias in node.names)
         return {n for n in names if n.startswith("fsmc_lab")}
 
-    assert imports(root / "registry.py") == set()
-    engine = set().union(*(imports(p) for p in (root / "report").glob("*.py")))
+    assert imports(root / "report" / "registry.py") <= {"fsmc_lab.locations"}
+    engine = set().union(*(imports(p) for p in engine_files))
     assert not engine & {"fsmc_lab.report.papers", "fsmc_lab.cli.commands"}
     assert "fsmc_lab.report.registry" in engine
     # and no engine code names a paper (docstring examples may)
-    for path in (root / "report").glob("*.py"):
+    for path in engine_files:
         tree = ast.parse(path.read_text())
         docstrings = {id(node.body[0].value) for node in ast.walk(tree)
                       if isinstance(node, (ast.Module, ast.FunctionDef, ast.ClassDef)) and node.body

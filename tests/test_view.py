@@ -24,8 +24,8 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from fsmc_lab.store.recording import read_recording_id, read_scalar_columns, write_recording
 from fsmc_lab.cli.viewer import DEFAULT_WEB_PORT, choose_ports, rerun_binary, stop_viewer
+from fsmc_lab.store.recording import read_recording_id, read_scalar_columns, write_recording
 
 pytestmark = pytest.mark.slow
 

@@ -29,6 +29,7 @@ os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
 #: The config tree ships inside the package (a wheel install runs from any directory).
 from fsmc_lab.locations import CONF_DIR, EXPERIMENTS_DIR  # noqa: E402
+
 GROUPS = ("robot", "task", "controller", "uncertainty", "sim", "experiment")
 #: Hydra flags that take a value (not overrides).
 HYDRA_VALUE_FLAGS = {"--cfg", "-c", "--package", "-p", "--config-path", "-cp", "--config-name", "-cn",
@@ -83,10 +84,10 @@ def run_job(cfg: DictConfig) -> dict:
     from hydra.core.hydra_config import HydraConfig
     from omegaconf import OmegaConf
 
-    from fsmc_lab.store import runs
     from fsmc_lab.config.build import build
-    from fsmc_lab.experiment.progress import ProgressBar, print_summary
     from fsmc_lab.core.sim import simulate
+    from fsmc_lab.experiment.progress import ProgressBar, print_summary
+    from fsmc_lab.store import runs
 
     hc = HydraConfig.get()
     run_dir = Path(hc.runtime.output_dir)
@@ -286,9 +287,9 @@ def hydra_job(cfg: DictConfig) -> float | None:
     """
     from hydra.core.hydra_config import HydraConfig
 
-    from fsmc_lab.store import runs
     from fsmc_lab.config.build import ConfigError
     from fsmc_lab.experiment.workers import exit_with_parent
+    from fsmc_lab.store import runs
 
     exit_with_parent()
     tuning = cfg.get("objective") is not None
@@ -430,10 +431,11 @@ def warmup() -> None:
     import time
 
     from fsmc_lab import kernels
+    from fsmc_lab.core.warmup import run_all
 
     start = time.perf_counter()
     written = write_bytecode()
-    compiled = kernels.warmup()
+    compiled = run_all()
     typer.echo(f"kernels ready in {time.perf_counter() - start:.1f} s ({'; '.join(compiled)}); "
                f"cache: {kernels.cache_dir()}; bytecode {'written' if written else 'present or not writable'}")
 
@@ -445,9 +447,9 @@ def write_bytecode() -> bool:
     memory, as before)."""
     import compileall
 
-    from fsmc_lab.store.runs import PROJECT_ROOT
+    from fsmc_lab.locations import PACKAGE_DIR, PROJECT_ROOT
 
-    folders = [Path(__file__).parent, *(p for p in (PROJECT_ROOT / "hydra_plugins").glob("fsmc_lab_*") if p.is_dir())]
+    folders = [PACKAGE_DIR, *(p for p in (PROJECT_ROOT / "hydra_plugins").glob("fsmc_lab_*") if p.is_dir())]
     try:
         return all(compileall.compile_dir(str(folder), quiet=2) for folder in folders)
     except OSError:  # pragma: no cover - a read-only installation
@@ -765,8 +767,7 @@ def diff_command(run_a: Path = typer.Argument(..., help="A run (or a sweep) dire
 
     Two sweeps are compared job by job, matched on the overrides that vary within them.
     """
-    from fsmc_lab.store import catalog
-    from fsmc_lab.store import rundiff
+    from fsmc_lab.store import catalog, rundiff
 
     _check_format("diff", output_format)
     for path in (run_a, run_b):

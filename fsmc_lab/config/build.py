@@ -15,11 +15,11 @@ from __future__ import annotations
 
 import dataclasses
 from dataclasses import dataclass
-from pathlib import Path
 from typing import Any
 
 from omegaconf import DictConfig, OmegaConf
 
+from fsmc_lab.config.objective import ObjectiveConf, check_objective
 from fsmc_lab.core.controllers import BUILDERS, make_controller
 from fsmc_lab.core.controllers import SCHEMAS as CONTROLLER_SCHEMAS
 from fsmc_lab.core.controllers.afcf import AfcfConf, AfcfRotationConf
@@ -38,7 +38,6 @@ from fsmc_lab.core.tasks.circle import CircleTaskConf
 from fsmc_lab.core.tasks.ellipse import EllipseTaskConf
 from fsmc_lab.core.tasks.plane import PlaneTaskConf
 from fsmc_lab.core.tasks.tilted_plane import TiltedPlaneTaskConf
-from fsmc_lab.experiment.tuning import ObjectiveConf, check_objective
 from fsmc_lab.core.uncertainty import Uncertainty
 
 #: Longest run accepted (RK4 steps): 1e8 steps is about 2 h of compute and 10 GB of samples.

@@ -28,11 +28,11 @@ class Plane:
         self.point = np.asarray(point, dtype=float)
         n = np.asarray(normal, dtype=float)
         self.normal = n / np.linalg.norm(n)
-        self._offset = float(self.normal @ self.point)
+        self.offset = float(self.normal @ self.point)
 
     def penetration(self, p: np.ndarray) -> tuple[float, np.ndarray]:
         """(δ, n1): signed depth (positive inside) and the inward unit normal at the closest point."""
-        return float(self.normal @ p) - self._offset, self.normal
+        return float(self.normal @ p) - self.offset, self.normal
 
     def closest_point(self, p: np.ndarray) -> np.ndarray:
         """Projection of ``p`` on the undeformed surface."""
@@ -64,11 +64,11 @@ class EllipticCylinder:
             raise ValueError("semi_axes must be positive")
         self.z_range = (float(z_range[0]), float(z_range[1]))
         self.angle = float(angle_rad)
-        self._cos, self._sin = math.cos(self.angle), math.sin(self.angle)
+        self.cos_angle, self.sin_angle = math.cos(self.angle), math.sin(self.angle)
 
     def _local(self, p: np.ndarray) -> tuple[float, float]:
         dx, dy = p[0] - self.center[0], p[1] - self.center[1]
-        return self._cos * dx + self._sin * dy, -self._sin * dx + self._cos * dy
+        return self.cos_angle * dx + self.sin_angle * dy, -self.sin_angle * dx + self.cos_angle * dy
 
     def closest_parameter(self, u: float, v: float) -> float:
         """Angle t of the ellipse point (a cos t, b sin t) closest to local (u, v) (global minimum)."""
@@ -159,15 +159,15 @@ class EllipticCylinder:
         if not (self.z_range[0] <= p[2] <= self.z_range[1]):
             depth = min(depth, -1.0)
         # Inward normal in world axes.
-        n1 = np.array([-(self._cos * nx - self._sin * ny), -(self._sin * nx + self._cos * ny), 0.0])
+        n1 = np.array([-(self.cos_angle * nx - self.sin_angle * ny), -(self.sin_angle * nx + self.cos_angle * ny), 0.0])
         return depth, n1
 
     def closest_point(self, p: np.ndarray) -> np.ndarray:
         u, v = self._local(p)
         t = self.closest_parameter(u, v)
         px, py = self.a * math.cos(t), self.b * math.sin(t)
-        return np.array([self.center[0] + self._cos * px - self._sin * py,
-                         self.center[1] + self._sin * px + self._cos * py, p[2]])
+        return np.array([self.center[0] + self.cos_angle * px - self.sin_angle * py,
+                         self.center[1] + self.sin_angle * px + self.cos_angle * py, p[2]])
 
     def distance_to_contour(self, xy: np.ndarray) -> np.ndarray:
         """Horizontal closest-point distance of points (N, 2) to the ellipse (unsigned), m."""

@@ -201,7 +201,7 @@ class AdaptiveFuzzyTable:
         self.theta = np.zeros((len(self.partition_s), len(self.partition_x)))
         self._last = (0, 0, 0.0, 0.0)
         self.slope_max: float | None = None
-        self._steps_s = np.diff(self.partition_s.cores).tolist()
+        self.steps_s = np.diff(self.partition_s.cores).tolist()
 
     def reset(self) -> None:
         self.theta[:] = 0.0
@@ -233,7 +233,7 @@ class AdaptiveFuzzyTable:
         beyond is moved just enough to respect the bound with its inner neighbour, until a pair already
         does (a column that satisfied the bound before the update satisfies it after).
         """
-        th, steps, cap = self.theta, self._steps_s, self.slope_max
+        th, steps, cap = self.theta, self.steps_s, self.slope_max
         excess = th[row + 1, col] - th[row, col] - cap * steps[row]
         if excess > 0.0:
             th[row + 1, col] -= 0.5 * excess
@@ -251,7 +251,7 @@ class AdaptiveFuzzyTable:
 
     def max_s_slope(self) -> float:
         """Largest ∂f/∂s between neighbouring cells anywhere in the table."""
-        return float(np.max(np.diff(self.theta, axis=0) / np.asarray(self._steps_s)[:, None]))
+        return float(np.max(np.diff(self.theta, axis=0) / np.asarray(self.steps_s)[:, None]))
 
 
 def deadzone(s: float, lower: float, upper: float) -> float:

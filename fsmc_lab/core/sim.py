@@ -431,7 +431,7 @@ def simulate(robot, task, controller, uncertainty, sim: SimConfig | None = None,
 
     fast = sim.backend == "fast" and not per_stage
     if fast:  # numba is imported only here
-        from fsmc_lab.kernels.plant import FastPlant
+        from fsmc_lab.core.plant import FastPlant
         plant = FastPlant(robot, task.contact_model(), uncertainty)
     else:
         plant = Plant(robot, task.contact_model(), uncertainty)

@@ -36,13 +36,14 @@ from hydra.experimental.callback import Callback
 from omegaconf import DictConfig, OmegaConf
 
 from fsmc_lab.store.runs import METRICS_FILE, RECORDING_FILE, RUN_FILE, TIMESERIES_FILE
-from fsmc_lab.experiment.sweeps import RESUME_ENV
 
 LOCK_FILE = ".fsmc-lab.lock"
 #: Entries that mark a directory as holding a run (or, ``multirun.yaml``, a sweep).
 RESULT_MARKERS = (".hydra", RUN_FILE, METRICS_FILE, TIMESERIES_FILE, RECORDING_FILE, "multirun.yaml")
 #: Set to "1" by ``fsmc-lab run --move-existing`` for the callback (same process); ``RESUME_ENV`` by resume.
 MOVE_EXISTING_ENV = "FSMC_LAB_MOVE_EXISTING"
+#: The job numbers ``fsmc-lab resume`` reruns (comma-separated); its sweep directory is reused.
+RESUME_ENV = "FSMC_LAB_RESUME_JOBS"
 
 
 class DirectoryError(Exception):

@@ -116,8 +116,6 @@ class SweepProgress(Callback):
                 bar.update(task, completed=len(list(self.sweep_dir.glob("*/metrics.json"))))
 
     def on_multirun_end(self, config: DictConfig, **kwargs) -> None:
-        import typer
-
         self._stop.set()
         self._thread.join(timeout=2)
         rows = []
@@ -129,7 +127,7 @@ class SweepProgress(Callback):
             metrics = json.loads(metrics_file.read_text()) if metrics_file.exists() else None
             rows.append((run_dir, overrides, metrics))
         print_summary(rows)
-        typer.echo(f"sweep directory: {self.sweep_dir}")
+        print(f"sweep directory: {self.sweep_dir}", flush=True)
 
 
 def tree_cpu_seconds() -> float:

@@ -19,8 +19,6 @@ from omegaconf import OmegaConf
 
 from fsmc_lab.store.runs import METRICS_FILE
 
-RESUME_ENV = "FSMC_LAB_RESUME_JOBS"
-
 
 def basic_sweep_jobs(sweep_params: dict, arguments: list[str]) -> list[list[str]]:
     """Job override lists in the order Hydra's BasicSweeper numbers them (hydra 1.3 ``split_arguments``):

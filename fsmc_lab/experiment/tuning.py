@@ -19,47 +19,14 @@ from __future__ import annotations
 
 import copy
 import math
-from dataclasses import dataclass
 from pathlib import Path
 
-from fsmc_lab.core.schema import param
+from fsmc_lab.config.objective import ObjectiveConf, check_objective  # noqa: F401 - part of this module's API
 
 __all__ = ["OBJECTIVE_FILE", "ObjectiveConf", "check_objective", "draw_value", "objective_value", "run_objective"]
 
 #: What a tuning job writes beside metrics.json: the value, and the terms of every draw.
 OBJECTIVE_FILE = "objective.json"
-
-
-@dataclass
-class ObjectiveConf:
-    """The tuning objective (config key ``objective``).
-
-    terms : dict of str to float
-        Metric name → weight (objective units per metric unit); the draw's value is the weighted sum.
-    draws : list of int
-        ``uncertainty.seed`` of the tuning draws (keep them apart from the evaluation's seeds).
-    failed : float
-        Value of a draw whose run diverges, fails or lacks a term's metric.
-    """
-
-    terms: dict[str, float] = param({"force_error_rms": 1.0}, "objective units per metric unit", ">= 0")
-    draws: list[int] = param([1000, 1001], "", ">= 0")
-    failed: float = param(1000.0, "objective units", ">= 0")
-
-
-def check_objective(objective: dict | None) -> str | None:
-    """The one-line complaint about an ``objective`` node (None when it is usable)."""
-    if objective is None:
-        return None
-    terms, draws = objective.get("terms") or {}, objective.get("draws") or []
-    if not terms:
-        return "objective.terms: empty; give metric: weight pairs, e.g. {force_error_rms: 1.0}"
-    for name, weight in terms.items():
-        if not isinstance(weight, (int, float)) or not math.isfinite(weight) or weight < 0:
-            return f"objective.terms.{name}={weight}: must be finite, >= 0"
-    if not draws:
-        return "objective.draws: empty; give the uncertainty.seed values of the tuning draws, e.g. [1000, 1001]"
-    return None
 
 
 def draw_value(metrics: dict, objective: dict) -> float:
@@ -88,8 +55,8 @@ def run_objective(data: dict, run_dir: Path) -> float:
         The job's config as plain containers (:func:`fsmc_lab.config.build.plain`), with an ``objective`` node.
     """
     from fsmc_lab.config.build import build
-    from fsmc_lab.store.runs import METRICS_FILE, write_json_atomic
     from fsmc_lab.core.sim import simulate
+    from fsmc_lab.store.runs import METRICS_FILE, write_json_atomic
 
     objective = data["objective"]
     draws = []

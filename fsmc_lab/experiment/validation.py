@@ -16,10 +16,10 @@ import copy
 import re
 import sys
 import time
-from pathlib import Path
 
 #: The config tree (inside the package).
 from fsmc_lab.locations import CONF_DIR  # noqa: E402
+
 #: Config groups with a schema.
 GROUPS = ("robot", "task", "controller", "uncertainty", "sim")
 #: Seconds of validation after which progress is shown.

@@ -61,11 +61,11 @@ def warm_worker(main_pid: int) -> int:
     os.environ[MAIN_PID_ENV] = str(main_pid)
     exit_with_parent()
     from fsmc_lab.core.controllers import make_controller
-    from fsmc_lab.core.warmup import CASES
     from fsmc_lab.core.robots import load_robot
     from fsmc_lab.core.sim import SimConfig, simulate
     from fsmc_lab.core.tasks import make_task
     from fsmc_lab.core.uncertainty import make_uncertainty
+    from fsmc_lab.core.warmup import CASES
 
     controller, task_name = CASES[0]
     task, uncertainty = make_task(task_name, duration=0.005), make_uncertainty("mass30")

@@ -24,7 +24,7 @@ topic, each kernel beside the name of the readable Python it reproduces (the ref
 Importing this package imports numba (≈ 0.2 s), so the simulator imports it only when the fast backend runs.
 The compiled code is cached per CPU in a user cache directory, never in the checkout: ``NUMBA_CACHE_DIR``
 if set, else ``$XDG_CACHE_HOME/fsmc-lab/numba`` (``~/.cache/fsmc-lab/numba``). It is set here, before
-numba is imported. ``fsmc-lab warmup`` (:func:`warmup`) fills it once.
+numba is imported. ``fsmc-lab warmup`` (:func:`fsmc_lab.core.warmup.run_all`) fills it once.
 """
 
 from __future__ import annotations
@@ -97,14 +97,3 @@ def _load_cached_kernels_without_registries() -> None:
 
 
 _load_cached_kernels_without_registries()
-
-
-def warmup() -> list[str]:
-    """Compile (or load from the cache) every kernel with the argument types the simulator passes.
-
-    Runs a short fast-backend simulation per surface kind and sliding-mode law, so the signatures are
-    exactly the loop's. Returns the names of what ran.
-    """
-    from fsmc_lab.core.warmup import run_all
-
-    return run_all()

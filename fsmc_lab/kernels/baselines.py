@@ -19,18 +19,9 @@ integral arithmetic are the reference's, in its order.
 from __future__ import annotations
 
 import numpy as np
-import pinocchio as pin
 from numba import njit
 
-from fsmc_lab.kernels.task_space import (
-    ED,
-    FRAME,
-    CompiledTaskSpace,
-    E,
-    evaluate_pose,
-    evaluate_position,
-    jacobian_transpose_wrench,
-)
+from fsmc_lab.kernels.task_space import ED, FRAME, E, evaluate_pose, evaluate_position, jacobian_transpose_wrench
 
 HYBRID_PI, IMPEDANCE = 0, 1
 #: Rows of the packed law (width max(m, 6)). hybrid_pi: K_p, K_v, S (first m columns); impedance: K, B.
@@ -100,68 +91,3 @@ def baseline_pose(law, ts, jac6, qd, p, rot, x_d, v_d, a_d, frame, rot_d, w_d, f
     """:func:`baseline_position` for a 5- or 6-DOF task vector (ω̇_d is not used: ẍ_d is not read)."""
     evaluate_pose(ts, jac6, np.zeros(6), qd, p, rot, x_d, v_d, a_d, frame, rot_d, w_d, w_d)
     gravity_compensated_torque(law, ts, force, f_d, tau)
-
-
-def pack_baseline(controller) -> np.ndarray:
-    """The gains and settings of a HybridPIController or ImpedanceController in one array (rows above)."""
-    from fsmc_lab.core.controllers.baselines import HybridPIController, ImpedanceController
-
-    if type(controller) not in (HybridPIController, ImpedanceController):
-        raise TypeError(f"no baseline kernel for {type(controller).__name__}")
-    m = controller.m
-    packed = np.zeros((ROWS, max(m, 6)))
-    if type(controller) is HybridPIController:
-        packed[STIFFNESS, :m], packed[DAMPING, :m], packed[SELECTION, :m] = (
-            controller.kp, controller.kv, controller.selection)
-        packed[SETTINGS, :6] = (HYBRID_PI, float(controller.force_axis), controller.kfp, controller.kfi,
-                                controller.kfv, controller.integral_limit)
-        packed[PERIOD, 0] = controller.period
-        packed[STATE, 0] = controller.integral
-    else:
-        packed[STIFFNESS, :m], packed[DAMPING, :m] = controller.k, controller.b
-        packed[SETTINGS, :2] = IMPEDANCE, float(controller.equilibrium == "series")
-    return packed
-
-
-class CompiledBaseline:
-    """The per-sample law of ``hybrid_pi`` or ``impedance`` on the kernels (:meth:`step` has the controller's
-    signature). The controller's ``signals``, ``task.e`` and (hybrid_pi) ``_integral`` are rebound to views of
-    this law's arrays, so the log, ``controller.integral`` and ``reset()`` see the kernel's values."""
-
-    def __init__(self, controller) -> None:
-        from fsmc_lab.core.controllers.baselines import HybridPIController
-
-        self.law = pack_baseline(controller)
-        self.task = CompiledTaskSpace(controller.model)
-        self.model, self.data = controller.model.model, controller.model.data
-        width = len(controller.signals)
-        self.law[SIGNALS, :width] = controller.signals
-        controller.signals = self.law[SIGNALS, :width]
-        if type(controller) is HybridPIController:
-            controller._integral = self.law[STATE, :1]
-        controller.task.e = self.task.e
-        self.step = self._step_pose if self.task.pose else self._step_position
-
-    def _step_position(self, t, q, qd, force, ref) -> np.ndarray:
-        task = self.task
-        jac6 = task.jacobian(q)
-        tau = pin.computeGeneralizedGravity(self.model, self.data, q)
-        baseline_position(self.law, task.state, jac6, qd, task.position, ref.position, ref.velocity,
-                          ref.acceleration, ref.frame, force, ref.force, tau)
-        return tau
-
-    def _step_pose(self, t, q, qd, force, ref) -> np.ndarray:
-        task = self.task
-        jac6 = task.jacobian(q)
-        tau = pin.computeGeneralizedGravity(self.model, self.data, q)
-        baseline_pose(self.law, task.state, jac6, qd, task.position, task.rotation, ref.position, ref.velocity,
-                      ref.acceleration, ref.frame, ref.rotation, ref.angular_velocity, force, ref.force, tau)
-        return tau
-
-
-def compiled_baseline(controller):
-    """The compiled per-sample law of a baseline, or None when it has none (it then runs in Python)."""
-    try:
-        return CompiledBaseline(controller).step
-    except (TypeError, ValueError):
-        return None

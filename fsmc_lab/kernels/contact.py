@@ -18,33 +18,12 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
 from numba import njit
 
 PLANE, ELLIPTIC_CYLINDER = 0, 1
 #: Offsets in a packed surface.
 KIND, STIFFNESS, DAMPING, FRICTION, SMOOTHING, GEOMETRY = 0, 1, 2, 3, 4, 5
 SURFACE_WIDTH = GEOMETRY + 8
-
-
-def pack_surface(contact) -> np.ndarray:
-    """A :class:`fsmc_lab.core.contact.ContactModel` as the float array the kernels read."""
-    from fsmc_lab.core.contact import EllipticCylinder, Plane
-
-    packed = np.zeros(SURFACE_WIDTH)
-    packed[STIFFNESS:GEOMETRY] = (contact.stiffness, contact.damping, contact.friction_coefficient,
-                                  contact.friction_smoothing)
-    surface = contact.surface
-    if isinstance(surface, Plane):
-        packed[KIND] = PLANE
-        packed[GEOMETRY:GEOMETRY + 4] = (*surface.normal, surface._offset)
-    elif isinstance(surface, EllipticCylinder):
-        packed[KIND] = ELLIPTIC_CYLINDER
-        packed[GEOMETRY:] = (surface.center[0], surface.center[1], surface.a, surface.b, surface._cos,
-                             surface._sin, surface.z_range[0], surface.z_range[1])
-    else:
-        raise TypeError(f"no contact kernel for surface {type(surface).__name__}")
-    return packed
 
 
 @njit(cache=True)

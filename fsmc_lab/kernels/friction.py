@@ -12,20 +12,9 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
 from numba import njit
 
 VISCOUS, COULOMB_ODD, COULOMB_EVEN, INV_WIDTH = 0, 1, 2, 3
-
-
-def pack_friction(robot) -> np.ndarray:
-    """The friction coefficients of a :class:`~fsmc_lab.core.robots.robot.Robot` (zeros when not modelled)."""
-    packed = np.zeros((4, robot.n))
-    if robot.friction_modelled:
-        packed[VISCOUS], packed[COULOMB_ODD], packed[COULOMB_EVEN] = (
-            robot._viscous_link, robot._coulomb_odd, robot._coulomb_even)
-        packed[INV_WIDTH] = 1.0 / robot.coulomb_smoothing if robot.coulomb_smoothing > 0.0 else 0.0
-    return packed
 
 
 @njit(cache=True)

@@ -19,20 +19,16 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
 from numba import njit
 
 from fsmc_lab.kernels.task_space import (
     COMMAND,
     ED,
     XDD_D,
-    CompiledTaskSpace,
     E,
     evaluate_pose,
     evaluate_position,
     joint_acceleration,
-    solve_small,  # noqa: F401 - re-exported: the solve of J a = b lived here first
-    task_torque,
 )
 
 SMC, FSMC1, FSMC2 = 0, 1, 2
@@ -135,79 +131,3 @@ def sliding_mode_pose(law, ts, jac6, acc6, qd, p, rot, x_d, v_d, a_d, frame, rot
     evaluate_pose(ts, jac6, acc6, qd, p, rot, x_d, v_d, a_d, frame, rot_d, w_d, wd_d)
     sliding_mode_switching(law, ts)
     joint_acceleration(ts)
-
-
-def pack_sliding_mode(controller) -> np.ndarray:
-    """The gains, law kind and fuzzy tables of a SlidingModeController in one array (rows above).
-    Raises TypeError for a switching law without a kernel."""
-    from fsmc_lab.core.controllers.sliding_mode import FuzzyLaw1, FuzzyLaw2, SaturationLaw
-
-    law, gains, m = controller.law, controller.gains, controller.model.task_dim
-    cores_x, cores_y, table = np.zeros(0), np.zeros(0), np.zeros((0, 0))
-    if isinstance(law, SaturationLaw):
-        kind, d_gain = SMC, 0.0
-    elif isinstance(law, FuzzyLaw1):
-        kind, d_gain = FSMC1, 0.0
-        cores_x, table = law.system.partition.cores, np.asarray(law.system.outputs)[None, :]
-    elif isinstance(law, FuzzyLaw2):
-        kind, d_gain = FSMC2, law.d_gain
-        cores_x, cores_y = law.system.partition_x.cores, law.system.partition_y.cores
-        table = np.asarray(law.system.table)
-    else:
-        raise TypeError(f"no law kernel for {type(law).__name__}")
-    width = max(2 * m, len(cores_x), len(cores_y))
-    packed = np.zeros((TABLE + max(table.shape[0], 1), width))
-    packed[LAM, :m], packed[PHI, :m], packed[K, :m], packed[G, :m] = gains.lam, gains.phi, gains.k, gains.g
-    packed[SETTINGS, :4] = kind, d_gain, len(cores_x), len(cores_y)
-    packed[CORES_X, :len(cores_x)], packed[CORES_Y, :len(cores_y)] = cores_x, cores_y
-    packed[TABLE:TABLE + table.shape[0], :table.shape[1]] = table
-    return packed
-
-
-class CompiledSlidingMode:
-    """The per-sample law of a :class:`~fsmc_lab.core.controllers.sliding_mode.SlidingModeController` on the kernels.
-
-    :meth:`step` has the controller's signature. The controller's ``signals`` and ``task.e`` are rebound to
-    views of this law's arrays, so the log reads them as it reads the Python law's.
-    """
-
-    def __init__(self, controller) -> None:
-        self.law = pack_sliding_mode(controller)
-        self.task = CompiledTaskSpace(controller.model)
-        m = self.task.m
-        controller.signals = self.law[SIGNALS, :2 * m]  # s_0..s_m−1, switch_0..switch_m−1 (a view)
-        controller.task.e = self.task.e
-        self.step = self._step_pose if self.task.pose else self._step_position
-
-    def _step_position(self, t, q, qd, force, ref) -> np.ndarray:
-        task = self.task
-        jac6, acc6 = task.kinematics(q, qd)
-        sliding_mode_position(self.law, task.state, jac6, acc6, qd, task.position, ref.position, ref.velocity,
-                              ref.acceleration, ref.frame)
-        tau = task.inverse_dynamics(q, qd)
-        task_torque(tau, task.state, force)
-        return tau
-
-    def _step_pose(self, t, q, qd, force, ref) -> np.ndarray:
-        task = self.task
-        jac6, acc6 = task.kinematics(q, qd)
-        sliding_mode_pose(self.law, task.state, jac6, acc6, qd, task.position, task.rotation, ref.position,
-                          ref.velocity, ref.acceleration, ref.frame, ref.rotation, ref.angular_velocity,
-                          ref.angular_acceleration)
-        tau = task.inverse_dynamics(q, qd)
-        task_torque(tau, task.state, force)
-        return tau
-
-
-def compiled_law(controller):
-    """The compiled per-sample law of ``controller``, or None when it has no kernel (it then runs in Python):
-    a subclass of SlidingModeController, a switching law other than smc/fsmc1/fsmc2, or a robot whose task
-    Jacobian is not square with task_dim 3, 5 or 6."""
-    from fsmc_lab.core.controllers.sliding_mode import SlidingModeController
-
-    if type(controller) is not SlidingModeController:
-        return None
-    try:
-        return CompiledSlidingMode(controller).step
-    except (TypeError, ValueError):
-        return None

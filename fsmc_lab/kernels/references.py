@@ -32,7 +32,6 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
 from numba import njit
 from numba.core import types
 from numba.extending import intrinsic
@@ -42,55 +41,6 @@ FRAME, POSITION, VELOCITY, ACCELERATION, SURFACE_POINT, SETTINGS = 0, 9, 12, 15,
 TWO_PI = 2.0 * math.pi
 
 # ---------------------------------------------------------------------------------------------------- packing
-
-
-class PackedReference:
-    """A :class:`fsmc_lab.core.tasks.base.Reference`'s arrays as views of one float array, with the task's settings.
-
-    Parameters
-    ----------
-    settings : (n,) float array
-        What the task's kernel reads after the reference block (copied into each work array).
-    """
-
-    def __init__(self, settings: np.ndarray) -> None:
-        self.settings = np.asarray(settings, dtype=float)
-        self.work = np.zeros(0)
-        self._views: tuple = ()
-
-    def work_for(self, ref) -> np.ndarray:
-        """The work array whose views are ``ref``'s arrays (binding ``ref`` first if it is not yet)."""
-        views = self._views
-        if views and ref.frame is views[0] and ref.position is views[1] and ref.velocity is views[2] \
-                and ref.acceleration is views[3] and ref.surface_point is views[4]:
-            return self.work
-        return self.bind(ref)
-
-    def bind(self, ref) -> np.ndarray:
-        """A new work array holding ``ref``'s current values; ``ref``'s arrays become views of it."""
-        work = np.zeros(SETTINGS + len(self.settings))
-        work[FRAME:POSITION] = np.asarray(ref.frame, dtype=float).reshape(-1)
-        for offset, name in ((POSITION, "position"), (VELOCITY, "velocity"), (ACCELERATION, "acceleration"),
-                             (SURFACE_POINT, "surface_point")):
-            work[offset:offset + 3] = getattr(ref, name)
-        work[SETTINGS:] = self.settings
-        ref.frame = work[FRAME:POSITION].reshape(3, 3)
-        ref.position, ref.velocity = work[POSITION:VELOCITY], work[VELOCITY:ACCELERATION]
-        ref.acceleration, ref.surface_point = work[ACCELERATION:SURFACE_POINT], work[SURFACE_POINT:SETTINGS]
-        self.work = work
-        self._views = (ref.frame, ref.position, ref.velocity, ref.acceleration, ref.surface_point)
-        return work
-
-
-def time_reference(kernel, settings: np.ndarray):
-    """``update_reference(ref, t, tool_position=None, measured_force=None)`` of a task whose reference depends
-    on t only, by ``kernel(work, t, k̂_e) -> (f_d, ḟ_d, lap, phase)``."""
-    packed = PackedReference(settings)
-
-    def update_reference(ref, t, tool_position=None, measured_force=None) -> None:
-        ref.force, ref.force_rate, ref.lap, ref.phase = kernel(packed.work_for(ref), t, ref.ke_nominal)
-
-    return update_reference
 
 
 # ---------------------------------------------------------------------------------------------------- arithmetic
@@ -179,13 +129,6 @@ def implicit_force_target(ref, point, velocity, acceleration, n1, depth, rate, a
  PLANE_CENTER_Y, PLANE_CENTER_Z, PLANE_RADIUS, PLANE_DURATION, PLANE_DURATION_SQUARED) = range(11)
 
 
-def pack_plane(task) -> np.ndarray:
-    """Settings of :func:`plane_reference` from a :class:`fsmc_lab.core.tasks.plane.PlaneTask`."""
-    return np.array([task.force_peak, task.force_rise, task.force_release_start, task.force_release,
-                     task.force_rise**2, task.force_release**2, task.center[0], task.center[1], task.radius,
-                     task.duration, task.duration**2], dtype=float)
-
-
 @njit(cache=True)
 def force_ramp_hold_release(t, peak, rise, release_start, release, rise_squared, release_squared):
     """f_d, ḟ_d, f̈_d: 0 → peak over [0, rise], hold, → 0 over [release_start, +release]
@@ -232,12 +175,6 @@ def plane_reference(work, t, ke_nominal):
 #: Settings of :func:`circle_reference`.
 (CIRCLE_RAMP, CIRCLE_RAMP_TIME, CIRCLE_PERIOD, CIRCLE_RADIUS, CIRCLE_CENTER, CIRCLE_FORCE_FINAL,
  CIRCLE_FORCE_TIME_CONSTANT) = 0, 1, 2, 3, 4, 7, 8
-
-
-def pack_circle(task) -> np.ndarray:
-    """Settings of :func:`circle_reference` from a :class:`fsmc_lab.core.tasks.circle.CircleTask`."""
-    return np.array([task.speed_profile == "ramp", task.ramp_time, task.period, task.radius, *task.center,
-                     task.force_final, task.force_time_constant], dtype=float)
 
 
 @njit(cache=True)
@@ -296,12 +233,6 @@ def circle_reference(work, t, ke_nominal):
  TILTED_FORCE) = 0, 1, 2, 3, 4, 7, 10, 13, 16
 
 
-def pack_tilted_plane(task) -> np.ndarray:
-    """Settings of :func:`tilted_plane_reference` from a :class:`fsmc_lab.core.tasks.tilted_plane.TiltedPlaneTask`."""
-    return np.array([task.circle_start, task.circle_ramp, task.omega, task.radius, *task.center_point,
-                     *task.frame[:, 1], *task.frame[:, 2], *task.normal, task.force], dtype=float)
-
-
 @njit(cache=True)
 def tilted_plane_angle(p, t):
     """φ, φ̇, φ̈ of J's circle: 0 until ``circle_start``, then the cycloidal speed ramp to ω over T_r, then
@@ -356,30 +287,6 @@ SCRATCH = CONTOUR + 2 * SERIES_WIDTH
 ELLIPSE_SETTINGS_WIDTH = SCRATCH + 3 * MAX_HARMONICS
 #: Columns of the recorded contact points: t, x_s (3), unwrapped polar angle φ about the nominal centre.
 RECORD_T, RECORD_X, RECORD_PHI, RECORD_WIDTH = 0, 1, 4, 5
-
-
-def pack_ellipse(task) -> np.ndarray:
-    """Settings of :func:`ellipse_reference` from an :class:`fsmc_lab.core.tasks.ellipse.EllipseTask` (the contour
-    part left empty: :func:`pack_contour` fills it per lap)."""
-    settings = np.zeros(ELLIPSE_SETTINGS_WIDTH)
-    settings[:CONTOUR_KIND] = (task.omega, task.z0, task.height_amplitude, task.force_final, task.force_step,
-                               task.force_time_constant, task.force_threshold, *task.nominal_center)
-    return settings
-
-
-def pack_contour(work: np.ndarray, contour) -> None:
-    """Write a lap's virtual contour (:class:`~fsmc_lab.core.tasks.ellipse.PolarContour` or
-    :class:`~fsmc_lab.core.tasks.ellipse.PhaseContour` about the nominal centre) into a work array."""
-    settings = work[SETTINGS:]
-    series = [contour.radius] if hasattr(contour, "radius") else [contour.x, contour.y]
-    harmonics = series[0].harmonics
-    if any(s.harmonics != harmonics for s in series) or harmonics > MAX_HARMONICS:
-        raise ValueError(f"no ellipse reference kernel for a contour with {harmonics} harmonics")
-    settings[CONTOUR_KIND] = POLAR if len(series) == 1 else PHASE
-    settings[CONTOUR_HARMONICS] = harmonics
-    for k, s in enumerate(series):
-        start = CONTOUR + k * SERIES_WIDTH
-        settings[start:start + len(s.coefficients)] = s.coefficients
 
 
 @njit(cache=True)

@@ -33,10 +33,9 @@ from __future__ import annotations
 import math
 
 import numpy as np
-import pinocchio as pin
 from numba import njit
 
-from fsmc_lab.kernels.friction import joint_friction, pack_friction
+from fsmc_lab.kernels.friction import joint_friction
 
 #: Rows of the packed task-space state ``ts`` (width n = m; FRAME uses the first three columns).
 E, ED, XDD_D = 0, 1, 2  # error, its rate, desired acceleration (task coordinates)
@@ -282,64 +281,3 @@ def jacobian_transpose_wrench(ts, wrench, out):
         for r in range(m):
             acc += ts[JAC + r, j] * world[r]
         out[j] += acc
-
-
-class CompiledTaskSpace:
-    """Pinocchio's side of the task-space kernels for one nominal model (a
-    :class:`~fsmc_lab.core.robots.robot.Robot`, n = m ∈ {3, 5, 6}): the packed state ``state`` (rows of this
-    module), views of the tool pose that Pinocchio rewrites in place, and the per-sample calls.
-
-    ``e``, ``ed``, ``xdd_d`` and ``command`` are views of rows of ``state`` (what the log reads as
-    ``controller.task.e``). Raises ValueError for a robot whose task Jacobian is not square or whose task
-    dimension is not 3, 5 or 6.
-    """
-
-    def __init__(self, robot) -> None:
-        m, n = robot.task_dim, robot.n
-        if m not in TASK_DIMS or n != m:
-            raise ValueError(f"no task-space kernel for task_dim={m} with {n} joints")
-        self.m, self.n, self.pose = m, n, m != 3
-        self.model, self.data, self.frame = robot.model, robot.data, robot.tool_frame
-        self.state = np.zeros((state_rows(m), n))
-        self.state[FRICTION:FRICTION + 4] = pack_friction(robot)
-        self.e, self.ed, self.xdd_d = self.state[E], self.state[ED], self.state[XDD_D]
-        self.command, self.joint_acc = self.state[COMMAND], self.state[JOINT_ACC]
-        self._zeros = np.zeros(robot.model.nv)
-        # Views into data.oMf: Pinocchio writes the tool pose there at every computeFrameJacobian.
-        pin.computeFrameJacobian(self.model, self.data, np.zeros(robot.model.nq), self.frame, pin.LOCAL_WORLD_ALIGNED)
-        placement = self.data.oMf[self.frame]
-        self.position, self.rotation = placement.translation, placement.rotation
-
-    def kinematics(self, q, qd):
-        """(J6, [J̇q̇]_6) at (q, q̇): the 6×n world-aligned frame Jacobian and the frame's classical
-        acceleration at q̈ = 0 (linear, angular); ``position`` and ``rotation`` then hold the tool pose."""
-        model, data, frame = self.model, self.data, self.frame
-        pin.forwardKinematics(model, data, q, qd, self._zeros)
-        jac6 = pin.computeFrameJacobian(model, data, q, frame, pin.LOCAL_WORLD_ALIGNED)
-        return jac6, pin.getFrameClassicalAcceleration(model, data, frame, pin.LOCAL_WORLD_ALIGNED).vector
-
-    def jacobian(self, q):
-        """J6 alone (no velocities: for laws that need neither J̇q̇ nor the model's dynamics)."""
-        return pin.computeFrameJacobian(self.model, self.data, q, self.frame, pin.LOCAL_WORLD_ALIGNED)
-
-    def evaluate(self, q, qd, ref) -> None:
-        """TaskSpaceModel.evaluate in one kernel call (laws that fuse their own arithmetic call
-        :func:`evaluate_position` / :func:`evaluate_pose` inside their kernel instead)."""
-        jac6, acc6 = self.kinematics(q, qd)
-        if self.pose:
-            evaluate_pose(self.state, jac6, acc6, qd, self.position, self.rotation, ref.position, ref.velocity,
-                          ref.acceleration, ref.frame, ref.rotation, ref.angular_velocity, ref.angular_acceleration)
-        else:
-            evaluate_position(self.state, jac6, acc6, qd, self.position, ref.position, ref.velocity,
-                              ref.acceleration, ref.frame)
-
-    def inverse_dynamics(self, q, qd) -> np.ndarray:
-        """rnea(q, q̇, ``joint_acc``) of the nominal model (a new array)."""
-        return pin.rnea(self.model, self.data, q, qd, self.joint_acc)
-
-    def torque(self, q, qd, force) -> np.ndarray:
-        """TaskSpaceModel.torque of the command in ``command`` (after :meth:`evaluate`): solve, rnea, τ̂_f, J_pᵀf."""
-        joint_acceleration(self.state)
-        tau = self.inverse_dynamics(q, qd)
-        task_torque(tau, self.state, force)
-        return tau

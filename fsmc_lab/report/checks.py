@@ -32,8 +32,8 @@ import numpy as np
 import pandas as pd
 import yaml
 
-from fsmc_lab.report.registry import BY_CONSTRUCTION, DEVIATION, NOT_REPRODUCED, NOT_STUDIED, REPRODUCED, VERDICTS
 from fsmc_lab.report.common import DASH, format_number, md_table
+from fsmc_lab.report.registry import BY_CONSTRUCTION, DEVIATION, NOT_REPRODUCED, NOT_STUDIED, REPRODUCED, VERDICTS
 
 OPS = {"<": operator.lt, "<=": operator.le, ">": operator.gt, ">=": operator.ge}
 STATS = {"median": np.median, "min": np.min, "max": np.max, "mean": np.mean}

@@ -16,9 +16,9 @@ from pathlib import Path
 import pandas as pd
 import yaml
 
+from fsmc_lab.report.common import BOOKKEEPING, GROUP_KEYS, varying_keys
 from fsmc_lab.store.catalog import PROVENANCE_COLUMNS, provenance_row
 from fsmc_lab.store.catalog import find_run_dirs as catalog_find_run_dirs
-from fsmc_lab.report.common import BOOKKEEPING, GROUP_KEYS, varying_keys
 
 
 def find_run_dirs(paths) -> list[Path]:

@@ -18,9 +18,9 @@ import sys
 from collections.abc import Callable
 from pathlib import Path
 
-from fsmc_lab.report.registry import REPORTS_DIR, VERDICTS, load_registry
 from fsmc_lab.report import load_runs, write_report
 from fsmc_lab.report.checks import claims_table, evaluate_rows, verdict_summary
+from fsmc_lab.report.registry import REPORTS_DIR, VERDICTS, load_registry
 from fsmc_lab.store.runs import PROJECT_ROOT
 
 __all__ = ["index_section", "load_registry", "reproduce_papers", "run_experiment", "run_experiments",

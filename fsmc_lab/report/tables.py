@@ -11,7 +11,6 @@ from collections.abc import Mapping
 import numpy as np
 import pandas as pd
 
-from fsmc_lab.report.registry import find_paper
 from fsmc_lab.report.common import (
     DASH,
     STATUSES,
@@ -30,6 +29,7 @@ from fsmc_lab.report.common import (
     varying_keys,
     where_runs,
 )
+from fsmc_lab.report.registry import find_paper
 
 
 def aggregate_cell(values, factor: float = 1.0) -> str:

@@ -13,7 +13,6 @@ from pathlib import Path
 
 import pandas as pd
 
-from fsmc_lab.report.registry import find_paper, load_registry
 from fsmc_lab.report.checks import evaluate_rows, fill_template
 from fsmc_lab.report.common import STATUSES, cell_keys, configuration_keys, is_seed_key, varying_keys
 from fsmc_lab.report.contours import contour_laps_plot, contour_plot
@@ -28,6 +27,7 @@ from fsmc_lab.report.plots import (
     signal_plots,
     trace_plots,
 )
+from fsmc_lab.report.registry import find_paper, load_registry
 from fsmc_lab.report.sections import (
     claims_section,
     failures_section,

@@ -105,11 +105,11 @@ class AdaptiveFuzzyContourController:
         self.signal_names = ("e_p_norm", *(f"s_hf_{j}" for j in axes), *(f"fs_{j}" for j in axes),
                              *(f"theta_norm_{j}" for j in axes), "zoh_axis", "zoh_figure")
         self.signals = np.zeros(len(self.signal_names))
-        self._force = np.zeros(m)
-        self._s = np.zeros(m)
-        self._x_c = np.zeros(m)
-        self._s_c = np.zeros(m)
-        self._theta_stride = max(1, int(round(0.01 / self.control_period)))  # ‖Θ‖ logged every 10 ms
+        self.task_force = np.zeros(m)
+        self.s = np.zeros(m)
+        self.x_c = np.zeros(m)
+        self.s_c = np.zeros(m)
+        self.theta_stride = max(1, int(round(0.01 / self.control_period)))  # ‖Θ‖ logged every 10 ms
         if slope_bound not in ("coupled", "axis", "none") or not 0 < slope_bound_fraction <= 1:
             raise ValueError(f"controller.slope_bound must be coupled, axis or none (got {slope_bound!r}) and "
                              f"controller.slope_bound_fraction in (0, 1] (got {slope_bound_fraction})")
@@ -123,11 +123,11 @@ class AdaptiveFuzzyContourController:
             self.compensator.reset()
             self.compensator.set_slope_bounds(None)  # set from the pose every 10 ms (slope_bound: coupled or axis)
         self.signals[:] = 0.0
-        self._steps = 0
+        self.sample_count = 0
 
     def compiled_step(self):
         """This law on the kernels (:mod:`fsmc_lab.kernels.adaptive`, same signature as :meth:`step`), or None."""
-        from fsmc_lab.kernels.adaptive import compiled_adaptive_law
+        from fsmc_lab.core.controllers.adaptive_compiled import compiled_adaptive_law
 
         return compiled_adaptive_law(self)
 
@@ -180,22 +180,22 @@ class AdaptiveFuzzyContourController:
         task.evaluate(q, qd, ref)
         m = self.m
         e, ed = task.e, task.ed  # project signs (x − x_d), task frame
-        s = self._s
+        s = self.s
         np.multiply(self.lam, e, out=s)
         s += ed
         s *= -1.0  # HF: s = ė + Λe with e = x_d − x
-        f = self._force
+        f = self.task_force
         np.multiply(self.k, s, out=f)
         f[0] += ref.force
         if self.stiffness_damping:
             f[0] += ref.ke_nominal / self.lam[0] * (-ed[0])
         comp = self.compensator
-        stride = self._steps % self._theta_stride == 0
+        stride = self.sample_count % self.theta_stride == 0
         inertia = self._sampling_inertia(q, qd, ref.frame) if stride else None  # for the bounds and the figure
         if comp is not None and self.slope_bound != "none" and stride:
             comp.set_slope_bounds(self._slope_bounds(inertia, ref))
         if comp is not None:
-            frame, x_c, s_c = ref.frame, self._x_c, self._s_c
+            frame, x_c, s_c = ref.frame, self.x_c, self.s_c
             rotate = self.world and m == 6  # 6 DOF: rotation-vector axes are in the task frame too
             if self.world:
                 x_c[:3] = task.position - self.origin
@@ -222,9 +222,9 @@ class AdaptiveFuzzyContourController:
         if comp is not None:
             sig[1 + m:1 + 2 * m] = comp.output
         if stride:
-            self._log_sampling(comp.s_slopes(self._x_c, self._s_c) if comp is not None else np.zeros(m), inertia,
+            self._log_sampling(comp.s_slopes(self.x_c, self.s_c) if comp is not None else np.zeros(m), inertia,
                                ref)
-        self._steps += 1
+        self.sample_count += 1
         return tau
 
     def metrics(self, series: dict) -> dict:

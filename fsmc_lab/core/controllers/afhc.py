@@ -154,11 +154,11 @@ class AdaptiveFuzzyHybridController:
                              *(f"fs_{j}" for j in axes), *(f"theta_norm_{j}" for j in axes), "zoh_axis",
                              "zoh_figure")
         self.signals = np.zeros(len(self.signal_names))
-        self._force = np.zeros(m)
-        self._s = np.zeros(m)
-        self._x_c = np.zeros(m)
+        self.task_force = np.zeros(m)
+        self.s = np.zeros(m)
+        self.x_c = np.zeros(m)
         # ‖Θ‖ and the sampling diagnostic are refreshed every 10 ms (held in between)
-        self._theta_stride = max(1, int(round(0.01 / self.control_period)))
+        self.theta_stride = max(1, int(round(0.01 / self.control_period)))
         self._frame6 = np.eye(m)
         self.reset()
 
@@ -170,15 +170,15 @@ class AdaptiveFuzzyHybridController:
         self.ke_hat = self.ke_initial  # None until the first step reads the task's nominal value
         self.xi_hat = self.xi_initial
         self.signals[:] = 0.0
-        self._steps = 0
+        self.sample_count = 0
 
     def compiled_step(self):
         """This law on the kernels (:mod:`fsmc_lab.kernels.adaptive`, same signature as :meth:`step`), or None."""
-        from fsmc_lab.kernels.adaptive import compiled_adaptive_law
+        from fsmc_lab.core.controllers.adaptive_compiled import compiled_adaptive_law
 
         return compiled_adaptive_law(self)
 
-    def _start_estimates(self, ref) -> None:
+    def start_estimates(self, ref) -> None:
         """k̂_e(0) = the task's nominal stiffness (at least σ) when ``ke_initial`` is None."""
         if self.ke_hat is None:
             self.ke_hat = max(float(ref.ke_nominal), self.ke_min)
@@ -186,7 +186,7 @@ class AdaptiveFuzzyHybridController:
     def step(self, t, q, qd, force, ref) -> np.ndarray:
         task = self.task
         task.evaluate(q, qd, ref)
-        self._start_estimates(ref)
+        self.start_estimates(ref)
         ke_hat, xi_hat = self.ke_hat, self.xi_hat
         frame = ref.frame
         n1 = frame[:, 0]
@@ -215,23 +215,23 @@ class AdaptiveFuzzyHybridController:
         e, ed = task.e, task.ed
         e[0] = x_c1 - xd1
         ed[0] = xd_c1 - xd1_rate
-        lam, k, s = self.lam, self.k, self._s
+        lam, k, s = self.lam, self.k, self.s
         np.multiply(lam, e, out=s)
         s += ed
         s *= -1.0
-        f = self._force
+        f = self.task_force
         np.multiply(k, s, out=f)
         f[0] += f_d
         if self.stiffness_damping:
             f[0] += ke_hat / lam[0] * (-ed[0])
 
         comp = self.compensator
-        stride = self._steps % self._theta_stride == 0
+        stride = self.sample_count % self.theta_stride == 0
         inertia = self._sampling_inertia(q, qd, frame) if stride else None  # for the bounds and the figure
         if comp is not None and self.slope_bound != "none" and stride:
             comp.set_slope_bounds(self._slope_bounds(inertia, ref))
         if comp is not None:
-            x_c = self._x_c
+            x_c = self.x_c
             x_c[0] = x_c1
             x_c[1] = float(frame[:, 1] @ offset)
             x_c[2] = float(frame[:, 2] @ offset)
@@ -253,8 +253,8 @@ class AdaptiveFuzzyHybridController:
         if comp is not None:
             sig[4 + m:4 + 2 * m] = comp.output
         if stride:
-            self._log_sampling(comp.s_slopes(self._x_c, s) if comp is not None else np.zeros(m), inertia, ref)
-        self._steps += 1
+            self._log_sampling(comp.s_slopes(self.x_c, s) if comp is not None else np.zeros(m), inertia, ref)
+        self.sample_count += 1
         return tau
 
     def _slope_bounds(self, inertia, ref) -> np.ndarray:

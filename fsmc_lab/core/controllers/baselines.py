@@ -89,7 +89,9 @@ class _GravityCompensatedTaskLaw:
 
     def compiled_step(self):
         """This law on the kernels (:mod:`fsmc_lab.kernels.baselines`, same signature as ``step``), or None."""
-        from fsmc_lab.kernels.baselines import compiled_baseline
+        if type(self) not in (HybridPIController, ImpedanceController):  # a subclass's law is not the kernel's
+            return None
+        from fsmc_lab.core.controllers.baselines_compiled import compiled_baseline
 
         return compiled_baseline(self)
 
@@ -140,16 +142,16 @@ class HybridPIController(_GravityCompensatedTaskLaw):
         self.signal_names = ("force_integral", "force_command")
         self.signals = np.zeros(2)
         # The state K_fi ∫(f_d − f_m) dt, N: an array so that the compiled law (compiled_step) steps it in place.
-        self._integral = np.zeros(1)
+        self.integral_state = np.zeros(1)
 
     @property
     def integral(self) -> float:
         """K_fi ∫(f_d − f_m) dt, N (clamped to ±integral_limit)."""
-        return float(self._integral[0])
+        return float(self.integral_state[0])
 
     @integral.setter
     def integral(self, value: float) -> None:
-        self._integral[0] = value
+        self.integral_state[0] = value
 
     def reset(self) -> None:
         self.integral = 0.0

@@ -401,7 +401,9 @@ class FsmhicController:
     # ------------------------------------------------------------------ the law
     def compiled_step(self):
         """This law on the kernels (:mod:`fsmc_lab.kernels.fsmhic`, same signature as :meth:`step`), or None."""
-        from fsmc_lab.kernels.fsmhic import compiled_law
+        if type(self) is not FsmhicController:  # a subclass's law is not the kernel's
+            return None
+        from fsmc_lab.core.controllers.fsmhic_compiled import compiled_law
 
         return compiled_law(self)
 

@@ -206,7 +206,9 @@ class SlidingModeController:
 
     def compiled_step(self):
         """This law on the kernels (:mod:`fsmc_lab.kernels.laws`, same signature as :meth:`step`), or None."""
-        from fsmc_lab.kernels.laws import compiled_law
+        if type(self) is not SlidingModeController:  # a subclass's law is not the kernel's
+            return None
+        from fsmc_lab.core.controllers.sliding_mode_compiled import compiled_law
 
         return compiled_law(self)
 

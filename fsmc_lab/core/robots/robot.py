@@ -98,15 +98,15 @@ class Robot:
         self.friction_modelled = friction_modelled
         links = spec.links[: self.n]
         self._gear_abs = np.array([abs(link.gear_ratio) for link in links])
-        self._viscous_link = np.array([link.viscous for link in links]) * self._gear_abs**2
+        self.viscous_link = np.array([link.viscous for link in links]) * self._gear_abs**2
         coulomb_pos = np.array([link.coulomb_pos for link in links]) * self._gear_abs
         coulomb_neg = np.array([link.coulomb_neg for link in links]) * self._gear_abs
         # Tc(σ) = Tc+ σ for σ > 0 and −Tc− σ for σ < 0 equals a σ + b |σ| (one branch-free expression).
-        self._coulomb_odd = 0.5 * (coulomb_pos - coulomb_neg)
-        self._coulomb_even = 0.5 * (coulomb_pos + coulomb_neg)
+        self.coulomb_odd = 0.5 * (coulomb_pos - coulomb_neg)
+        self.coulomb_even = 0.5 * (coulomb_pos + coulomb_neg)
         self.coulomb_smoothing = float(spec.coulomb_smoothing)
-        self._friction_coefficients = (self._viscous_link.tolist(), self._coulomb_odd.tolist(),
-                                       self._coulomb_even.tolist())
+        self._friction_coefficients = (self.viscous_link.tolist(), self.coulomb_odd.tolist(),
+                                       self.coulomb_even.tolist())
         self.q_lower = self.model.lowerPositionLimit.copy()
         self.q_upper = self.model.upperPositionLimit.copy()
         self.tool_frame = self._add_tool_frame()

@@ -218,7 +218,8 @@ class CircleTask:
     def compiled_update_reference(self):
         """:meth:`update_reference` by the kernel :func:`fsmc_lab.kernels.references.circle_reference`
         (fast backend)."""
-        from fsmc_lab.kernels.references import circle_reference, pack_circle, time_reference
+        from fsmc_lab.core.tasks.references_compiled import pack_circle, time_reference
+        from fsmc_lab.kernels.references import circle_reference
 
         return time_reference(circle_reference, pack_circle(self))
 

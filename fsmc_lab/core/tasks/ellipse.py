@@ -490,7 +490,8 @@ class EllipseTask:
         """:meth:`update_reference` by the kernel :func:`fsmc_lab.kernels.references.ellipse_reference` (fast
         backend): same arguments, same state (lap, contours, recorded points). A call without a measurement
         runs the Python; the fit of the next lap's contour stays in Python (once per lap)."""
-        from fsmc_lab.kernels.references import PackedReference, ellipse_reference, pack_contour, pack_ellipse
+        from fsmc_lab.core.tasks.references_compiled import PackedReference, pack_contour, pack_ellipse
+        from fsmc_lab.kernels.references import ellipse_reference
 
         packed, python_update = PackedReference(pack_ellipse(self)), self.update_reference
         packed_contour = [None, None]  # (work array, contour) last written into it
@@ -597,7 +598,7 @@ class EllipseTask:
         s = self.surface
         u, v = s.a * np.cos(t), s.b * np.sin(t)
         height = self.z0 + self.height_amplitude if z is None else z
-        return np.column_stack((s.center[0] + s._cos * u - s._sin * v, s.center[1] + s._sin * u + s._cos * v,
+        return np.column_stack((s.center[0] + s.cos_angle * u - s.sin_angle * v, s.center[1] + s.sin_angle * u + s.cos_angle * v,
                                 np.full(n + 1, height)))
 
     def contour_path(self, lap: int, n: int = PLOT_POINTS) -> np.ndarray:

@@ -127,7 +127,8 @@ class PlaneTask:
     def compiled_update_reference(self):
         """:meth:`update_reference` by the kernel :func:`fsmc_lab.kernels.references.plane_reference`
         (fast backend)."""
-        from fsmc_lab.kernels.references import pack_plane, plane_reference, time_reference
+        from fsmc_lab.core.tasks.references_compiled import pack_plane, time_reference
+        from fsmc_lab.kernels.references import plane_reference
 
         return time_reference(plane_reference, pack_plane(self))
 

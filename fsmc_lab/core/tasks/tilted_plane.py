@@ -237,7 +237,8 @@ class TiltedPlaneTask:
     def compiled_update_reference(self):
         """:meth:`update_reference` by the kernel :func:`fsmc_lab.kernels.references.tilted_plane_reference`
         (fast backend)."""
-        from fsmc_lab.kernels.references import pack_tilted_plane, tilted_plane_reference, time_reference
+        from fsmc_lab.core.tasks.references_compiled import pack_tilted_plane, time_reference
+        from fsmc_lab.kernels.references import tilted_plane_reference
 
         return time_reference(tilted_plane_reference, pack_tilted_plane(self))
 

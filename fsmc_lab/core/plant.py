@@ -1,0 +1,151 @@
+"""The plant on the kernels (:mod:`fsmc_lab.kernels.plant`): the robot's friction and the contact surface packed into
+the arrays the kernels read, and :class:`FastPlant`, the RK4 step of :class:`fsmc_lab.core.sim.Plant` around
+``pinocchio.aba``."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from fsmc_lab.kernels.friction import (
+    COULOMB_EVEN,
+    COULOMB_ODD,
+    INV_WIDTH,
+    VISCOUS,
+)
+
+
+def pack_friction(robot) -> np.ndarray:
+    """The friction coefficients of a :class:`~fsmc_lab.core.robots.robot.Robot` (zeros when not modelled)."""
+    packed = np.zeros((4, robot.n))
+    if robot.friction_modelled:
+        packed[VISCOUS], packed[COULOMB_ODD], packed[COULOMB_EVEN] = (
+            robot.viscous_link, robot.coulomb_odd, robot.coulomb_even)
+        packed[INV_WIDTH] = 1.0 / robot.coulomb_smoothing if robot.coulomb_smoothing > 0.0 else 0.0
+    return packed
+from fsmc_lab.kernels.contact import (
+    ELLIPTIC_CYLINDER,
+    GEOMETRY,
+    KIND,
+    PLANE,
+    STIFFNESS,
+    SURFACE_WIDTH,
+)
+
+
+def pack_surface(contact) -> np.ndarray:
+    """A :class:`fsmc_lab.core.contact.ContactModel` as the float array the kernels read."""
+    from fsmc_lab.core.contact import EllipticCylinder, Plane
+
+    packed = np.zeros(SURFACE_WIDTH)
+    packed[STIFFNESS:GEOMETRY] = (contact.stiffness, contact.damping, contact.friction_coefficient,
+                                  contact.friction_smoothing)
+    surface = contact.surface
+    if isinstance(surface, Plane):
+        packed[KIND] = PLANE
+        packed[GEOMETRY:GEOMETRY + 4] = (*surface.normal, surface.offset)
+    elif isinstance(surface, EllipticCylinder):
+        packed[KIND] = ELLIPTIC_CYLINDER
+        packed[GEOMETRY:] = (surface.center[0], surface.center[1], surface.a, surface.b, surface.cos_angle,
+                             surface.sin_angle, surface.z_range[0], surface.z_range[1])
+    else:
+        raise TypeError(f"no contact kernel for surface {type(surface).__name__}")
+    return packed
+import pinocchio as pin
+
+from fsmc_lab.kernels.plant import (
+    DEPTH,
+    DISTURBANCE,
+    F_N,
+    FORCE,
+    HAS_DISTURBANCE,
+    Q_STAGE,
+    QD,
+    QD_STAGE,
+    ROWS,
+    SCALARS,
+    TOTAL,
+    Q,
+    contact_torque_sum,
+    held_torque_sum,
+    rk4_stage,
+    stage_contact,
+)
+
+
+class FastPlant:
+    """:class:`fsmc_lab.core.sim.Plant` on the kernels: the same interface for a control sample
+    (:meth:`contact`, ``position``, ``force``, ``normal_force``, ``depth``) and one RK4 step per
+    :meth:`advance`. The state lives in the work array: ``q`` and ``qd`` are views, updated in place.
+    """
+
+    def __init__(self, robot, contact, uncertainty) -> None:
+        self.robot, self.uncertainty = robot, uncertainty
+        self.model, self.data, self.frame = robot.model, robot.data, robot.tool_frame
+        self.n = robot.n
+        if self.n < 3:
+            raise ValueError("the fast plant needs at least 3 joints")
+        self.surface = pack_surface(contact)
+        self.friction = pack_friction(robot)
+        self.work = np.zeros((ROWS, self.n))
+        self.has_disturbance = uncertainty.disturbance_amplitude != 0.0
+        self.work[SCALARS, HAS_DISTURBANCE] = float(self.has_disturbance)
+        w = self.work
+        self.q, self.qd = w[Q], w[QD]
+        self._q_stage, self._qd_stage, self._total = w[Q_STAGE], w[QD_STAGE], w[TOTAL]
+        # A view into data.oMf: Pinocchio writes the tool point there at every computeFrameJacobian.
+        pin.computeFrameJacobian(self.model, self.data, np.zeros(robot.model.nq), self.frame,
+                                 pin.LOCAL_WORLD_ALIGNED)
+        self._position = self.data.oMf[self.frame].translation
+        self._jac = None
+
+    def set_state(self, q: np.ndarray, qd: np.ndarray) -> None:
+        self.work[Q], self.work[QD] = q, qd
+        self.work[Q_STAGE], self.work[QD_STAGE] = q, qd
+
+    def contact(self, q=None, qd=None) -> None:
+        """Tool point, Jacobian and contact force at the current state (``q``/``qd`` are the plant's own views;
+        the arguments are accepted for :class:`~fsmc_lab.core.sim.Plant`'s interface)."""
+        self._jac = pin.computeFrameJacobian(self.model, self.data, self._q_stage, self.frame,
+                                             pin.LOCAL_WORLD_ALIGNED)
+        stage_contact(self.work, self._jac, self._position, self.surface)
+
+    @property
+    def position(self) -> np.ndarray:
+        return self._position
+
+    @property
+    def normal_force(self) -> float:
+        return float(self.work[SCALARS, F_N])
+
+    @property
+    def depth(self) -> float:
+        return float(self.work[SCALARS, DEPTH])
+
+    @property
+    def force(self) -> np.ndarray | None:
+        """F_env (None out of contact, as :meth:`fsmc_lab.core.contact.ContactModel.force`)."""
+        return self.work[FORCE, :3].copy() if self.work[SCALARS, F_N] > 0.0 else None
+
+    def _disturbance(self, t: float) -> None:
+        self.work[DISTURBANCE] = self.uncertainty.torque_disturbance(t, self.n)
+
+    def advance(self, t: float, tau: np.ndarray, dt: float) -> tuple[np.ndarray, np.ndarray, float]:
+        """One RK4 step under the held torque ``tau`` from the state of the last :meth:`contact` call.
+
+        Returns (q, q̇, max |q̇|) — the state views and the speed (NaN when not finite)."""
+        model, data, frame, work, world = self.model, self.data, self.frame, self.work, pin.LOCAL_WORLD_ALIGNED
+        q_stage, qd_stage, total = self._q_stage, self._qd_stage, self._total
+        position, surface, friction = self._position, self.surface, self.friction
+        half = 0.5 * dt
+        if self.has_disturbance:
+            self._disturbance(t)
+        held_torque_sum(work, self._jac, tau, friction)
+        rk4_stage(work, pin.aba(model, data, q_stage, qd_stage, total), 0, dt)
+        speed = 0.0
+        for stage, t_stage in ((1, t + half), (2, t + half), (3, t + dt)):
+            jac = pin.computeFrameJacobian(model, data, q_stage, frame, world)
+            if self.has_disturbance:
+                self._disturbance(t_stage)
+            contact_torque_sum(work, jac, position, surface, friction)
+            speed = rk4_stage(work, pin.aba(model, data, q_stage, qd_stage, total), stage, dt)
+        return self.q, self.qd, speed
