@@ -19,7 +19,7 @@ import tempfile
 import time
 from pathlib import Path
 
-CLI = [sys.executable, "-m", "fsmc_lab.cli.commands"]
+CLI = [sys.executable, "-m", "fsmc_lab.cli"]
 CONTROLLERS = ("smc", "fsmc1", "fsmc2")
 
 

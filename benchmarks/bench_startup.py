@@ -2,7 +2,7 @@
 
     python benchmarks/bench_startup.py [--repeat 5] [--cold-repeat 2] [--skip-cold]
 
-Every figure is the best of ``--repeat`` fresh processes (``python -m fsmc_lab.cli.commands``, what the ``fsmc-lab`` script
+Every figure is the best of ``--repeat`` fresh processes (``python -m fsmc_lab.cli``, what the ``fsmc-lab`` script
 runs), each measured by ``resource.getrusage(RUSAGE_CHILDREN)`` (user + sys of the finished child and its own
 children; wall beside it), run from a temporary directory:
 
@@ -34,7 +34,7 @@ import time
 from pathlib import Path
 
 #: The program as the console script runs it, without a shell wrapper in front (pyenv's shim costs ≈ 0.05 s).
-CLI = [sys.executable, "-m", "fsmc_lab.cli.commands"]
+CLI = [sys.executable, "-m", "fsmc_lab.cli"]
 RUN = ["run", "record=false"]
 
 
@@ -67,14 +67,13 @@ def phases() -> dict:
     from hydra.core.global_hydra import GlobalHydra
     from hydra.types import RunMode
 
-    import fsmc_lab.cli.commands
     from fsmc_lab.config.build import build, plain, register_schemas
     from fsmc_lab.store import runs
 
     t_import = clock()
     register_schemas()
     hydra = Hydra.create_main_hydra2(task_name="cli", config_search_path=create_automatic_config_search_path(
-        None, None, str(fsmc_lab.cli.commands.CONF_DIR)))
+        None, None, str(__import__('fsmc_lab.locations').locations.CONF_DIR)))
     overrides = ["record=false", "hydra/sweeper=fsmc_validated", f"hydra.run.dir={out_dir / 'run'}",
                  "hydra.mode=RUN"]
     cfg = hydra.compose_config("config", overrides, run_mode=RunMode.RUN, with_log_configuration=False)
@@ -120,7 +119,7 @@ def count_composes(run_dir: Path) -> int:
         return original(self, *args, **kwargs)
 
     ConfigLoaderImpl.load_configuration = counted
-    from fsmc_lab.cli.commands import main
+    from fsmc_lab.cli.process import main
 
     sys.argv = ["fsmc-lab", *RUN, f"hydra.run.dir={run_dir}"]
     try:

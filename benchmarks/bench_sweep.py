@@ -45,7 +45,7 @@ import tempfile
 import time
 from pathlib import Path
 
-CLI = [sys.executable, "-m", "fsmc_lab.cli.commands"]
+CLI = [sys.executable, "-m", "fsmc_lab.cli"]
 
 
 def children_cpu() -> float:

@@ -105,7 +105,7 @@ def test_runs_that_saturate_say_so_in_metrics_json(tmp_path):
 
     out = tmp_path / "run"
     script = Path(sys.executable).parent / "fsmc-lab"
-    command = [str(script)] if script.is_file() else [sys.executable, "-m", "fsmc_lab.cli.commands"]
+    command = [str(script)] if script.is_file() else [sys.executable, "-m", "fsmc_lab.cli"]
     proc = subprocess.run([*command, "run", "record=false", "sim.duration=0.3",
                            "robot.torque_limits=[97.6,20.0,89.4]", f"hydra.run.dir={out}"],
                           capture_output=True, text=True)

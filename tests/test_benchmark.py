@@ -26,7 +26,7 @@ TUNING_EXPERIMENTS = sorted(p.stem for p in (CONF / "experiment").glob("tune_*.y
 def fsmc_lab(*args: str, cwd: Path, timeout: float = 600) -> subprocess.CompletedProcess:
     env = {k: v for k, v in os.environ.items() if k not in ("HYDRA_FULL_ERROR", "FSMC_LAB_SWEEP_JOBS")}
     env["PYTHONIOENCODING"] = "utf-8"
-    return subprocess.run([sys.executable, "-m", "fsmc_lab.cli.commands", *args], cwd=cwd, env=env, capture_output=True,
+    return subprocess.run([sys.executable, "-m", "fsmc_lab.cli", *args], cwd=cwd, env=env, capture_output=True,
                           text=True, encoding="utf-8", timeout=timeout, stdin=subprocess.DEVNULL)
 
 

@@ -63,7 +63,7 @@ def sweep(tmp_path) -> Path:
 
 def fsmc_lab(*args: str, cwd: Path) -> subprocess.CompletedProcess:
     script = BIN / "fsmc-lab"
-    command = [str(script)] if script.is_file() else [sys.executable, "-m", "fsmc_lab.cli.commands"]
+    command = [str(script)] if script.is_file() else [sys.executable, "-m", "fsmc_lab.cli"]
     return subprocess.run([*command, *args], cwd=cwd, capture_output=True, text=True, timeout=120,
                           env={**os.environ, "PYTHONIOENCODING": "utf-8"}, stdin=subprocess.DEVNULL)
 
@@ -354,7 +354,7 @@ def test_cli_and_catalog_import_no_simulation_stack():
 
 @pytest.mark.slow
 def test_run_without_recording_does_not_import_rerun(tmp_path):
-    code = ("import sys; from fsmc_lab.cli.commands import main; sys.argv = ['fsmc-lab', 'run', 'sim.duration=0.05', "
+    code = ("import sys; from fsmc_lab.cli.process import main; sys.argv = ['fsmc-lab', 'run', 'sim.duration=0.05', "
             f"'record=false', 'hydra.run.dir={tmp_path / 'r'}']\n"
             "try:\n    main()\nexcept SystemExit:\n    pass\n"
             "print('RERUN', 'rerun' in sys.modules)")

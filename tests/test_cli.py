@@ -40,7 +40,7 @@ PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
 def fsmc_lab(*args: str, cwd: Path, timeout: float = 300) -> subprocess.CompletedProcess:
     """Run the installed CLI (the ``fsmc-lab`` script of this environment) and capture its output."""
     script = BIN / "fsmc-lab"
-    command = [str(script)] if script.is_file() else [sys.executable, "-m", "fsmc_lab.cli.commands"]
+    command = [str(script)] if script.is_file() else [sys.executable, "-m", "fsmc_lab.cli"]
     env = {k: v for k, v in os.environ.items() if k not in ("HYDRA_FULL_ERROR", "FSMC_LAB_SWEEP_JOBS")}
     env["PYTHONIOENCODING"] = "utf-8"  # rich draws its tables with box characters
     return subprocess.run([*command, *args], cwd=cwd, env=env, capture_output=True, text=True, encoding="utf-8",

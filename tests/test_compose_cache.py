@@ -157,7 +157,7 @@ def test_a_joblib_sweep_on_two_workers_equals_the_same_sweep_in_the_main_process
     env = {k: v for k, v in os.environ.items() if k not in ("HYDRA_FULL_ERROR", "FSMC_LAB_SWEEP_JOBS")}
     sweep = ["run", "-m", "controller=smc,fsmc2", "uncertainty.seed=0,1,2", "sim.duration=0.05", "record=false"]
     for name, launcher in (("two", ["hydra/launcher=joblib", "hydra.launcher.n_jobs=2"]), ("main", [])):
-        done = subprocess.run([sys.executable, "-m", "fsmc_lab.cli.commands", *sweep, *launcher,
+        done = subprocess.run([sys.executable, "-m", "fsmc_lab.cli", *sweep, *launcher,
                                f"hydra.sweep.dir={tmp_path / name}"], env={**env, "FSMC_LAB_WORKERS": workers},
                               cwd=tmp_path, capture_output=True, text=True, timeout=300, stdin=subprocess.DEVNULL)
         assert done.returncode == 0, done.stderr[-2000:]

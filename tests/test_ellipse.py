@@ -295,7 +295,7 @@ def test_recording_paths_hold_the_true_ellipse_each_lap_and_the_contact_path():
 def test_user_example_command_runs_from_the_cli(tmp_path):
     """``fsmc-lab run controller=fsmc2 task=ellipse`` (shortened), with the contours in the recording."""
     script = Path(sys.executable).parent / "fsmc-lab"
-    command = [str(script)] if script.is_file() else [sys.executable, "-m", "fsmc_lab.cli.commands"]
+    command = [str(script)] if script.is_file() else [sys.executable, "-m", "fsmc_lab.cli"]
     run_dir = tmp_path / "run"
     env = {**os.environ, "PYTHONIOENCODING": "utf-8"}
     proc = subprocess.run([*command, "run", "controller=fsmc2", "task=ellipse", "sim.duration=0.3",

@@ -382,8 +382,8 @@ def test_warmup_writes_the_packages_bytecode_even_where_python_would_not(monkeyp
     import importlib.util
     import sys
 
-    from fsmc_lab.cli import commands as cli
     from fsmc_lab.experiment import compose_cache
+    from fsmc_lab.experiment import warmup as cli
 
     monkeypatch.setattr(sys, "dont_write_bytecode", True)  # as PYTHONDONTWRITEBYTECODE=1
     assert cli.write_bytecode()

@@ -25,7 +25,7 @@ BIN = Path(sys.executable).parent
 
 def fsmc_lab(*args: str, cwd: Path) -> subprocess.CompletedProcess:
     script = BIN / "fsmc-lab"
-    command = [str(script)] if script.is_file() else [sys.executable, "-m", "fsmc_lab.cli.commands"]
+    command = [str(script)] if script.is_file() else [sys.executable, "-m", "fsmc_lab.cli"]
     env = {**os.environ, "PYTHONIOENCODING": "utf-8"}
     env.pop("MLFLOW_TRACKING_URI", None)
     done = subprocess.run([*command, *args], cwd=cwd, env=env, capture_output=True, text=True, timeout=600,

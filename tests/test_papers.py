@@ -193,7 +193,7 @@ def test_reports_written_two_at_a_time_equal_the_ones_written_one_after_the_othe
     sweeps = tmp_path / "sweeps"
     # The second paper has more runs: written first, so the index must be put back in registry order.
     for experiment, controllers in (("small_a", "fsmc1"), ("small_b", "smc,fsmc2")):
-        proc = subprocess.run([sys.executable, "-m", "fsmc_lab.cli.commands", "run", "-m", f"controller={controllers}",
+        proc = subprocess.run([sys.executable, "-m", "fsmc_lab.cli", "run", "-m", f"controller={controllers}",
                                "sim.duration=0.05", "record=false", f"hydra.sweep.dir={sweeps / experiment}"],
                               capture_output=True, text=True, timeout=300, stdin=subprocess.DEVNULL)
         assert proc.returncode == 0, proc.stderr[-2000:]

@@ -29,7 +29,7 @@ from fsmc_lab.experiment.sweeps import quote_override_value
 from fsmc_lab.store.runs import METRICS_FILE, RUN_FILE, TIMESERIES_FILE
 
 REPO = Path(__file__).resolve().parents[1]
-CLI = [sys.executable, "-m", "fsmc_lab.cli.commands"]
+CLI = [sys.executable, "-m", "fsmc_lab.cli"]
 SHORT = ["sim.duration=0.05", "record=false"]
 #: Simulated time that keeps a job busy for many seconds of wall time (jobs are killed long before).
 LONG = ["sim.duration=60", "record=false"]

@@ -1,8 +1,8 @@
 """Start-up of a single ``fsmc-lab run`` (issue 12, item 4): the config composed once, the same run directory.
 
-A run without ``-m`` is composed once (:class:`fsmc_lab.cli.commands.SingleRun`), validated on that config
+A run without ``-m`` is composed once (:class:`fsmc_lab.experiment.launch.SingleRun`), validated on that config
 (:func:`fsmc_lab.experiment.validation.check_composed`) and launched with it; these tests check it against Hydra's own
-``@hydra.main`` route (:func:`fsmc_lab.cli.commands.hydra_entry`, which composes it twice more) on the same command.
+``@hydra.main`` route (:func:`fsmc_lab.experiment.launch.hydra_entry`, which composes it twice more) on the same command.
 Timings are in ``benchmarks/bench_startup.py``, not here.
 """
 
@@ -33,7 +33,8 @@ def counted(self, *args, **kwargs):
     return original(self, *args, **kwargs)
 ConfigLoaderImpl.load_configuration = counted
 
-from fsmc_lab.cli import commands as cli
+from fsmc_lab.cli import process as cli
+from fsmc_lab.experiment import launch
 route, arguments = sys.argv[1], sys.argv[2:]
 code = 0
 if route == "cli":
@@ -43,13 +44,13 @@ if route == "cli":
     except SystemExit as err:
         code = err.code or 0
 else:  # Hydra's own route for the same command, as `fsmc-lab run` took it before SingleRun
-    overrides = [*arguments, *cli.sweeper_override(arguments)]
-    overrides, n_jobs = cli.check_jobs(overrides, False)
+    overrides = [*arguments, *launch.sweeper_override(arguments)]
+    overrides, n_jobs = launch.check_jobs(overrides, False)
     os.environ["FSMC_LAB_SWEEP_JOBS"] = str(n_jobs)
     os.environ["FSMC_LAB_COMMAND"] = json.dumps(["fsmc-lab", "run", *arguments])
-    cli._set_directory_policy(move_existing=False, resume_jobs=None)
+    launch.set_directory_policy(move_existing=False, resume_jobs=None)
     sys.argv = ["fsmc-lab", *overrides]
-    cli.hydra_entry()
+    launch.hydra_entry()
 print(json.dumps({"composes": len(calls), "code": code, "rerun": "rerun" in sys.modules,
                   "numba": "numba" in sys.modules}))
 """
@@ -117,7 +118,7 @@ def test_a_python_backend_run_does_not_import_numba(tmp_path):
 
 def test_the_directory_guard_still_refuses_a_directory_holding_a_run(both_routes):
     root, _, _ = both_routes
-    proc = subprocess.run([sys.executable, "-m", "fsmc_lab.cli.commands", "run", *SHORT,
+    proc = subprocess.run([sys.executable, "-m", "fsmc_lab.cli", "run", *SHORT,
                            f"hydra.run.dir={root / 'single' / 'run'}"], cwd=root, capture_output=True, text=True,
                           timeout=300, stdin=subprocess.DEVNULL)
     assert proc.returncode == 2
@@ -127,10 +128,10 @@ def test_the_directory_guard_still_refuses_a_directory_holding_a_run(both_routes
 
 # --------------------------------------------------------------------------- check_composed, in this process
 class Composer:
-    """The CLI's composition (:meth:`fsmc_lab.cli.commands.SingleRun.compose`), counted."""
+    """The CLI's composition (:meth:`fsmc_lab.experiment.launch.SingleRun.compose`), counted."""
 
     def __init__(self) -> None:
-        from fsmc_lab.cli.commands import SingleRun
+        from fsmc_lab.experiment.launch import SingleRun
 
         self.single, self.calls = SingleRun(), []
 
@@ -204,7 +205,7 @@ class Teardown:
 
 KEPT = Teardown()
 atexit.register(lambda: (marks / "atexit").write_text("ran"))
-from fsmc_lab.cli import commands as cli
+from fsmc_lab.cli import process as cli
 sys.argv = ["fsmc-lab", "run", *sys.argv[2:]]
 cli.entry()
 """
@@ -232,3 +233,20 @@ def test_main_returns_to_an_in_process_caller_after_a_single_run(both_routes):
     # the routes' driver calls cli.main() and prints after it: it got there
     _, single, _ = both_routes
     assert single["code"] == 0 and single["composes"] == 1
+
+
+def test_run_json_records_the_law_and_reference_backends_that_ran(tmp_path):
+    """run.json is written first with the configured backend; the results add which code ran the law and the
+    reference (the fast backend falls back to Python for a law or a task without a kernel)."""
+    from types import SimpleNamespace
+
+    import numpy as np
+
+    runs.start_run(tmp_path, 0, [], {"backend": "fast"})
+    result = SimpleNamespace(timeseries_columns={"t": np.arange(3.0)}, metrics={"force_sse": 1.0}, status="ok",
+                             diverged_at=None, reason=None, warnings=[],
+                             info={"backend": "fast", "law_backend": "python", "reference_backend": "compiled"})
+    runs.write_results(tmp_path, result)
+    stored = json.loads((tmp_path / runs.RUN_FILE).read_text())
+    assert (stored["backend"], stored["law_backend"], stored["reference_backend"]) == ("fast", "python", "compiled")
+    assert json.loads((tmp_path / runs.METRICS_FILE).read_text())["status"] == "ok"

@@ -18,7 +18,7 @@ import pytest
 from fsmc_lab.experiment.sweeps import basic_sweep_jobs
 from fsmc_lab.store.runs import comparable_metrics
 
-CLI = [sys.executable, "-m", "fsmc_lab.cli.commands"]
+CLI = [sys.executable, "-m", "fsmc_lab.cli"]
 
 
 def fsmc_lab(*args: str, **kwargs) -> subprocess.CompletedProcess:

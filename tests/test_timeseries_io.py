@@ -24,7 +24,7 @@ from fsmc_lab.core.tasks import make_task
 from fsmc_lab.core.uncertainty import make_uncertainty
 from fsmc_lab.store import runs
 
-CLI = [sys.executable, "-m", "fsmc_lab.cli.commands"]
+CLI = [sys.executable, "-m", "fsmc_lab.cli"]
 
 
 def old_and_new(tmp_path: Path, columns: dict) -> tuple[Path, Path]:
@@ -120,7 +120,7 @@ def test_columns_the_writer_cannot_store_as_pandas_would_are_refused_and_nothing
 #: One `fsmc-lab run` in this process, as the console script runs it; then what it imported.
 DRIVER = r"""
 import json, sys
-from fsmc_lab.cli import commands as cli
+from fsmc_lab.cli import process as cli
 sys.argv = ["fsmc-lab", "run", *sys.argv[1:]]
 try:
     cli.main()

@@ -429,7 +429,7 @@ def test_every_experiment_sweep_validates(experiment):
     """Every job of every shipped experiment passes the declared ranges (they are the papers' values); an
     experiment with a sweeper that picks its jobs as it runs (the Optuna tuning studies) has its fixed part
     checked and counts no jobs in advance."""
-    from fsmc_lab.cli.commands import sweeper_override
+    from fsmc_lab.experiment.launch import sweeper_override
 
     _, n = check_run([f"+experiment={experiment}"], True, progress=False)
     picks_own_jobs = not sweeper_override([f"+experiment={experiment}"])
@@ -521,7 +521,7 @@ BIN = Path(sys.executable).parent
 
 def fsmc_lab(*args: str, cwd: Path) -> subprocess.CompletedProcess:
     script = BIN / "fsmc-lab"
-    command = [str(script)] if script.is_file() else [sys.executable, "-m", "fsmc_lab.cli.commands"]
+    command = [str(script)] if script.is_file() else [sys.executable, "-m", "fsmc_lab.cli"]
     env = {k: v for k, v in os.environ.items() if k not in ("HYDRA_FULL_ERROR", "FSMC_LAB_SWEEP_JOBS")}
     return subprocess.run([*command, *args], cwd=cwd, env=env, capture_output=True, text=True, timeout=300,
                           stdin=subprocess.DEVNULL)

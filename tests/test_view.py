@@ -36,7 +36,7 @@ URL_LINE = re.compile(r"^(http://127\.0\.0\.1:(\d+)/\?url=rerun%2Bhttp%3A%2F%2F1
 
 def _command() -> list[str]:
     script = BIN / "fsmc-lab"
-    return [str(script)] if script.is_file() else [sys.executable, "-m", "fsmc_lab.cli.commands"]
+    return [str(script)] if script.is_file() else [sys.executable, "-m", "fsmc_lab.cli"]
 
 
 @pytest.fixture

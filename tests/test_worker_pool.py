@@ -1,6 +1,6 @@
 """A joblib sweep's workers are forked from its main process after the validation (fsmc_lab.experiment.workers).
 
-The subprocess cases wrap ``fsmc_lab.cli.commands.run_job`` in the main process before the sweep: a forked worker runs
+The subprocess cases wrap ``fsmc_lab.experiment.job.run_job`` in the main process before the sweep: a forked worker runs
 the wrapper (it is a copy of that process), a loky worker (spawned: a fresh interpreter) runs the original.
 The wrapper writes the job's pid and parent pid, and can make one job's worker die.
 """
@@ -21,8 +21,9 @@ from fsmc_lab.experiment import workers as worker_pool
 #: The CLI in a subprocess with ``run_job`` wrapped (see the module docstring); prints the main pid last.
 DRIVER = """
 import json, os, sys, threading, time
-import fsmc_lab.cli.commands as cli
-original = cli.run_job
+import fsmc_lab.cli.process as cli
+import fsmc_lab.experiment.job as job
+original = job.run_job
 def run_job(cfg):
     with open(os.environ["PIDS_FILE"], "a") as out:
         out.write(f"{os.getpid()} {os.getppid()}\\n")
@@ -31,7 +32,7 @@ def run_job(cfg):
         os.remove(flag)
         os._exit(7)  # this job's worker dies
     return original(cfg)
-cli.run_job = run_job
+job.run_job = run_job
 if os.environ.get("EXTRA_THREAD"):
     threading.Thread(target=time.sleep, args=(600,), daemon=True, name="user-thread").start()
 print(json.dumps({"main": os.getpid()}), flush=True)
@@ -93,7 +94,7 @@ def test_a_worker_that_dies_stops_the_sweep_with_one_error_line_and_resume_finis
     assert "Traceback" not in proc.stderr
     assert not flag.exists() and jobs  # one job's worker died
     assert None in statuses(sweep)  # the jobs left: no metrics.json
-    resumed = subprocess.run([sys.executable, "-m", "fsmc_lab.cli.commands", "resume", str(sweep)], cwd=tmp_path,
+    resumed = subprocess.run([sys.executable, "-m", "fsmc_lab.cli", "resume", str(sweep)], cwd=tmp_path,
                              capture_output=True, text=True, timeout=300, stdin=subprocess.DEVNULL)
     assert resumed.returncode == 0, resumed.stderr[-2000:]
     assert statuses(sweep) == ["ok"] * 3
@@ -132,7 +133,7 @@ def test_the_environment_can_ask_for_loky_workers(monkeypatch):
 
 def test_an_unknown_worker_start_is_refused_in_one_line(tmp_path):
     environ = {k: v for k, v in os.environ.items() if k != "HYDRA_FULL_ERROR"}
-    proc = subprocess.run([sys.executable, "-m", "fsmc_lab.cli.commands", *SWEEP, f"hydra.sweep.dir={tmp_path / 'sweep'}"],
+    proc = subprocess.run([sys.executable, "-m", "fsmc_lab.cli", *SWEEP, f"hydra.sweep.dir={tmp_path / 'sweep'}"],
                           cwd=tmp_path, capture_output=True, text=True, timeout=120, stdin=subprocess.DEVNULL,
                           env={**environ, worker_pool.WORKERS_ENV: "thread"})
     assert proc.returncode == 2 and proc.stderr.count("error:") == 1 and "Traceback" not in proc.stderr
@@ -150,7 +151,7 @@ def test_a_stopped_sweep_ends_its_forked_workers_and_releases_its_lock(tmp_path,
 
     sweep = tmp_path / "sweep"
     environ = {k: v for k, v in os.environ.items() if k not in ("HYDRA_FULL_ERROR", "FSMC_LAB_WORKERS")}
-    proc = subprocess.Popen([sys.executable, "-m", "fsmc_lab.cli.commands", "run", "-m", "controller=smc,fsmc2",
+    proc = subprocess.Popen([sys.executable, "-m", "fsmc_lab.cli", "run", "-m", "controller=smc,fsmc2",
                              "sim.duration=1000", "record=false", "hydra/launcher=joblib", "hydra.launcher.n_jobs=2",
                              f"hydra.sweep.dir={sweep}"], cwd=tmp_path, env=environ, stdout=subprocess.DEVNULL,
                             stderr=subprocess.PIPE, text=True, stdin=subprocess.DEVNULL, start_new_session=True)

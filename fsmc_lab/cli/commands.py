@@ -20,7 +20,7 @@ import typer
 # Hydra, OmegaConf and the simulation stack (pandas, Pinocchio, pyarrow, rerun) are imported inside the
 # commands that need them: `fsmc-lab --help`, `list` and `runs` start in a fraction of a second.
 if TYPE_CHECKING:
-    from omegaconf import DictConfig
+    pass
 
 # One BLAS thread (before numpy's first import; an explicit setting wins): the controllers' matrices are at
 # most 6 x 6, where OpenBLAS never splits the work, but its idle threads spin on the free core (≈ 0.1 s of
@@ -40,9 +40,6 @@ SHELL_COMPLETION_FLAGS = {"--shell-completion", "-sc"}
 app = typer.Typer(add_completion=True, no_args_is_help=True, pretty_exceptions_enable=False,
                   help="fsmc-lab: force/position control of robot manipulators with fuzzy sliding mode "
                        "and adaptive fuzzy control — runs, sweeps, recordings and reports.")
-
-_LAST_RUN: dict = {}
-
 
 def fail(message: str, code: int = 2) -> None:
     """One-line error on stderr, no traceback."""
@@ -67,252 +64,6 @@ def split_arguments(args: list[str]) -> tuple[list[str], list[str]]:
     return overrides, flags
 
 
-def check_jobs(overrides: list[str], multirun: bool) -> tuple[list[str], int]:
-    """Compose and validate every job (:func:`fsmc_lab.experiment.validation.check_run`): the overrides for Hydra and
-    the number of jobs. Exits 2 with one line on bad input."""
-    from fsmc_lab.experiment.validation import UsageError, check_run
-
-    try:
-        return check_run(overrides, multirun)
-    except UsageError as err:
-        fail(str(err))
-
-
-# --------------------------------------------------------------------------- the Hydra job
-def run_job(cfg: DictConfig) -> dict:
-    """Build, simulate, write the run directory. A diverged or failed run is a result, never a crash."""
-    from hydra.core.hydra_config import HydraConfig
-    from omegaconf import OmegaConf
-
-    from fsmc_lab.config.build import build
-    from fsmc_lab.core.sim import simulate
-    from fsmc_lab.experiment.progress import ProgressBar, print_summary
-    from fsmc_lab.store import runs
-
-    hc = HydraConfig.get()
-    run_dir = Path(hc.runtime.output_dir)
-    overrides = list(hc.overrides.task)
-    multirun = hc.mode.name == "MULTIRUN"
-    experiment = build(cfg)
-    runs.start_run(run_dir, cfg.uncertainty.seed, overrides,
-        {"experiment": cfg.experiment,
-         "backend": cfg.sim.backend,
-         "job": {"num": OmegaConf.select(hc, "job.num", default=None), "name": hc.job.name},
-         "uncertainty_draw": experiment.uncertainty.record(),
-         "config": OmegaConf.to_container(cfg, resolve=True)})
-    # The bar is transient: on a pipe or a file rich draws nothing, so it is not built there (rich.progress's
-    # import is ≈ 0.03 s of a short run).
-    progress = ProgressBar(cfg.sim.duration) if not multirun and sys.stdout.isatty() else None
-    try:
-        result = simulate(experiment.robot, experiment.task, experiment.controller, experiment.uncertainty,
-                          experiment.sim, progress=progress.update if progress else None)
-    finally:
-        if progress:
-            progress.close()
-    recording = None
-    if cfg.record:
-        recording = _recording_writer(experiment, result, overrides)
-    metrics = runs.write_results(run_dir, result, recording=recording)
-    _LAST_RUN.update({"run_dir": str(run_dir), "metrics": metrics})
-    if not multirun:
-        for warning in result.warnings:
-            typer.echo(f"warning: {warning}", err=True)
-        print_summary([(run_dir, overrides, metrics)])
-        # As the user gave it: relative (the default outputs/DATE/TIME, hydra.run.dir=outputs/NAME) or absolute.
-        configured = str(OmegaConf.to_container(hc.run, resolve=False).get("dir", ""))
-        relative = not Path(configured).is_absolute() and run_dir.is_relative_to(Path.cwd())
-        typer.echo(f"run directory: {run_dir.relative_to(Path.cwd()) if relative else run_dir}")
-    return metrics
-
-
-def _recording_writer(experiment, result, overrides):
-    from fsmc_lab.experiment.progress import describe_overrides
-    from fsmc_lab.store.recording import new_recording_id, write_recording
-
-    recording_id = new_recording_id(describe_overrides(overrides))
-
-    def write(path: Path) -> None:
-        write_recording(path, result.timeseries, recording_id=recording_id, robot=experiment.robot,
-                        surface=getattr(experiment.task, "surface", None),
-                        extra_paths=getattr(experiment.task, "recording_paths", lambda: None)())
-    return write
-
-
-def _set_directory_policy(*, move_existing: bool, resume_jobs: str | None) -> None:
-    """Tell :class:`fsmc_lab.experiment.directories.DirectoryGuard` (same process) what to do with an existing
-    run or sweep directory, and the launcher's workers which process is the main one."""
-    from fsmc_lab.experiment.directories import MOVE_EXISTING_ENV, RESUME_ENV
-
-    os.environ[MOVE_EXISTING_ENV] = "1" if move_existing else "0"
-    if resume_jobs is None:
-        os.environ.pop(RESUME_ENV, None)
-    else:
-        os.environ[RESUME_ENV] = resume_jobs
-    from fsmc_lab.experiment.workers import MAIN_PID_ENV
-
-    os.environ[MAIN_PID_ENV] = str(os.getpid())
-
-
-def _forked_worker_count(overrides: list[str]) -> int | None:
-    """How many workers to fork for the joblib launcher (:mod:`fsmc_lab.experiment.workers`), or None (loky's, or
-    another launcher). Exits 2 on a ``FSMC_LAB_WORKERS`` that is neither ``fork`` nor ``spawn``."""
-    from fsmc_lab.experiment import workers as worker_pool
-
-    start = os.environ.get(worker_pool.WORKERS_ENV, "fork")
-    if start not in ("fork", "spawn"):
-        fail(f"environment variable {worker_pool.WORKERS_ENV}={start!r}: expected fork (the default on Linux) "
-             "or spawn (loky's workers)")
-    return worker_pool.worker_count(overrides) if worker_pool.fork_wanted() else None
-
-
-def _launch_sweep(workers: int | None) -> None:
-    """:func:`hydra_entry` for a sweep (or any Hydra command but a single run), with the sweep's long-lived objects
-    out of the garbage collector's way (:func:`fsmc_lab.experiment.sweeps.objects_frozen`) and, for ``workers``, the joblib
-    launcher's workers forked from this process first (:func:`fsmc_lab.experiment.workers.fork_workers`; where a fork is
-    not safe now, loky starts its own, as without fsmc-lab). The caller ends them (:func:`_stop_workers`)."""
-    from fsmc_lab.experiment.sweeps import objects_frozen
-
-    with objects_frozen():
-        if workers:
-            from fsmc_lab.experiment import workers as worker_pool
-            from fsmc_lab.experiment.sweeps import share_job_arguments
-
-            share_job_arguments()  # the jobs' shared arguments go as one cloudpickle (the pool's pickler is pickle's)
-            worker_pool.use_forked_workers()
-            worker_pool.fork_workers(workers)
-        hydra_entry()
-
-
-def _stop_workers() -> None:
-    if "fsmc_lab.experiment.workers" in sys.modules:
-        sys.modules["fsmc_lab.experiment.workers"].end_of_command()
-
-
-def _release_directories() -> None:
-    if "fsmc_lab.experiment.directories" in sys.modules:
-        sys.modules["fsmc_lab.experiment.directories"].release_all()
-
-
-def hydra_entry() -> None:
-    """Hand ``sys.argv`` to Hydra (``@hydra.main``, applied here so that importing the CLI stays light):
-    Hydra composes the config, launches the job(s) and calls :func:`hydra_job` for each."""
-    import hydra
-
-    from fsmc_lab.config.build import register_schemas
-
-    register_schemas()
-    hydra.main(config_path=str(CONF_DIR), config_name="config", version_base="1.3")(hydra_job)()
-
-
-class SingleRun:
-    """One ``fsmc-lab run`` without ``-m``: what :func:`hydra_entry` does for it, with the config composed once.
-
-    Hydra's ``@hydra.main`` composes a run's config twice (``Hydra.get_mode``, then ``Hydra.run``) after the
-    CLI has composed it to validate it. Here :meth:`compose` composes it once, as ``Hydra.run`` does (the
-    same search path, task name and overrides, ``hydra.mode=RUN`` added as Hydra adds it), the CLI validates
-    that config, and :meth:`launch` runs it with the rest of ``Hydra.run``: the callbacks of
-    ``conf/config.yaml`` (the directory guard), ``hydra.core.utils.run_job`` (run directory, ``.hydra/``,
-    logging) and :func:`hydra_job`. Sweeps and Hydra's flags (``--cfg``, ``-cn`` …) go through
-    :func:`hydra_entry`.
-    """
-
-    def __init__(self) -> None:
-        self.hydra = None
-        self.overrides: list[str] = []
-
-    def compose(self, overrides: list[str]) -> DictConfig:
-        """The run's config, hydra node included (Hydra's errors are raised as they are)."""
-        from hydra import version
-        from hydra._internal.hydra import Hydra
-        from hydra._internal.utils import (
-            create_automatic_config_search_path,
-            detect_calling_file_or_module_from_task_function,
-            detect_task_name,
-        )
-        from hydra.core.global_hydra import GlobalHydra
-        from hydra.types import RunMode
-
-        from fsmc_lab.config.build import register_schemas
-
-        version.setbase("1.3")  # as hydra_entry's @hydra.main(version_base="1.3")
-        register_schemas()
-        calling_file, calling_module = detect_calling_file_or_module_from_task_function(hydra_job)
-        GlobalHydra.instance().clear()
-        self.hydra = Hydra.create_main_hydra2(
-            task_name=detect_task_name(calling_file, calling_module),
-            config_search_path=create_automatic_config_search_path(calling_file, calling_module, str(CONF_DIR)))
-        self.overrides = [*overrides, "hydra.mode=RUN"]
-        return self.hydra.compose_config("config", list(self.overrides), run_mode=RunMode.RUN,
-                                         with_log_configuration=True)
-
-    def launch(self, cfg: DictConfig) -> None:
-        """``Hydra.run`` on the composed ``cfg`` (Hydra's error reporting around it, as ``@hydra.main`` has)."""
-        from hydra._internal.callbacks import Callbacks
-        from hydra._internal.utils import run_and_report
-        from hydra.core.global_hydra import GlobalHydra
-        from hydra.core.utils import run_job as hydra_run_job
-        from hydra.types import HydraContext
-
-        def run() -> None:
-            callbacks = Callbacks(cfg)
-            callbacks.on_run_start(config=cfg, config_name="config")
-            ret = hydra_run_job(hydra_context=HydraContext(config_loader=self.hydra.config_loader, callbacks=callbacks),
-                                task_function=hydra_job, config=cfg, job_dir_key="hydra.run.dir",
-                                job_subdir_key=None, configure_logging=True)
-            callbacks.on_run_end(config=cfg, config_name="config", job_return=ret)
-            _ = ret.return_value  # raises the job's exception, as Hydra.run does
-
-        try:
-            run_and_report(run)
-        finally:
-            GlobalHydra.instance().clear()
-
-
-def check_single(overrides: list[str], single: SingleRun) -> tuple[list[str], DictConfig]:
-    """Compose (once) and validate a run's one job (:func:`fsmc_lab.experiment.validation.check_composed`): the overrides
-    and the config to launch. Exits 2 with one line on bad input."""
-    from fsmc_lab.experiment.validation import UsageError, check_composed
-
-    try:
-        return check_composed(overrides, single.compose)
-    except UsageError as err:
-        fail(str(err))
-
-
-def hydra_job(cfg: DictConfig) -> float | None:
-    """One job. Errors become ``status: failed`` in metrics.json so a sweep goes on.
-
-    A tuning job (config key ``objective``, ``+experiment=tune_*``) simulates every tuning draw and returns
-    the objective (:func:`fsmc_lab.experiment.tuning.run_objective`): the value Hydra's Optuna sweeper minimizes.
-    """
-    from hydra.core.hydra_config import HydraConfig
-
-    from fsmc_lab.config.build import ConfigError
-    from fsmc_lab.experiment.workers import exit_with_parent
-    from fsmc_lab.store import runs
-
-    exit_with_parent()
-    tuning = cfg.get("objective") is not None
-    try:
-        if tuning:
-            from fsmc_lab.config.build import plain
-            from fsmc_lab.experiment.tuning import run_objective
-
-            return run_objective(plain(cfg), Path(HydraConfig.get().runtime.output_dir))
-        run_job(cfg)
-    except Exception as err:  # noqa: BLE001 — a failed job is recorded, never a crash of the sweep
-        run_dir = Path(HydraConfig.get().runtime.output_dir)
-        message = str(err).splitlines()[0] if str(err) else type(err).__name__
-        if not isinstance(err, ConfigError):
-            message = f"{type(err).__name__}: {message}"
-        runs.write_json_atomic(run_dir / runs.METRICS_FILE, {"status": "failed", "reason": message})
-        _LAST_RUN.update({"run_dir": str(run_dir), "failed": message})
-        typer.echo(f"error: {message} (run directory {run_dir})", err=True)
-        if tuning:  # the sweeper needs a value: a trial that cannot run scores as a failed draw
-            return float(cfg.objective.failed)
-    return None
-
-
 # --------------------------------------------------------------------------- commands
 @app.command(context_settings={"allow_extra_args": True, "ignore_unknown_options": True})
 def run(ctx: typer.Context,
@@ -326,74 +77,18 @@ def run(ctx: typer.Context,
     Examples: `fsmc-lab run controller=fsmc2`; `fsmc-lab run -m controller=smc,fsmc1,fsmc2
     hydra/launcher=joblib`; `fsmc-lab run -m +experiment=marques1999`; `fsmc-lab run --cfg job`.
     """
+    from fsmc_lab.experiment.launch import run_experiment
+    from fsmc_lab.experiment.validation import UsageError
+
     overrides, flags = split_arguments(list(ctx.args))
-    overrides = [*overrides, *sweeper_override(overrides)]
-    # One run, no Hydra flag: composed once, validated, and launched with that config (SingleRun).
-    single = SingleRun() if not multirun and not flags and not any(
-        o.lstrip("+~").startswith("hydra.mode") for o in overrides) else None
-    cfg = None
-    workers = None  # forked from this process once the jobs are validated (fsmc_lab.experiment.workers)
-    if single is not None:
-        overrides, cfg = check_single(overrides, single)
-        os.environ["FSMC_LAB_SWEEP_JOBS"] = "1"
-    elif not {"--config-name", "-cn", *SHELL_COMPLETION_FLAGS} & set(flags):
-        if multirun:
-            from fsmc_lab.experiment import compose_cache
-            from fsmc_lab.experiment.sweeps import share_job_arguments, start_workers
-
-            workers = _forked_worker_count(overrides)
-            if workers is None:
-                start_workers(overrides)  # loky's workers import while the jobs are validated
-            compose_cache.install()  # the validation and Hydra compose each structure once
-            share_job_arguments()
-        overrides, n_jobs = check_jobs(overrides, multirun)
-        os.environ["FSMC_LAB_SWEEP_JOBS"] = str(n_jobs)
-    os.environ["FSMC_LAB_COMMAND"] = json.dumps(["fsmc-lab", *sys.argv[1:]])
-    _set_directory_policy(move_existing=move_existing, resume_jobs=None)
-    sys.argv = ["fsmc-lab", *(["--multirun"] if multirun else []), *flags, *overrides]
-    _LAST_RUN.clear()
     try:
-        if single is not None:
-            _LAST_RUN["single"] = True
-            single.launch(cfg)
-        else:
-            _launch_sweep(workers)
-    except ValueError as err:  # Hydra's own argument checks (e.g. --cfg with -m)
-        fail(str(err).splitlines()[0])
-    finally:
-        _stop_workers()
-        _release_directories()
-    if not multirun and _LAST_RUN.get("failed"):
-        raise typer.Exit(1)
-    if multirun:
-        from fsmc_lab.experiment.sweeps import failure_message
-
-        if failure_message():
-            fail(failure_message(), 1)
-
-
-def sweeper_override(overrides: list[str]) -> list[str]:
-    """``hydra/sweeper=fsmc_validated`` unless the command line or the ``+experiment=NAME`` file picks a sweeper.
-
-    ``fsmc_validated`` is Hydra's basic sweeper without its serial re-composition of every job (this CLI has
-    validated them all). It is chosen here, not in config.yaml, because a sweeper override in the primary
-    config outranks the one in an experiment it includes (the tuning experiments' ``optuna``)."""
-    import yaml
-
-    if any(o.lstrip("+").startswith("hydra/sweeper=") for o in overrides):
-        return []
-    for override in overrides:
-        key, _, name = override.lstrip("+").partition("=")
-        path = EXPERIMENTS_DIR / f"{name}.yaml"
-        if key != "experiment" or not path.is_file():
-            continue
-        try:
-            defaults = (yaml.safe_load(path.read_text(encoding="utf-8")) or {}).get("defaults") or []
-        except (OSError, yaml.YAMLError):
-            return []  # composition then names the problem
-        if any(isinstance(entry, dict) and "override /hydra/sweeper" in entry for entry in defaults):
-            return []
-    return ["hydra/sweeper=fsmc_validated"]
+        code, message = run_experiment(overrides, flags, multirun=multirun, move_existing=move_existing,
+                                       shell_completion=bool(SHELL_COMPLETION_FLAGS & set(flags)))
+    except UsageError as err:
+        fail(str(err))
+    if message:
+        fail(message, code)
+    raise typer.Exit(code)
 
 
 #: Options of a group that are not choices of their own (``robot=task_default`` is the task's robot).
@@ -434,26 +129,12 @@ def warmup() -> None:
     from fsmc_lab.core.warmup import run_all
 
     start = time.perf_counter()
+    from fsmc_lab.experiment.warmup import write_bytecode
+
     written = write_bytecode()
     compiled = run_all()
     typer.echo(f"kernels ready in {time.perf_counter() - start:.1f} s ({'; '.join(compiled)}); "
                f"cache: {kernels.cache_dir()}; bytecode {'written' if written else 'present or not writable'}")
-
-
-def write_bytecode() -> bool:
-    """Byte-compile fsmc-lab and its Hydra plugins where their ``__pycache__`` lacks a current file.
-
-    Returns whether every file compiled (False where the installation is read-only: Python then compiles in
-    memory, as before)."""
-    import compileall
-
-    from fsmc_lab.locations import PACKAGE_DIR, PROJECT_ROOT
-
-    folders = [PACKAGE_DIR, *(p for p in (PROJECT_ROOT / "hydra_plugins").glob("fsmc_lab_*") if p.is_dir())]
-    try:
-        return all(compileall.compile_dir(str(folder), quiet=2) for folder in folders)
-    except OSError:  # pragma: no cover - a read-only installation
-        return False
 
 
 @app.command("list")
@@ -570,19 +251,31 @@ def resume(sweep_dir: Path = typer.Argument(..., help="A sweep directory (holds 
                f"relaunching {len(todo)}")
     if not todo:
         raise typer.Exit(0)
-    _set_directory_policy(move_existing=False, resume_jobs=json.dumps(todo))
+    from fsmc_lab.experiment.launch import (
+        forked_worker_count,
+        launch_sweep,
+        release_directories,
+        set_directory_policy,
+        stop_workers,
+    )
+    from fsmc_lab.experiment.validation import UsageError
+
+    set_directory_policy(move_existing=False, resume_jobs=json.dumps(todo))
     os.environ["FSMC_LAB_SWEEP_JOBS"] = str(len(todo))
     os.environ["FSMC_LAB_COMMAND"] = json.dumps(["fsmc-lab", *sys.argv[1:]])
     base = [a for a in state["arguments"] if not a.startswith(("hydra.sweep.dir=", "hydra/launcher="))]
     # Quoted: a path with a space, a comma, '=' or non-ASCII letters is not a bare value in Hydra's grammar.
     sys.argv = ["fsmc-lab", "--multirun", *base, f"hydra.sweep.dir={quote_override_value(str(sweep_dir))}",
                 f"hydra/launcher={launcher or state['launcher']}", "hydra/sweeper=fsmc_resume"]
-    workers = _forked_worker_count(sys.argv[2:])
     try:
-        _launch_sweep(workers)
+        workers = forked_worker_count(sys.argv[2:])
+    except UsageError as err:
+        fail(str(err))
+    try:
+        launch_sweep(workers)
     finally:
-        _stop_workers()
-        _release_directories()
+        stop_workers()
+        release_directories()
     from fsmc_lab.experiment.sweeps import failure_message
 
     if failure_message():  # the sweep as a whole, earlier jobs included
@@ -837,80 +530,3 @@ def export_mlflow_command(
     uri = resolve_uri(tracking_uri)
     typer.echo(f"{len(done)} run(s) in {uri}; browse them with: mlflow ui --backend-store-uri {uri}")
 
-
-def complete_command_line(arguments: list[str]) -> None:
-    """``fsmc-lab -sc query=bash``, as the script of ``run --shell-completion install=bash`` calls it.
-
-    Hydra's completion script asks the program for the words that can follow ``$COMP_LINE``: the
-    command names for the first word; after ``run``, Hydra's own answer (config groups, options and
-    keys) for the line without ``run``; nothing otherwise (the shell then completes file names).
-    """
-    line = os.environ.get("COMP_LINE", "")
-    words = line.split()
-    completing_command = len(words) == 1 or (len(words) == 2 and not line.endswith(" "))
-    if completing_command:
-        prefix = words[1] if len(words) == 2 else ""
-        names = sorted(command.name or command.callback.__name__ for command in app.registered_commands)
-        typer.echo(" ".join(name for name in names if name.startswith(prefix)))
-        return
-    if len(words) < 2 or words[1] != "run":
-        typer.echo("")
-        return
-    os.environ["COMP_LINE"] = " ".join([words[0], *words[2:]]) + (" " if line.endswith(" ") else "")
-    sys.argv = ["fsmc-lab", "--shell-completion", *arguments]
-    hydra_entry()
-
-
-def exit_without_teardown(code: int | str | None) -> None:
-    """End the process as ``sys.exit(code)`` would, without the interpreter's teardown of every module.
-
-    After a single run that teardown (freeing numba's typing and LLVM objects, pandas', Hydra's one by one) costs
-    ≈ 0.3 s of CPU, as much as the simulation. Everything the process promised at exit still happens: the atexit
-    handlers run (the directory lock's release, ``logging.shutdown`` flushing ``fsmc-lab.log``, the weakref
-    finalizers), then stdout and stderr are flushed. Falls back to ``sys.exit`` while another non-daemon thread
-    runs (the interpreter would wait for it).
-    """
-    import atexit
-    import threading
-
-    if any(thread.is_alive() and not thread.daemon for thread in threading.enumerate()
-           if thread is not threading.main_thread()):
-        sys.exit(code)
-    if code is not None and not isinstance(code, int):  # sys.exit("message"): the message, exit status 1
-        print(code, file=sys.stderr)
-        code = 1
-    atexit._run_exitfuncs()
-    for stream in (sys.stdout, sys.stderr):
-        try:
-            stream.flush()
-        except (OSError, ValueError):  # a closed pipe: nothing more can be written to it
-            pass
-    os._exit(code or 0)
-
-
-def main() -> None:
-    if len(sys.argv) > 1 and sys.argv[1] in SHELL_COMPLETION_FLAGS:
-        complete_command_line(sys.argv[2:])
-        return
-    app()
-
-
-def entry() -> None:
-    """The ``fsmc-lab`` program (console script, ``python -m fsmc_lab.cli.commands``): :func:`main`, and after a single
-    run the process ends without the interpreter's teardown (:func:`exit_without_teardown`), after any other
-    command without its final garbage collections. In-process callers use :func:`main`, which returns."""
-    try:
-        main()
-    except SystemExit as err:  # typer ends every command with one
-        if _LAST_RUN.get("single"):  # a single run, nothing in the background: no need to tear it all down
-            exit_without_teardown(err.code)
-        # Any other command tears down as usual, but its garbage collections at exit skip every object alive
-        # now (≈ 0.3 s of CPU after a sweep run in this process, which holds numba's and Hydra's objects).
-        import gc
-
-        gc.freeze()
-        raise
-
-
-if __name__ == "__main__":
-    entry()

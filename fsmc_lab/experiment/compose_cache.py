@@ -57,12 +57,12 @@ def load_configuration_impl(self, config_name, overrides, run_mode, from_shell=T
     """``ConfigLoaderImpl._load_configuration_impl`` of hydra-core 1.3.2 with its defaults tree and merged files
     taken from the cache (a deep copy) when the same structure was composed before."""
     from hydra import __version__, version
-    from hydra._internal.config_loader_impl import get_overrides_dirname
-    from hydra._internal.defaults_list import create_defaults_list
     from hydra.conf import ConfigSourceInfo
     from hydra.core.utils import JobRuntime
     from hydra.types import RunMode
     from omegaconf import OmegaConf, open_dict
+
+    from fsmc_lab.experiment.hydra_private import create_defaults_list, get_overrides_dirname
 
     self.ensure_main_config_source_available()
     parsed_overrides, caching_repo = self._parse_overrides_and_create_caching_repo(config_name, overrides)
@@ -124,7 +124,7 @@ def load_configuration_impl(self, config_name, overrides, run_mode, from_shell=T
 
 def install() -> None:
     """Compose through :func:`load_configuration_impl` from now on in this process, from an empty cache."""
-    from hydra._internal.config_loader_impl import ConfigLoaderImpl
+    from fsmc_lab.experiment.hydra_private import ConfigLoaderImpl
 
     _CACHE.clear()
     if ConfigLoaderImpl._load_configuration_impl is not load_configuration_impl:  # noqa: SLF001
@@ -134,7 +134,7 @@ def install() -> None:
 
 def uninstall() -> None:
     """Hydra's own composition again (tests compare the two)."""
-    from hydra._internal.config_loader_impl import ConfigLoaderImpl
+    from fsmc_lab.experiment.hydra_private import ConfigLoaderImpl
 
     original = getattr(ConfigLoaderImpl, "_hydra_load_configuration_impl", None)
     if original is not None:

@@ -298,7 +298,9 @@ def execute_shared_job(idx: int, overrides, shared) -> object:
     job, because Hydra's plugin scan loads the launcher's config class a second time, so the pickler can only
     send that class by value.
     """
-    from hydra_plugins.hydra_joblib_launcher._core import execute_job
+    from fsmc_lab.experiment.hydra_private import joblib_launcher_core
+
+    execute_job = joblib_launcher_core.execute_job
 
     if isinstance(shared, SharedArguments):  # joblib ran the job in this process: nothing is pickled
         return execute_job(idx, overrides, *shared.values)
@@ -316,7 +318,7 @@ def share_job_arguments() -> None:
     job. Idempotent; a no-op when the joblib launcher is not installed.
     """
     try:
-        from hydra_plugins.hydra_joblib_launcher import _core
+        from fsmc_lab.experiment.hydra_private import joblib_launcher_core as _core
     except ImportError:  # pragma: no cover - hydra-joblib-launcher is a dependency
         return
     if getattr(_core.delayed, "shares_arguments", False):

@@ -39,7 +39,7 @@ _PARENT_WATCH: list = []  # this worker's exit_with_parent thread
 
 #: Modules every job of a sweep imports (the CLI's job, the builders, the simulator and its kernels, the
 #: run files): imported by :func:`warm_worker` in each worker ahead of its first job.
-WORKER_MODULES = ("hydra_plugins.hydra_joblib_launcher._core", "fsmc_lab.cli.commands", "fsmc_lab.config.build", "fsmc_lab.core.sim",
+WORKER_MODULES = ("hydra_plugins.hydra_joblib_launcher._core", "fsmc_lab.experiment.job", "fsmc_lab.config.build", "fsmc_lab.core.sim",
                   "fsmc_lab.kernels", "fsmc_lab.store.runs", "fsmc_lab.experiment.progress", "fsmc_lab.experiment.directories",
                   "fsmc_lab.experiment.compose_cache", "pyarrow._parquet")
 
@@ -292,7 +292,7 @@ def use_forked_workers() -> None:
     """Have Hydra's joblib launcher run its jobs on the forked workers when there are some and its settings
     match them (the number of workers; a thread-based ``require``: loky). Idempotent."""
     try:
-        from hydra_plugins.hydra_joblib_launcher import _core
+        from fsmc_lab.experiment.hydra_private import joblib_launcher_core as _core
     except ImportError:  # pragma: no cover - hydra-joblib-launcher is a dependency
         return
     if getattr(_core.Parallel, "uses_forked_workers", False):

@@ -24,15 +24,21 @@ topic, each kernel beside the name of the readable Python it reproduces (the ref
 Importing this package imports numba (≈ 0.2 s), so the simulator imports it only when the fast backend runs.
 The compiled code is cached per CPU in a user cache directory, never in the checkout: ``NUMBA_CACHE_DIR``
 if set, else ``$XDG_CACHE_HOME/fsmc-lab/numba`` (``~/.cache/fsmc-lab/numba``). It is set here, before
-numba is imported. ``fsmc-lab warmup`` (:func:`fsmc_lab.core.warmup.run_all`) fills it once.
+numba is imported. Inside it the kernels are filed under the hash of this package's sources
+(:class:`SourceHashLocator`), not under their path as numba files them: a second checkout, a wheel install or
+a CI clone of the same sources loads what the first one compiled, and a change to any kernel file (whose
+kernels the others inline) compiles them all again. ``fsmc-lab warmup`` (:func:`fsmc_lab.core.warmup.run_all`) fills it once.
 """
 
 from __future__ import annotations
 
 import contextlib
+import hashlib
 import os
 import sys
 from pathlib import Path
+
+KERNELS_DIR = Path(__file__).resolve().parent
 
 
 def cache_dir() -> Path:
@@ -97,3 +103,38 @@ def _load_cached_kernels_without_registries() -> None:
 
 
 _load_cached_kernels_without_registries()
+
+
+def sources_hash() -> str:
+    """sha256 of every kernel source file (names and contents) of this package, hex."""
+    digest = hashlib.sha256()
+    for path in sorted(KERNELS_DIR.glob("*.py")):
+        digest.update(path.name.encode())
+        digest.update(path.read_bytes())
+    return digest.hexdigest()
+
+
+def _install_source_hash_locator() -> None:
+    """Put :class:`SourceHashLocator` first among numba's cache locators (for this package's kernels only)."""
+    from numba.core import caching
+
+    class SourceHashLocator(caching.UserProvidedCacheLocator):
+        """numba's user-directory locator with the directory named by :func:`sources_hash` instead of by the
+        source directory's path; numba still checks each file's content (its source stamp) and the CPU."""
+
+        def __init__(self, py_func, py_file):
+            super().__init__(py_func, py_file)
+            self._cache_path = os.path.join(caching.config.CACHE_DIR, f"kernels-{_SOURCES_HASH[:20]}")
+
+        @classmethod
+        def from_function(cls, py_func, py_file):
+            if Path(py_file).resolve().parent != KERNELS_DIR:
+                return None
+            return super().from_function(py_func, py_file)
+
+    if not any(c.__name__ == "SourceHashLocator" for c in caching.CacheImpl._locator_classes):
+        caching.CacheImpl._locator_classes.insert(0, SourceHashLocator)
+
+
+_SOURCES_HASH = sources_hash()
+_install_source_hash_locator()

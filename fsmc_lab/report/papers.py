@@ -46,7 +46,7 @@ KEEP_OLD_AFTER_FAILURE = 1
 
 def subprocess_invoke(arguments: list[str]) -> int:
     """``fsmc-lab ARGUMENTS`` in a fresh process (Hydra keeps global state per process); its exit code."""
-    return subprocess.run([sys.executable, "-m", "fsmc_lab.cli.commands", *arguments], cwd=PROJECT_ROOT).returncode
+    return subprocess.run([sys.executable, "-m", "fsmc_lab.cli", *arguments], cwd=PROJECT_ROOT).returncode
 
 
 def in_process_invoke(app) -> Callable[[list[str]], int]:

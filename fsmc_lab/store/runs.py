@@ -239,6 +239,10 @@ def write_results(run_dir: Path, result, *, recording=None) -> dict:
         result.timeseries.to_parquet(run_dir / TIMESERIES_FILE, index=False)
     if recording is not None:
         recording(run_dir / RECORDING_FILE)
+    backends = {key: result.info[key] for key in ("law_backend", "reference_backend") if key in result.info}
+    if backends and (run_dir / RUN_FILE).is_file():  # which code ran the law and the reference, known now
+        started = json.loads((run_dir / RUN_FILE).read_text(encoding="utf-8"))
+        write_json_atomic(run_dir / RUN_FILE, {**started, **backends})
     metrics = {**result.metrics, "status": result.status, "diverged_at": result.diverged_at,
                "reason": result.reason, "warnings": list(result.warnings)}
     write_json_atomic(run_dir / METRICS_FILE, metrics)

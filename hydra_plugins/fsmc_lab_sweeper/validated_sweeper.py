@@ -9,7 +9,7 @@ sweeper skips that second pass. Job order and numbering are BasicSweeper's own.
 from dataclasses import dataclass
 from typing import Dict, Optional, Sequence
 
-from hydra._internal.core_plugins.basic_sweeper import BasicSweeper
+from fsmc_lab.experiment.hydra_private import BasicSweeper
 from hydra.core.config_store import ConfigStore
 
 

@@ -1,0 +1,109 @@
+"""One Hydra job: build the experiment from its config, simulate, write the run directory (:func:`run_job`), with a
+failure recorded as ``status: failed`` so that a sweep goes on (:func:`hydra_job`, the ``@hydra.main`` task
+function)."""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from omegaconf import DictConfig
+
+#: What the last job of this process left: its run directory, its metrics or failure, whether it was a single
+#: run (the CLI reads it for its exit status and for how the process ends).
+LAST_RUN: dict = {}
+
+
+def run_job(cfg: DictConfig) -> dict:
+    """Build, simulate, write the run directory. A diverged or failed run is a result, never a crash."""
+    from hydra.core.hydra_config import HydraConfig
+    from omegaconf import OmegaConf
+
+    from fsmc_lab.config.build import build
+    from fsmc_lab.core.sim import simulate
+    from fsmc_lab.experiment.progress import ProgressBar, print_summary
+    from fsmc_lab.store import runs
+
+    hc = HydraConfig.get()
+    run_dir = Path(hc.runtime.output_dir)
+    overrides = list(hc.overrides.task)
+    multirun = hc.mode.name == "MULTIRUN"
+    experiment = build(cfg)
+    runs.start_run(run_dir, cfg.uncertainty.seed, overrides,
+        {"experiment": cfg.experiment,
+         "backend": cfg.sim.backend,
+         "job": {"num": OmegaConf.select(hc, "job.num", default=None), "name": hc.job.name},
+         "uncertainty_draw": experiment.uncertainty.record(),
+         "config": OmegaConf.to_container(cfg, resolve=True)})
+    # The bar is transient: on a pipe or a file rich draws nothing, so it is not built there (rich.progress's
+    # import is ≈ 0.03 s of a short run).
+    progress = ProgressBar(cfg.sim.duration) if not multirun and sys.stdout.isatty() else None
+    try:
+        result = simulate(experiment.robot, experiment.task, experiment.controller, experiment.uncertainty,
+                          experiment.sim, progress=progress.update if progress else None)
+    finally:
+        if progress:
+            progress.close()
+    recording = None
+    if cfg.record:
+        recording = _recording_writer(experiment, result, overrides)
+    metrics = runs.write_results(run_dir, result, recording=recording)
+    LAST_RUN.update({"run_dir": str(run_dir), "metrics": metrics})
+    if not multirun:
+        for warning in result.warnings:
+            print(f"warning: {warning}", file=sys.stderr)
+        print_summary([(run_dir, overrides, metrics)])
+        # As the user gave it: relative (the default outputs/DATE/TIME, hydra.run.dir=outputs/NAME) or absolute.
+        configured = str(OmegaConf.to_container(hc.run, resolve=False).get("dir", ""))
+        relative = not Path(configured).is_absolute() and run_dir.is_relative_to(Path.cwd())
+        print(f"run directory: {run_dir.relative_to(Path.cwd()) if relative else run_dir}", flush=True)
+    return metrics
+
+
+def _recording_writer(experiment, result, overrides):
+    from fsmc_lab.experiment.progress import describe_overrides
+    from fsmc_lab.store.recording import new_recording_id, write_recording
+
+    recording_id = new_recording_id(describe_overrides(overrides))
+
+    def write(path: Path) -> None:
+        write_recording(path, result.timeseries, recording_id=recording_id, robot=experiment.robot,
+                        surface=getattr(experiment.task, "surface", None),
+                        extra_paths=getattr(experiment.task, "recording_paths", lambda: None)())
+    return write
+
+
+def hydra_job(cfg: DictConfig) -> float | None:
+    """One job. Errors become ``status: failed`` in metrics.json so a sweep goes on.
+
+    A tuning job (config key ``objective``, ``+experiment=tune_*``) simulates every tuning draw and returns
+    the objective (:func:`fsmc_lab.experiment.tuning.run_objective`): the value Hydra's Optuna sweeper minimizes.
+    """
+    from hydra.core.hydra_config import HydraConfig
+
+    from fsmc_lab.config.build import ConfigError
+    from fsmc_lab.experiment.workers import exit_with_parent
+    from fsmc_lab.store import runs
+
+    exit_with_parent()
+    tuning = cfg.get("objective") is not None
+    try:
+        if tuning:
+            from fsmc_lab.config.build import plain
+            from fsmc_lab.experiment.tuning import run_objective
+
+            return run_objective(plain(cfg), Path(HydraConfig.get().runtime.output_dir))
+        run_job(cfg)
+    except Exception as err:  # noqa: BLE001 — a failed job is recorded, never a crash of the sweep
+        run_dir = Path(HydraConfig.get().runtime.output_dir)
+        message = str(err).splitlines()[0] if str(err) else type(err).__name__
+        if not isinstance(err, ConfigError):
+            message = f"{type(err).__name__}: {message}"
+        runs.write_json_atomic(run_dir / runs.METRICS_FILE, {"status": "failed", "reason": message})
+        LAST_RUN.update({"run_dir": str(run_dir), "failed": message})
+        print(f"error: {message} (run directory {run_dir})", file=sys.stderr, flush=True)
+        if tuning:  # the sweeper needs a value: a trial that cannot run scores as a failed draw
+            return float(cfg.objective.failed)
+    return None
