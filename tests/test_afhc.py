@@ -193,9 +193,10 @@ def test_compensator_update_touches_four_rules_and_respects_the_deadzone():
 def test_afhc_is_built_from_the_default_config_files():
     from hydra import compose, initialize_config_dir
 
-    from fsmc_lab.cli.commands import CONF_DIR
-    from fsmc_lab.config.build import build
+    from fsmc_lab.config.build import build, register_schemas
+    from fsmc_lab.locations import CONF_DIR
 
+    register_schemas()  # the option files name their schemas
     with initialize_config_dir(str(CONF_DIR), version_base="1.3"):
         cfg = compose("config", overrides=["task=circle", "controller=afhc"])
     experiment = build(cfg)

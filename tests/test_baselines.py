@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 from hydra import compose, initialize_config_dir
 
-from fsmc_lab.cli.commands import CONF_DIR
+from fsmc_lab.locations import CONF_DIR
 from fsmc_lab.config.build import build, register_schemas
 from fsmc_lab.core.controllers import make_controller
 from fsmc_lab.core.robots import load_robot

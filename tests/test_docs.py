@@ -64,3 +64,57 @@ def test_every_docs_page_is_linked_from_the_index():
     for page in DOCS.glob("*.md"):
         if page.name != "README.md":
             assert f"({page.name})" in index, page.name
+
+
+#: A file path into the package, or a dotted module (then perhaps an attribute), as the docs cite code.
+CODE_PATH = re.compile(r"(?<![\w/.])((?:fsmc_lab|conf|experiments|benchmarks|hydra_plugins)/[\w/.\-]*\w)")
+CODE_MODULE = re.compile(r"(?<![\w.])(fsmc_lab(?:\.\w+)+)")
+
+
+def _module_or_attribute_exists(dotted: str) -> bool:
+    import importlib
+    import importlib.util
+
+    parts = dotted.split(".")
+    for cut in range(len(parts), 0, -1):
+        name = ".".join(parts[:cut])
+        try:
+            if importlib.util.find_spec(name) is None:
+                continue
+        except (ImportError, ValueError):  # a parent that is a module, not a package
+            continue
+        target = importlib.import_module(name)
+        for attribute in parts[cut:]:
+            if not hasattr(target, attribute):
+                return False
+            target = getattr(target, attribute)
+        return True
+    return False
+
+
+def cited_code():
+    pages = [ROOT / "README.md", ROOT / "benchmarks" / "README.md", ROOT / "reports" / "papers" / "README.md",
+             *sorted(DOCS.glob("*.md"))]
+    for page in pages:
+        in_code = False
+        for number, line in enumerate(page.read_text(encoding="utf-8").splitlines(), start=1):
+            if line.lstrip().startswith("```"):
+                in_code = not in_code
+            if in_code:  # an example of what a user writes (a new controller's module, say)
+                continue
+            for match in CODE_PATH.finditer(line):
+                yield f"{page.relative_to(ROOT)}:{number}", "path", match.group(1)
+            for match in CODE_MODULE.finditer(line):
+                yield f"{page.relative_to(ROOT)}:{number}", "module", match.group(1)
+
+
+@pytest.mark.parametrize("where, kind, cited", list(cited_code()))
+def test_code_cited_by_the_docs_exists(where, kind, cited):
+    """The docs are true of the code's layout: every file and module they name is there."""
+    if kind == "path":
+        path = cited.rstrip(".")
+        if any(part.isupper() for part in re.split(r"[/._]", path)):
+            pytest.skip("a placeholder (CONTROLLER_TASK, SET, ...)")
+        assert (ROOT / path).exists() or any(ROOT.glob(path)), f"{where}: no {path}"
+    else:
+        assert _module_or_attribute_exists(cited), f"{where}: no module {cited}"

@@ -581,12 +581,14 @@ def test_reproduce_papers_no_run_names_a_damaged_run_of_a_sweep(tmp_path, monkey
 # ------------------------------------------------------------------------------------------ packaging
 @pytest.mark.slow
 def test_a_wheel_carries_every_data_file_and_plugin_of_the_package(tmp_path):
+    """The top-level conf/ and experiments/ go into the wheel as fsmc_lab/conf/ and fsmc_lab/conf/experiment/
+    (setup.py), beside every file of the package and its Hydra plugins."""
     src = tmp_path / "src"
     src.mkdir()
-    for name in ("pyproject.toml", "README.md"):
+    for name in ("pyproject.toml", "setup.py", "README.md"):
         shutil.copy(REPO / name, src / name)
-    for package in ("fsmc_lab", "hydra_plugins"):
-        shutil.copytree(REPO / package, src / package, ignore=shutil.ignore_patterns("__pycache__"))
+    for folder in ("fsmc_lab", "hydra_plugins", "conf", "experiments"):
+        shutil.copytree(REPO / folder, src / folder, symlinks=True, ignore=shutil.ignore_patterns("__pycache__"))
     proc = subprocess.run([sys.executable, "-m", "pip", "wheel", "--quiet", "--no-deps",
                            "--wheel-dir", str(tmp_path / "dist"), str(src)], capture_output=True, text=True,
                           timeout=120)
@@ -595,6 +597,9 @@ def test_a_wheel_carries_every_data_file_and_plugin_of_the_package(tmp_path):
     shipped = set(zipfile.ZipFile(wheel).namelist())
     expected = {p.relative_to(src).as_posix() for package in ("fsmc_lab", "hydra_plugins")
                 for p in (src / package).rglob("*") if p.is_file()}
-    assert {"conf/config.yaml", "experiments/marques1999.yaml",
+    expected |= {"fsmc_lab/conf/" + p.relative_to(src / "conf").as_posix() for p in (src / "conf").rglob("*")
+                 if p.is_file() and "experiment" not in p.relative_to(src / "conf").parts}
+    expected |= {"fsmc_lab/conf/experiment/" + p.name for p in (src / "experiments").glob("*.yaml")}
+    assert {"fsmc_lab/conf/config.yaml", "fsmc_lab/conf/experiment/marques1999.yaml",
             "hydra_plugins/fsmc_lab_sweeper/validated_sweeper.py"} <= expected
     assert sorted(expected - shipped) == []
