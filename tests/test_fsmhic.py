@@ -260,3 +260,32 @@ def test_robust_term_scales_with_the_model_error_bound_and_keeps_the_behaviour()
     assert on.metrics["impact_time"] == pytest.approx(off.metrics["impact_time"], abs=2e-3)
     assert on.metrics["impact_peak_force"] < 1.5 * F_D
     assert not np.array_equal(on.timeseries["tau_1"].to_numpy(), off.timeseries["tau_1"].to_numpy())
+
+
+def test_saturation_reaching_law_is_minus_e_sat_of_s_over_the_boundary_layer():
+    """``reaching: saturation`` (J's "traditional SMC with boundary layer" read as the same VSMRC structure):
+    the logged reaching output is −E sat(s_s/φ) at every sample, inside the layer (linear, slope E/φ) and beyond
+    it (±E); the 20 mm start with z(0) = 0 puts s_s 20σ off the surface, so both occur."""
+    result, controller, _ = run(duration=0.4, reaching="saturation", boundary_layer=[0.01] * 6, z_initial="zero",
+                                task_params={"initial_offset": [0.0, 0.02, 0.02]})
+    np.testing.assert_array_equal(controller.boundary_layer, [0.01] * 6)
+    ts = result.timeseries
+    s = np.column_stack([ts[f"ctrl_s_{i}"] for i in range(6)])
+    reach = np.column_stack([ts[f"ctrl_reach_{i}"] for i in range(6)])
+    e = np.asarray(FSMHIC_DEFAULTS["reaching_gain"])
+    np.testing.assert_allclose(reach, -e * np.clip(s / 0.01, -1.0, 1.0), rtol=1e-12, atol=1e-12)
+    inside = np.abs(s[:, 1]) < 0.01
+    assert inside.any() and (~inside).any()
+    assert np.all(np.abs(reach[~inside, 1]) == e[1])
+
+
+def test_saturation_law_sampling_figure_uses_the_boundary_layer_slope():
+    """The coupled velocity loop adds E/φ (saturation) as it adds E/σ (fuzzy): equal for φ = σ, larger for a
+    thinner layer; the sign law, a relay, adds nothing."""
+    robot, task, unc = load_robot("puma560"), make_task("tilted_plane"), make_uncertainty("exact")
+    build = lambda **p: make_controller("fsmhic", robot, unc, task=task, control_period=PERIOD, **p)  # noqa: E731
+    fuzzy, same = build().sampling_figure(PERIOD), build(reaching="saturation").sampling_figure(PERIOD)
+    thin = build(reaching="saturation", boundary_layer=[0.002] * 6).sampling_figure(PERIOD)
+    relay = build(reaching="sign").sampling_figure(PERIOD)
+    np.testing.assert_allclose(same, fuzzy, rtol=1e-12)
+    assert thin.max() > 1.5 * fuzzy.max() and relay.max() < fuzzy.max()

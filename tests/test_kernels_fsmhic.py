@@ -22,13 +22,17 @@ from fsmc_lab.uncertainty import make_uncertainty
 
 kh = pytest.importorskip("fsmc_lab.kernels.fsmhic")
 
-#: (robot, task, controller parameters): every task dimension, both reaching laws, the robust term, z(0) = 0
+#: (robot, task, controller parameters): every task dimension, the three reaching laws, the robust term, z(0) = 0
 #: and e_f zeroed on the position axes.
 STEP_CASES = [
     ("puma560", "tilted_plane", {}),
     ("puma560", "tilted_plane", {"reaching": "sign"}),
     ("puma560", "tilted_plane", {"robust_gain": 1.0, "robust_bound": [0.1] * 6}),
     ("puma560", "tilted_plane", {"z_initial": "zero", "tangential_force_error": False}),
+    ("puma560", "tilted_plane", {"reaching": "saturation", "boundary_layer": [0.05] * 6}),
+    ("puma560", "tilted_plane", {"reaching": "saturation", "boundary_layer": 0.02, "robust_gain": 1.0,
+                                 "robust_bound": [0.1] * 6}),
+    ("puma560_3link", "plane", {"reaching": "saturation", "boundary_layer": 0.01}),
     ("puma560_3link", "plane", {}),
     ("puma560_3link", "plane", {"robust_gain": 0.5, "reaching": "sign"}),
     ("arm5dof", "plane", {"robust_gain": 1.0}),
@@ -137,6 +141,8 @@ def _run(task_name: str, backend: str, duration: float, **params):
 
 
 RUN_CASES = [("tilted_plane", {}), ("tilted_plane", {"reaching": "sign"}), ("tilted_plane", {"robust_gain": 1.0}),
+             ("tilted_plane", {"reaching": "saturation"}),
+             ("tilted_plane", {"reaching": "saturation", "robust_gain": 1.0, "robust_bound": [0.5] * 6}),
              ("plane", {}), ("plane", {"reaching": "sign"})]
 
 

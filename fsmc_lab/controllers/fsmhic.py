@@ -25,8 +25,11 @@ written with J's sign e = x − x_d (docs/robots.md#conventions) and diagonal ga
   ``fuzzy`` (J §III.C, Table 1): τ_fs,i = FS(s_s,i/σ_i, ṡ_s,i/σ̇_i), seven triangular sets NB…PB on each
   normalized input, rule table of J Table 1 (antisymmetric; NB for s_s PB, so the law *adds* +E τ_fs),
   singleton outputs, product t-norm (:class:`fsmc_lab.fuzzy.FuzzySystem2`: bilinear interpolation);
-  ``sign`` (J eq. 30): −E sgn(s_s).
-- Robust term (J Theorem 3.1): K τ_df with τ_df,i = (δ_T)_i τ_fs,i (fuzzy) or −(δ_T)_i sgn(s_s,i) (sign),
+  ``sign`` (J eq. 30): −E sgn(s_s);
+  ``saturation``: −E sat(s_s/φ) with the boundary layer φ = ``boundary_layer`` — our reading of J's comparator,
+  "traditional SMC with boundary layer": the same VSMRC structure with the classical boundary-layer reaching term.
+- Robust term (J Theorem 3.1): K τ_df with τ_df,i = (δ_T)_i τ_i, τ_i the reaching law's normalized output
+  (τ_fs,i for fuzzy, −sgn(s_s,i) for sign, −sat(s_s,i/φ_i) for saturation),
   δ_T = ε_M |M̂_r||r̈_eq| + ε_G |Ĝ_r| + δ_0 (our reading of J eq. 31 with relative bounds ε_M, ε_G and a
   constant δ_0). Default K = 0 (docs/controllers.md#fsmhic): K > 0 changes the torque, not the impact.
 
@@ -66,7 +69,7 @@ from fsmc_lab.controllers.base import TaskSpaceModel, _solve
 from fsmc_lab.fuzzy import FuzzySystem2
 from fsmc_lab.schema import MISSING, defaults, param
 
-REACHING_LAWS = ("fuzzy", "sign")
+REACHING_LAWS = ("fuzzy", "sign", "saturation")
 Z_INITIAL = ("sliding", "zero")
 
 #: J Table 1 as printed: rows ṡ_s = PB … NB (top to bottom), columns s_s = PB … NB (left to right).
@@ -108,6 +111,8 @@ class FsmhicConf:
     sliding_damping_scale: float = param(100.0, "1/s", "> 0")
     s_normalization: list[float] = param([0.02, 0.02, 0.02, 0.05, 0.05, 0.05], "m/s (rad/s)", "> 0",
                                          length=AXES, per_axis=True)
+    boundary_layer: list[float] = param([0.02, 0.02, 0.02, 0.05, 0.05, 0.05], "m/s (rad/s)", "> 0",
+                                        length=AXES, per_axis=True)
     sdot_normalization_factor: float = param(3.0, "", "> 0")
     sdot_filter_time_constant: float = param(0.005, "s", ">= 0")
     z_initial: str = param("sliding", choices=Z_INITIAL)
@@ -258,7 +263,7 @@ class FsmhicController:
     control_period : float
         T, s (the compensator is integrated and ṡ_s differenced over it).
     reaching : str
-        ``fuzzy`` (J Table 1) or ``sign``.
+        ``fuzzy`` (J Table 1), ``sign`` or ``saturation``.
     fuzzy : FuzzySystem2
         The 7×7 reaching-law system on (s_s/σ, ṡ_s/σ̇).
     sliding_damping : (m,) or None
@@ -273,6 +278,8 @@ class FsmhicController:
         Keep the measured (friction) force in e_f on position axes (J eq. 17).
     robust_gain : float
         K of the robust term; robust_inertia_error, robust_gravity_error, robust_bound : its δ_T.
+    boundary_layer : (m,) or None
+        φ of the ``saturation`` law, m/s (rad/s); None = s_normalization (the fuzzy law's slope E/σ at s_s = 0).
     singular_condition : float
         cond(J) above which :meth:`metrics` flags ``near_singularity``.
     q_initial : (n,) or None
@@ -288,7 +295,7 @@ class FsmhicController:
                  sdot_normalization_factor: float = 3.0, z_initial: str = "sliding",
                  tangential_force_error: bool = True, robust_gain: float = 0.0,
                  robust_inertia_error: float = 0.3, robust_gravity_error: float = 0.3, robust_bound=None,
-                 singular_condition: float = 100.0, q_initial=None, frame=None) -> None:
+                 singular_condition: float = 100.0, q_initial=None, frame=None, boundary_layer=None) -> None:
         if reaching not in REACHING_LAWS:
             raise ValueError(f"controller.reaching must be one of {', '.join(REACHING_LAWS)}, got {reaching!r}")
         if z_initial not in Z_INITIAL:
@@ -315,6 +322,10 @@ class FsmhicController:
         self.robust_gravity_error = float(robust_gravity_error)
         self.robust_bound = np.zeros(m) if robust_bound is None else per_axis(robust_bound, m, "robust_bound")
         self.singular_condition = float(singular_condition)
+        self.boundary_layer = (gains.s_normalization.copy() if boundary_layer is None
+                               else per_axis(boundary_layer, m, "boundary_layer"))
+        if np.any(self.boundary_layer <= 0):
+            raise ValueError("controller.boundary_layer must be > 0 on every axis")
         self._given_damping = None if sliding_damping is None else per_axis(sliding_damping, m, "sliding_damping")
         self.sliding_damping = None
         self.sdot_normalization = None
@@ -379,10 +390,12 @@ class FsmhicController:
         md = np.diag(g.inertia)
         rates = np.maximum(np.diag(g.damping) / md, np.sqrt(np.maximum(np.diag(g.stiffness), 0.0) / md))
         if self.sliding_damping is not None:
-            slope = 1.0 if self.reaching == "fuzzy" else 0.0
+            # The reaching term's slope at s_s = 0: E/σ (fuzzy), E/φ (saturation), none (sign, a relay).
+            width = {"fuzzy": g.s_normalization, "saturation": self.boundary_layer}.get(self.reaching)
+            slope = np.zeros(self.m) if width is None else g.reaching_gain / width
             inertia_r = self.inertia_r0
             velocity = (np.diag(self.sliding_damping) + inertia_r @ (np.linalg.solve(g.inertia, g.damping) + g.a)
-                        + np.diag(g.reaching_gain * slope / g.s_normalization))
+                        + np.diag(slope))
             radius = float(np.max(np.abs(np.linalg.eigvals(np.linalg.solve(inertia_r, velocity)))))
             rates = np.maximum(rates, radius)
         return b * rates * period
@@ -448,6 +461,8 @@ class FsmhicController:
         if self.reaching == "fuzzy":
             fz, sn, sdn = self.fuzzy, g.s_normalization, self.sdot_normalization
             law = np.array([fz(s[i] / sn[i], self._sdot[i] / sdn[i]) for i in range(m)])
+        elif self.reaching == "saturation":
+            law = -np.minimum(np.maximum(s / self.boundary_layer, -1.0), 1.0)
         else:
             law = -np.sign(s)
         extra = -self.sliding_damping * s + g.reaching_gain * law
@@ -549,4 +564,4 @@ def build_fsmhic(name: str, robot, nominal, task, control_period: float, params:
         z_initial=p["z_initial"], tangential_force_error=p["tangential_force_error"],
         robust_gain=p["robust_gain"], robust_inertia_error=p["robust_inertia_error"],
         robust_gravity_error=p["robust_gravity_error"], robust_bound=p["robust_bound"],
-        singular_condition=p["singular_condition"], q_initial=q0, frame=frame)
+        singular_condition=p["singular_condition"], q_initial=q0, frame=frame, boundary_layer=p["boundary_layer"])

@@ -11,7 +11,7 @@ in task coordinates r (task frame R_t = ref.frame, J's sign e = x − x_d), with
   (:func:`compensator_rate`);
 - ṡ_s: filtered backward difference (:func:`sliding_rate_estimate`);
 - equivalent acceleration (J eqs. 24–27): r̈_eq = S r̈_d − F1 ė − F2 ż (:func:`equivalent_acceleration`);
-- reaching law: fuzzy (J §III.C, Table 1) or −sgn(s_s) (J eq. 30) (:func:`reaching_law`), plus
+- reaching law: fuzzy (J §III.C, Table 1), −sgn(s_s) (J eq. 30) or −sat(s_s/φ) (:func:`reaching_law`), plus
   −D s_s and the robust term K δ_T τ_fs with δ_T of our reading of J eq. (31) (:func:`robust_bound`);
 - joint-space form (J eq. 8, Theorem 3.1): q̇ − q̇_eq = J_r⁻¹s_s, q̈_eq = J_r⁻¹(r̈_eq − J̇_r q̇ + J̇_r(q̇ − q̇_eq)),
   τ = rnea(q, q̇, q̈_eq) − Ĉ(q̇ − q̇_eq) − τ̂_f + J_pᵀf + J_rᵀ(−D s_s + E τ_fs + K τ_df) (:func:`vsmrc_torque`);
@@ -59,13 +59,15 @@ from fsmc_lab.kernels.task_space import (
 )
 from fsmc_lab.kernels.task_space import E as ERR
 
-FUZZY, SIGN = 0, 1
-#: Rows of the packed gains (width m): S, I − S, σ, σ̇, E, D, δ_0, then three rows of settings.
+FUZZY, SIGN, SATURATION = 0, 1, 2
+REACHING_CODES = {"fuzzy": FUZZY, "sign": SIGN, "saturation": SATURATION}
+#: Rows of the packed gains (width m): S, I − S, σ, σ̇, E, D, δ_0, three rows of settings, then φ.
 SEL, FORCE_AXES, SIGMA, SIGMA_DOT, REACHING_GAIN, DAMPING, BOUND = 0, 1, 2, 3, 4, 5, 6
-SETTINGS = 7  # [reaching law (FUZZY/SIGN), z(0) on the surface (1/0), e_f on position axes (1/0)]
+SETTINGS = 7  # [reaching law (FUZZY/SIGN/SATURATION), z(0) on the surface (1/0), e_f on position axes (1/0)]
 TIMING = 8  # [control period T, low-pass factor α of ṡ_s, 0]
 ROBUST = 9  # [K, ε_M, ε_G]
-GAIN_ROWS = 10
+BOUNDARY_LAYER = 10  # φ of the saturation law
+GAIN_ROWS = 11
 #: The gain matrices (m×m each).
 A, F1, F2, KPZ, KVZ, KFZ, F2_INV, F2_INV_F1 = range(8)
 MATRICES = 8
@@ -178,13 +180,16 @@ def equivalent_acceleration(ts, law, gains, matrices):
 @njit(cache=True)
 def reaching_law(law, gains, fuzzy):
     """τ_fs,i = FS(s_s,i/σ_i, ṡ_s,i/σ̇_i) on J Table 1 (``fuzzy``, J §III.C; ``fuzzy`` packs the cores in row 0
-    and the table below) or −sgn(s_s,i) (``sign``, J eq. 30) into row LAW; −D s_s + E τ_fs into row EXTRA."""
-    use_fuzzy = gains[SETTINGS, 0] == FUZZY
+    and the table below), −sgn(s_s,i) (``sign``, J eq. 30) or −sat(s_s,i/φ_i) (``saturation``) into row LAW;
+    −D s_s + E τ_fs into row EXTRA."""
+    code = gains[SETTINGS, 0]
     cores, table = fuzzy[0], fuzzy[1:]
     for i in range(law.shape[1]):
         s = law[S, i]
-        if use_fuzzy:
+        if code == FUZZY:
             value = fuzzy2(cores, cores, table, s / gains[SIGMA, i], law[SDOT, i] / gains[SIGMA_DOT, i])
+        elif code == SATURATION:
+            value = -min(max(s / gains[BOUNDARY_LAYER, i], -1.0), 1.0)
         else:
             value = -np.sign(s)
         law[LAW, i] = value
@@ -360,10 +365,11 @@ def pack_gains(controller) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     gains = np.zeros((GAIN_ROWS, m))
     gains[SEL], gains[FORCE_AXES] = controller._sel, controller._force_axes
     gains[SIGMA], gains[REACHING_GAIN], gains[BOUND] = g.s_normalization, g.reaching_gain, controller.robust_bound
-    gains[SETTINGS, :3] = (FUZZY if controller.reaching == "fuzzy" else SIGN,
+    gains[SETTINGS, :3] = (REACHING_CODES[controller.reaching],
                            float(controller.z_initial == "sliding"), float(controller.tangential_force_error))
     gains[TIMING, :2] = controller.period, controller._alpha
     gains[ROBUST, :3] = (controller.robust_gain, controller.robust_inertia_error, controller.robust_gravity_error)
+    gains[BOUNDARY_LAYER] = controller.boundary_layer
     matrices = np.zeros((MATRICES, m, m))
     matrices[A], matrices[F1], matrices[F2] = g.a, g.f1, g.f2
     matrices[KPZ], matrices[KVZ], matrices[KFZ] = g.kpz, g.kvz, g.kfz

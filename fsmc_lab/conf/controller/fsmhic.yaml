@@ -5,7 +5,7 @@ defaults:
   - fsmhic_schema
   - _self_
 name: fsmhic
-reaching: fuzzy              # fuzzy: J Table 1 | sign: -E sgn(s_s) (J eq. 30)
+reaching: fuzzy              # fuzzy: J Table 1 | sign: -E sgn(s_s) (J eq. 30) | saturation: -E sat(s_s/boundary_layer)
 selection: [0, 1, 1, 1, 1, 1]                         # S: 1 = position axis, 0 = force axis
 desired_inertia: [1.0, 1.0, 1.0, 1.0, 1.0, 1.0]       # M_d, kg (kg m^2)
 desired_damping: [150.0, 126.5, 126.5, 60.0, 60.0, 60.0]   # C_d, N s/m (N m s/rad); 126.5 = 2 sqrt(K_d M_d)
@@ -17,6 +17,7 @@ reaching_gain: [20.0, 20.0, 20.0, 2.0, 2.0, 2.0]      # E, N (N m)
 sliding_damping: null        # D diagonal, N s/m (N m s/rad); null = sliding_damping_scale * diag(M_r(q0))
 sliding_damping_scale: 100.0 # 1/s
 s_normalization: [0.02, 0.02, 0.02, 0.05, 0.05, 0.05] # m/s (rad/s): s_s is divided by this
+boundary_layer: [0.02, 0.02, 0.02, 0.05, 0.05, 0.05]  # phi, m/s (rad/s), of the saturation law (slope E/phi = the fuzzy law's E/sigma)
 sdot_normalization_factor: 3.0   # ds_s/dt is divided by factor * E_i / M_r,ii(q0)
 sdot_filter_time_constant: 0.005 # s, low-pass of the backward difference of s_s
 z_initial: sliding           # sliding: z(0) makes s_s(0) = 0 | zero: z(0) = 0
