@@ -144,9 +144,22 @@ def test_circle_is_well_conditioned_and_far_from_joint_limits(robot, circle_pose
 
 
 def test_papers_initial_pose_is_refused_with_the_joints_named(robot):
+    """J's q(0): q5 = 139.2° is outside ±100° for every whole turn; q3 = 143.2° is −216.8° after one turn, inside
+    [−225°, 45°] less the 5° margin, so it is not named."""
     task = make_task("tilted_plane", q_initial=PAPER_Q0)
-    with pytest.raises(ValueError, match=r"q5 = 139\.\d° not in \[-100°, 100°\]"):
+    with pytest.raises(ValueError, match=r"q5 = 139\.\d° not in \[-100°, 100°\]") as error:
         task.initial_state(robot)
+    assert "q3" not in str(error.value)
+
+
+def test_start_pose_is_checked_modulo_whole_turns_and_started_inside_the_limits(robot):
+    task = make_task("tilted_plane")
+    np.testing.assert_allclose(np.degrees(task.wrap_pose(robot, np.asarray(PAPER_Q0)))[2], 143.239 - 360.0, atol=1e-3)
+    q0, _ = task.initial_state(robot)
+    turned = q0 + np.array([2.0, -2.0, 0.0, 2.0, 0.0, -2.0]) * np.pi  # the same pose, joints a turn off
+    assert not np.all((robot.q_lower <= turned) & (turned <= robot.q_upper))
+    start, _ = make_task("tilted_plane", q_initial=turned.tolist()).initial_state(robot)
+    np.testing.assert_allclose(start, q0, atol=1e-12)  # started at the in-limit angles
 
 
 def test_wrist_singular_start_pose_is_refused(robot):

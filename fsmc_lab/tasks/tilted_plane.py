@@ -38,8 +38,9 @@ Initial state
 
     J's q(0) = [0.22, 2.1, 2.5, 0, 2.43, −0.28] rad is **not usable** (docs/tasks.md#tilted_plane): q5 = 139° is outside
     its ±100° limit, the tool axis points up and sideways and cond(J) ≈ 18.5. ``q_initial`` accepts an explicit
-    pose (the paper's, for instance); every start pose is checked, and :meth:`initial_state` raises
-    ``ValueError`` when a joint is within ``joint_margin_deg`` of a limit or cond(J) > ``max_condition``.
+    pose (the paper's, for instance); every start pose is checked modulo whole turns (:meth:`wrap_pose`), and
+    :meth:`initial_state` raises ``ValueError`` when a joint is within ``joint_margin_deg`` of a limit for every
+    turn or cond(J) > ``max_condition``.
     ``initial_condition`` keeps cond(J(q0)) for the record (the checked path has 6.9–7.0).
 
 Metrics (:meth:`metrics`, from :func:`fsmc_lab.metrics.impact_metrics`): impact time and peak force,
@@ -262,17 +263,35 @@ class TiltedPlaneTask:
             guess[: min(len(self.q_guess), robot.n)] = self.q_guess[: robot.n]
             axis = {5: self.tool_rotation[:, 2], 6: self.tool_rotation}.get(robot.task_dim)
             q0 = robot.inverse_kinematics_position(self.start_point(), guess, target_axis=axis)
+        q0 = self.wrap_pose(robot, q0)
         self.check_pose(robot, q0)
         return q0, np.zeros(robot.n)
 
-    def check_pose(self, robot, q: np.ndarray) -> float:
-        """cond(J(q)) of the task Jacobian; ValueError near a joint limit or a singularity."""
+    def wrap_pose(self, robot, q: np.ndarray) -> np.ndarray:
+        """``q`` with each joint moved by a whole turn into its limits less the margin where one fits.
+
+        Every joint is revolute, so q and q ± 2π are one pose: J's q3 = 143.2° is −216.8°, inside [−225°, 45°].
+        A joint no turn brings inside is left as given (and :meth:`check_pose` refuses it).
+        """
         margin = math.radians(self.joint_margin_deg)
         low, high = robot.q_lower + margin, robot.q_upper - margin
-        bad = [j for j in range(robot.n) if not low[j] <= q[j] <= high[j]]
+        out = np.array(q, dtype=float)
+        for j in range(robot.n):
+            turned = out[j] + 2.0 * math.pi * math.ceil((low[j] - out[j]) / (2.0 * math.pi))  # smallest ≥ low
+            if not low[j] <= out[j] <= high[j] and turned <= high[j]:
+                out[j] = turned
+        return out
+
+    def check_pose(self, robot, q: np.ndarray) -> float:
+        """cond(J(q)) of the task Jacobian; ValueError near a joint limit or a singularity. A joint counts as
+        inside its limits when a whole turn brings it there (:meth:`wrap_pose`)."""
+        margin = math.radians(self.joint_margin_deg)
+        low, high = robot.q_lower + margin, robot.q_upper - margin
+        wrapped = self.wrap_pose(robot, q)
+        bad = [j for j in range(robot.n) if not low[j] <= wrapped[j] <= high[j]]
         if bad:
             listed = ", ".join(f"q{j + 1} = {math.degrees(q[j]):.1f}° not in [{math.degrees(robot.q_lower[j]):.0f}°, "
-                               f"{math.degrees(robot.q_upper[j]):.0f}°]" for j in bad)
+                               f"{math.degrees(robot.q_upper[j]):.0f}°] for any whole turn" for j in bad)
             raise ValueError(f"tilted_plane: start pose outside the joint limits less a {self.joint_margin_deg:g}° "
                              f"margin: {listed} (J's printed q(0) is one such pose, docs/tasks.md#tilted_plane)")
         _, _, jac, _, _ = robot.task_kinematics(q, np.zeros(robot.n))
