@@ -12,7 +12,7 @@ import pandas as pd
 
 from fsmc_lab.report.common import where_runs
 from fsmc_lab.report.load import read_timeseries, run_config
-from fsmc_lab.report.plots import MAX_LINES_PER_AXIS, line_label, save_figure
+from fsmc_lab.report.plots import MAX_LINES_PER_AXIS, line_label, place_legend, save_figure, varying_keys
 
 
 def contour_plot(df: pd.DataFrame, spec: Mapping, label_keys: list[str], plots_dir: Path) -> list[tuple]:
@@ -20,6 +20,7 @@ def contour_plot(df: pd.DataFrame, spec: Mapping, label_keys: list[str], plots_d
     origin, desired path x_d dashed, for the runs ``spec["where"]`` selects; beside it the tangential error
     ‖(e_1, e_2)‖ against time. ``spec``: origin (3), axes (2 × 3), labels (2), where, t_from (s, optional)."""
     runs = where_runs(df, spec.get("where"))
+    label_keys = varying_keys(runs.iloc[:MAX_LINES_PER_AXIS], label_keys)
     origin, axes = np.asarray(spec["origin"], dtype=float), np.asarray(spec["axes"], dtype=float)
     columns = ["t", "x_x", "x_y", "x_z", "x_d_x", "x_d_y", "x_d_z", "e_1", "e_2"]
     from matplotlib.figure import Figure
@@ -27,6 +28,7 @@ def contour_plot(df: pd.DataFrame, spec: Mapping, label_keys: list[str], plots_d
     fig = Figure(figsize=(11.0, 4.8), layout="constrained")
     ax_path, ax_err = fig.subplots(1, 2, gridspec_kw={"width_ratios": [1.0, 1.4]})
     desired_drawn = False
+    extent = []  # the drawn paths, mm: the panel's limits
     for _, row in runs.iloc[:MAX_LINES_PER_AXIS].iterrows():
         ts = read_timeseries(row["run_dir"], columns)
         if ts is None or not set(columns) <= set(ts.columns):
@@ -35,9 +37,11 @@ def contour_plot(df: pd.DataFrame, spec: Mapping, label_keys: list[str], plots_d
         x = (ts[["x_x", "x_y", "x_z"]].to_numpy() - origin) @ axes.T
         label = line_label(row, label_keys)
         ax_path.plot(x[:, 0] * 1e3, x[:, 1] * 1e3, lw=0.9, label=label)
+        extent.append(x * 1e3)
         if not desired_drawn:
             xd = (ts[["x_d_x", "x_d_y", "x_d_z"]].to_numpy() - origin) @ axes.T
             ax_path.plot(xd[:, 0] * 1e3, xd[:, 1] * 1e3, "k--", lw=0.8, label="desired")
+            extent.append(xd * 1e3)
             desired_drawn = True
         ax_err.plot(ts["t"], np.hypot(ts["e_1"], ts["e_2"]) * 1e3, lw=0.8, label=label)
     if not ax_path.get_lines():
@@ -45,13 +49,21 @@ def contour_plot(df: pd.DataFrame, spec: Mapping, label_keys: list[str], plots_d
     labels = spec.get("labels", ("axis 1", "axis 2"))
     ax_path.set_xlabel(f"{labels[0]} [mm]")
     ax_path.set_ylabel(f"{labels[1]} [mm]")
-    ax_path.set_aspect("equal", adjustable="datalim")
+    # Limits from the data (a square about its centre, 8 % margin), the box shrunk to the equal aspect: with
+    # adjustable="datalim" the other panel's height stretched the limits far beyond the path.
+    points = np.vstack(extent)
+    points = points[np.all(np.isfinite(points), axis=1)]
+    low, high = points.min(axis=0), points.max(axis=0)
+    centre, half = 0.5 * (low + high), 0.54 * max(float(np.max(high - low)), 1e-3)
+    ax_path.set_xlim(centre[0] - half, centre[0] + half)
+    ax_path.set_ylim(centre[1] - half, centre[1] + half)
+    ax_path.set_aspect("equal", adjustable="box")
     ax_err.set_xlabel("t [s]")
     ax_err.set_ylabel("tangential error ‖(e_1, e_2)‖ [mm]")
     ax_err.set_yscale("log")
     for ax in (ax_path, ax_err):
         ax.grid(alpha=0.3)
-    ax_err.legend(fontsize=7, loc="best")
+    place_legend(fig, ax_path)
     path = plots_dir / "contour.png"
     save_figure(fig, path)
     return [(spec.get("caption", "tool path on the surface and tangential error"), path)]
@@ -112,7 +124,7 @@ def contour_laps_plot(df: pd.DataFrame, spec: Mapping, plots_dir: Path) -> list[
         ax_err.set_ylabel("distance to the true contour [mm]")
         for ax in (ax_xy, ax_err):
             ax.grid(alpha=0.3)
-        ax_xy.legend(fontsize=7, loc="best")
+        place_legend(fig, ax_xy)
     path = plots_dir / "contours_per_lap.png"
     save_figure(fig, path)
     return [(spec.get("caption", "virtual desired contour per lap"), path)]

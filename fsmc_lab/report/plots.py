@@ -5,6 +5,7 @@ which runs, is data of its registry file (``presentation``); the functions here 
 
 from __future__ import annotations
 
+import textwrap
 from collections.abc import Mapping
 from pathlib import Path
 
@@ -28,6 +29,10 @@ from fsmc_lab.report.common import (
 from fsmc_lab.report.load import read_timeseries
 
 MAX_LINES_PER_AXIS = 20
+#: A legend of at most this many labels, none longer than LEGEND_INSIDE_CHARS, goes inside its axes; a
+#: larger one below all axes, the figure grown to hold it.
+LEGEND_INSIDE_LINES = 6
+LEGEND_INSIDE_CHARS = 40
 
 
 def new_figure(n_axes: int, height_per_axis: float = 2.3):
@@ -36,6 +41,32 @@ def new_figure(n_axes: int, height_per_axis: float = 2.3):
     fig = Figure(figsize=(8.0, 1.0 + height_per_axis * n_axes), layout="constrained")
     axes = fig.subplots(n_axes, 1, sharex=True, squeeze=False)[:, 0]
     return fig, list(axes)
+
+
+def place_legend(fig, ax, fontsize: float = 7):
+    """The legend of ``ax``'s labelled artists, placed so that it never squeezes the axes.
+
+    A small one (≤ :data:`LEGEND_INSIDE_LINES` labels of ≤ :data:`LEGEND_INSIDE_CHARS` characters) goes inside
+    the axes (``loc="best"``). A larger one becomes a figure legend below all axes, its labels wrapped to the
+    figure's width, and the figure grows by the legend's height: constrained layout would otherwise take that
+    height (or, for an over-wide legend inside the axes, the width) from the axes. Returns the legend or None.
+    """
+    handles, labels = ax.get_legend_handles_labels()
+    if not handles:
+        return None
+    if len(labels) <= LEGEND_INSIDE_LINES and max(len(label) for label in labels) <= LEGEND_INSIDE_CHARS:
+        return ax.legend(fontsize=fontsize, loc="best")
+    width = max(20, int(fig.get_figwidth() * 72 / (0.62 * fontsize)) - 12)  # characters per line at this size
+    wrapped = [textwrap.fill(label, width, subsequent_indent="  ") for label in labels]
+    legend = fig.legend(handles, wrapped, fontsize=fontsize, loc="outside lower center", ncol=1)
+    fig.draw_without_rendering()
+    fig.set_figheight(fig.get_figheight() + legend.get_window_extent().height / fig.dpi + 0.15)
+    return legend
+
+
+def varying_keys(runs: pd.DataFrame, keys: list[str]) -> list[str]:
+    """The ``keys`` whose values differ among ``runs`` (what tells their lines apart)."""
+    return [k for k in keys if k in runs.columns and len(set(cell_keys(runs[k]))) > 1]
 
 
 def save_figure(fig, path: Path) -> None:
@@ -83,7 +114,7 @@ def trace_plots(df: pd.DataFrame, by: str | None, label_keys: list[str], plots_d
             if name == "force_error":
                 ax.axhline(0.0, color="k", lw=0.5)
             if len(ax.get_lines()) <= 10:
-                ax.legend(fontsize=7, loc="best")
+                place_legend(fig, ax)
             ax.grid(alpha=0.3)
         axes[-1].set_xlabel("t [s]")
         path = plots_dir / f"{name}.png"
@@ -121,7 +152,7 @@ def ratio_plots(df: pd.DataFrame, by: str, reference: str, metric: str, publishe
         ax.set_ylabel(f"{metric} / {metric}({reference})")
         ax.set_title(f"{metric} ratio to {reference} against {key} (median over the other settings)", fontsize=9)
         ax.grid(alpha=0.3)
-        ax.legend(fontsize=7)
+        place_legend(fig, ax)
         path = plots_dir / f"ratio_vs_{safe_name(key)}.png"
         save_figure(fig, path)
         made.append((f"{metric} ratio to {reference} against {key}", path))
@@ -152,7 +183,7 @@ def scatter_plot(df: pd.DataFrame, by: str | None, published: Mapping | None, pl
     ax.set_xlabel("force_sse [N²]" + ("  (dotted: published)" if published else ""))
     ax.set_ylabel("chattering_index [N·m/s]")
     ax.grid(alpha=0.3)
-    ax.legend(fontsize=7)
+    place_legend(fig, ax)
     path = plots_dir / "chattering_vs_sse.png"
     save_figure(fig, path)
     return [("chattering index against force SSE", path)]
@@ -185,7 +216,7 @@ def signal_plots(df: pd.DataFrame, signals, label_keys: list[str], plots_dir: Pa
         ax.set_ylabel(label)
         ax.grid(alpha=0.3)
         if len(ax.get_lines()) <= 11:
-            ax.legend(fontsize=7, loc="best")
+            place_legend(fig, ax)
         path = plots_dir / f"signal_{safe_name(column.removeprefix('ctrl_'))}.png"
         save_figure(fig, path)
         made.append((f"{label} against time", path))
@@ -200,7 +231,7 @@ def selected_plot(df: pd.DataFrame, spec: Mapping, label_keys: list[str], plots_
     from the first run, optional, e.g. f_d), norm (a y label: draw the Euclidean norm of the columns in one
     subplot instead, optional), label (the keys that name a line, optional; default every varying key)."""
     runs = where_runs(df, spec.get("where"))
-    label_keys = list(spec.get("label", label_keys))
+    label_keys = list(spec["label"]) if "label" in spec else varying_keys(runs.iloc[:MAX_LINES_PER_AXIS], label_keys)
     columns = list(spec["columns"])
     reference = spec.get("reference")
     wanted = ["t", *columns, *([reference] if reference else [])]
@@ -231,8 +262,8 @@ def selected_plot(df: pd.DataFrame, spec: Mapping, label_keys: list[str], plots_
     if norm:  # log scale down to 1e-4 of the largest value (a zero error at t = 0 would stretch it)
         axes[0].set_yscale("log")
         axes[0].set_ylim(bottom=1e-4 * max(float(np.nanmax(line.get_ydata())) for line in axes[0].get_lines()))
-    axes[0].legend(fontsize=7, loc="best")
     axes[-1].set_xlabel("t [s]")
+    place_legend(fig, axes[0])
     path = plots_dir / f"{safe_name(spec['name'])}.png"
     save_figure(fig, path)
     return [(spec.get("caption", spec["name"]), path)]
@@ -243,7 +274,7 @@ def lap_plots(df: pd.DataFrame, spec: Mapping, label_keys: list[str], plots_dir:
     one line per run that ``spec["where"]`` selects. ``spec``: name, caption, where, metrics (mappings metric,
     label, factor, scale), label (as in :func:`selected_plot`)."""
     runs = where_runs(df[df["status"] == "ok"], spec.get("where"))
-    label_keys = list(spec.get("label", label_keys))
+    label_keys = list(spec["label"]) if "label" in spec else varying_keys(runs.iloc[:MAX_LINES_PER_AXIS], label_keys)
     metrics = [(m["metric"], m["label"], float(m.get("factor", 1.0)), m.get("scale", "linear"))
                for m in spec["metrics"] if m["metric"] in runs.columns]
     if not len(runs) or not metrics:
@@ -263,9 +294,9 @@ def lap_plots(df: pd.DataFrame, spec: Mapping, label_keys: list[str], plots_dir:
         ax.set_ylabel(label)
         ax.set_yscale(scale)
         ax.grid(alpha=0.3)
-    axes[0].legend(fontsize=7, loc="best")
     axes[-1].set_xlabel("lap")
     axes[-1].xaxis.get_major_locator().set_params(integer=True)
+    place_legend(fig, axes[0])
     path = plots_dir / f"{safe_name(spec['name'])}.png"
     save_figure(fig, path)
     return [(spec.get("caption", spec["name"]), path)]
