@@ -347,7 +347,7 @@ class RunLog:
         block = self.blocks()
         t, f_n, f_d, depth = (self.scalars[: self.rows, j] for j in range(4))
         return {"t": t, "f_n": f_n, "f_d": f_d, "tau": block["tau"], "tau_demanded": block["tau_demanded"],
-                "e_task": block["e"], "depth": depth, "x": block["x"], "x_d": block["x_d"],
+                "e_task": block["e"], "depth": depth, "x": block["x"], "x_d": block["x_d"], "f_meas": block["f_meas"],
                 "ctrl": {name: block["ctrl"][:, j] for j, name in enumerate(self.signal_names)}}
 
     def columns(self, saturating: bool) -> dict[str, np.ndarray]:

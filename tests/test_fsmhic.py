@@ -289,3 +289,26 @@ def test_saturation_law_sampling_figure_uses_the_boundary_layer_slope():
     relay = build(reaching="sign").sampling_figure(PERIOD)
     np.testing.assert_allclose(same, fuzzy, rtol=1e-12)
     assert thin.max() > 1.5 * fuzzy.max() and relay.max() < fuzzy.max()
+
+
+def test_approach_speed_reaches_but_never_exceeds_fd_over_cd():
+    """J eq. (16): in free space M_d r̈ + C_d ṙ = F_d, so from rest the speed toward the plane rises to F_d/C_d
+    after a lag M_d/C_d (6.7 ms ≪ the 0.29 s approach) and never beyond it; the impedance then holds the
+    objective impedance after the impact: its residual (J eq. 18, from the logged motion and force) is a few mN
+    on the sliding surface, where the tool stays."""
+    result, _, _ = run(duration=1.0)
+    bound = F_D / C_D
+    assert 0.99 * bound < result.metrics["approach_speed_max"] <= bound * (1 + 1e-3)
+    assert result.metrics["impedance_on_surface_share"] == 1.0
+    assert result.metrics["impedance_residual_rms_after_impact"] < 0.01 * F_D
+
+
+def test_approach_speed_is_the_largest_normal_speed_before_the_first_contact():
+    from fsmc_lab.tasks.tilted_plane import approach_speed_max
+
+    t = np.linspace(0.0, 1.0, 1001)
+    normal = np.array([0.0, 0.0, 1.0])
+    x = np.column_stack([0 * t, 5 * t, 0.05 * t + 0.02 * t**2])  # tangential motion does not count
+    f_n = np.where(t >= 0.5, 1.0, 0.0)  # touches at 0.5 s; the speed 0.05 + 0.04 t there is 0.07
+    assert approach_speed_max(t, x, f_n, normal) == pytest.approx(0.05 + 0.04 * 0.499, rel=1e-6)
+    assert approach_speed_max(t, x, 0 * f_n, normal) == pytest.approx(0.09, rel=1e-3)  # never touches (one-sided end)

@@ -368,6 +368,7 @@ class FsmhicController:
     def _set_model_scales(self, q: np.ndarray, frame: np.ndarray) -> None:
         inertia_r = self.task_inertia(q, frame)
         diag = np.diag(inertia_r).copy()
+        self.frame0 = np.array(frame, dtype=float)
         self.inertia_r0 = inertia_r
         self.sliding_damping = (self._given_damping if self._given_damping is not None
                                 else self.sliding_damping_scale * diag)
@@ -524,7 +525,48 @@ class FsmhicController:
                  if off and np.min(g.reaching_gain) > 0.0 else None)
         out.update({"reaching_time": t_r, "reaching_time_bound": bound,
                     "reaching_time_over_bound": t_r / bound if t_r is not None and bound else None})
+        t = np.asarray(series["t"])
+        touching = np.nonzero(np.asarray(series["f_n"]) > 0.0)[0]
+        t_imp = float(t[touching[0]] - t[0]) if len(touching) else None
+        out["reaching_time_over_impact_time"] = t_r / t_imp if t_r is not None and t_imp else None
+        if "f_meas" in series and "e_task" in series:
+            out.update(self.impedance_residual(series, s))
         return out
+
+    def impedance_residual(self, series: dict, s: np.ndarray, settle: float = 0.2) -> dict:
+        """J eq. (18) on the run: the residual M_d ë_I + C_d ė_I + K_d e + e_f (N) of the objective impedance
+        on the translational axes, from the logged motion and the measured force.
+
+        ė_I = s_s − F1 e − F2 z (J eq. 20, from the logged s_s, z and e = S e_task), ë_I by central
+        differences, e_f = R_tᵀf_meas − (I − S)F_d (J eq. 17). ``impedance_residual_rms_after_impact``: RMS of the
+        residual's norm over the samples on the surface (every |s_s,i| ≤ σ_i) from ``settle`` after the first
+        contact; ``impedance_on_surface_share``: the share of those samples that are on the surface. With the
+        compensator gains of eq. (23) the residual equals M_d(ṡ_s − F2AF2⁻¹s_s): it is zero exactly where the
+        law holds s_s = 0.
+        """
+        g, m = self.gains, self.m
+        t = np.asarray(series["t"], dtype=float)
+        nan = {"impedance_residual_rms_after_impact": None, "impedance_on_surface_share": None}
+        touching = np.nonzero(np.asarray(series["f_n"]) > 0.0)[0]
+        if len(t) < 3 or not len(touching) or getattr(self, "frame0", None) is None:
+            return nan
+        z = np.column_stack([series["ctrl"][f"z_{i}"] for i in range(m)])
+        e = np.asarray(series["e_task"])[:, :m] * self._sel
+        ed_i = s - e @ g.f1.T - z @ g.f2.T
+        edd_i = np.gradient(ed_i, t, axis=0)
+        e_f = np.zeros_like(s)
+        e_f[:, :3] = np.asarray(series["f_meas"]) @ self.frame0  # R_tᵀ f per sample
+        e_f[:, 0] -= self._force_axes[0] * np.asarray(series["f_d"])
+        if not self.tangential_force_error:
+            e_f[:, self._position_axes] = 0.0
+        residual = (edd_i @ g.inertia.T + ed_i @ g.damping.T + e @ g.stiffness.T + e_f)[:, :3]
+        after = t >= t[touching[0]] + settle
+        on = after & np.all(np.abs(s[:, :3]) <= g.s_normalization[:3], axis=1)
+        if not on.any():
+            return {**nan, "impedance_on_surface_share": 0.0}
+        rms = float(np.sqrt(np.mean(np.sum(residual[on] ** 2, axis=1))))
+        return {"impedance_residual_rms_after_impact": rms,
+                "impedance_on_surface_share": float(np.count_nonzero(on) / max(np.count_nonzero(after), 1))}
 
 
 def build_fsmhic(name: str, robot, nominal, task, control_period: float, params: dict) -> FsmhicController:

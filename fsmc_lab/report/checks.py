@@ -39,6 +39,10 @@ OPS = {"<": operator.lt, "<=": operator.le, ">": operator.gt, ">=": operator.ge}
 STATS = {"median": np.median, "min": np.min, "max": np.max, "mean": np.mean}
 #: Verdicts that count as evidence about the controller.
 EVIDENCE = (REPRODUCED, DEVIATION, NOT_REPRODUCED)
+#: A comparison whose both sides clip the actuators longer than this share of the time compares the limits,
+#: not the laws: ``not studied``. A share above SATURATION_SHOWN is printed beside our figure.
+SATURATION_LIMIT = 0.1
+SATURATION_SHOWN = 0.01
 _METRIC = re.compile(r"(\w+)(?:\[(\d+)\])?")
 
 
@@ -186,6 +190,21 @@ def evaluate_check(df: pd.DataFrame, check: Mapping) -> dict:
     return {"value": value, "text": text, "target": target, "holds": bool(holds), "missing": None}
 
 
+def saturated_shares(df: pd.DataFrame, check: Mapping) -> list[float]:
+    """The largest ``saturated_fraction`` (share of samples with any actuator clipped) over the runs of each side
+    of ``check`` — one value for a metric check, two (``where``, ``over``) for a ratio; NaN for a side whose runs
+    lack the metric (no actuator limits). Empty for an ordering."""
+    if "ordering" in check:
+        return []
+    sides = [check["ratio"]["where"], check["ratio"]["over"]] if "ratio" in check else [check.get("where")]
+    return [metric_value(df, "saturated_fraction", where, "max") for where in sides]
+
+
+def _saturation_text(shares: list[float]) -> str:
+    shown = [f"{format_number(100 * v, 2)} %" if math.isfinite(v) else DASH for v in shares]
+    return f"actuators clip {' / '.join(shown)} of the time"
+
+
 def evaluate_row(df: pd.DataFrame, row: Mapping) -> dict:
     """One registry row → its verdict over ``df`` (see the module docstring for the rules).
 
@@ -203,6 +222,13 @@ def evaluate_row(df: pd.DataFrame, row: Mapping) -> dict:
     out.update(ours=result["text"], target=out["target"] or result["target"], holds=result["holds"])
     if result["holds"] is None:
         why = result["missing"] + (f"; {fill(row['not_studied'])}" if row.get("not_studied") else "")
+        return {**out, "verdict": NOT_STUDIED, "why": why, "evidence": False}
+    shares = saturated_shares(df, row["check"])
+    if any(math.isfinite(v) and v > SATURATION_SHOWN for v in shares):
+        out["ours"] = f"{out['ours']} ({_saturation_text(shares)})"
+    if len(shares) == 2 and all(math.isfinite(v) and v > SATURATION_LIMIT for v in shares):
+        why = (f"both laws clip the actuators more than {format_number(100 * SATURATION_LIMIT)} % of the time "
+               f"({_saturation_text(shares)}): the comparison measures the torque limits, not the laws")
         return {**out, "verdict": NOT_STUDIED, "why": why, "evidence": False}
     if row.get("by_construction"):
         check_word = "check holds" if result["holds"] else "check fails"

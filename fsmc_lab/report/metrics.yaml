@@ -46,3 +46,9 @@ units:
   max_penetration: {unit: mm, factor: 1000.0}
   tangential_error_max: {unit: mm, factor: 1000.0}
   position_error_rms_after_impact: {unit: mm, factor: 1000.0}
+  # J's approach, sliding surface and reaching phase
+  approach_speed_max: {unit: mm/s, factor: 1000.0}
+  impedance_residual_rms_after_impact: {unit: N, factor: 1.0}
+  impedance_on_surface_share: {unit: '%', factor: 100.0}
+  reaching_time: {unit: s, factor: 1.0}
+  reaching_time_over_impact_time: {unit: '', factor: 1.0}

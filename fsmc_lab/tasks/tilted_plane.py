@@ -307,4 +307,19 @@ class TiltedPlaneTask:
         out = impact_metrics(series["t"], series["f_n"], series["f_d"], series["e_task"], series["tau"],
                              settle=self.impact_settle, motion_start=self.circle_start)
         out["initial_jacobian_condition"] = self.initial_condition
+        out["approach_speed_max"] = approach_speed_max(series["t"], series["x"], series["f_n"], self.normal)
         return out
+
+
+def approach_speed_max(t: np.ndarray, x: np.ndarray, f_n: np.ndarray, normal: np.ndarray) -> float:
+    """The largest tool speed toward the surface, n1·ẋ (m/s), over the free-space approach (the samples before
+    the first with f_n > 0; the whole run when it never touches). ẋ by central differences of the logged tool
+    point. J eq. (16): the objective impedance keeps it below F_d/C_d. NaN with fewer than 3 samples."""
+    if len(t) < 3:
+        return float("nan")
+    touching = np.nonzero(f_n > 0.0)[0]
+    end = int(touching[0]) if len(touching) else len(t)
+    if end < 2:
+        return float("nan")
+    speed = np.gradient(x @ np.asarray(normal, dtype=float), t)
+    return float(np.max(speed[:end]))
