@@ -40,9 +40,10 @@ def test_one_side_within_the_limit_keeps_the_verdict_and_prints_the_share(fsmhic
     assert "actuators clip" in result["ours"] and result["ours"].startswith("0.1")
 
 
-def test_no_clipping_prints_nothing():
-    result = evaluate_row(runs(0.0, 0.005), ROW)
+def test_no_clipping_prints_nothing_and_any_clipping_is_printed():
+    result = evaluate_row(runs(0.0, 0.0), ROW)
     assert result["verdict"] == REPRODUCED and result["ours"] == "0.1"
+    assert evaluate_row(runs(0.0, 0.0094), ROW)["ours"] == "0.1 (actuators clip 0 % / 0.94 % of the time)"
 
 
 def test_shares_are_the_largest_over_each_sides_runs():

@@ -40,9 +40,9 @@ STATS = {"median": np.median, "min": np.min, "max": np.max, "mean": np.mean}
 #: Verdicts that count as evidence about the controller.
 EVIDENCE = (REPRODUCED, DEVIATION, NOT_REPRODUCED)
 #: A comparison whose both sides clip the actuators longer than this share of the time compares the limits,
-#: not the laws: ``not studied``. A share above SATURATION_SHOWN is printed beside our figure.
+#: not the laws: ``not studied``. A share above SATURATION_SHOWN (any clipping) is printed beside our figure.
 SATURATION_LIMIT = 0.1
-SATURATION_SHOWN = 0.01
+SATURATION_SHOWN = 0.0
 _METRIC = re.compile(r"(\w+)(?:\[(\d+)\])?")
 
 
