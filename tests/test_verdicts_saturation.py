@@ -7,7 +7,7 @@ from __future__ import annotations
 import pandas as pd
 import pytest
 
-from fsmc_lab.registry import NOT_STUDIED, REPRODUCED
+from fsmc_lab.report.registry import NOT_STUDIED, REPRODUCED
 from fsmc_lab.report.checks import SATURATION_LIMIT, evaluate_row, saturated_shares
 
 
