@@ -13,6 +13,13 @@ experiments:
 - jafari_disturbance_smc
 - jafari_samerate
 - jafari_samerate_friction
+- jafari_robust_gain
+- jafari_robust_gain_constant
+- jafari_reaching_robust
+- jafari_saturation
+- jafari_disturbance_saturation
+- jafari_friction
+- jafari_friction_smoothing
 report: jafari.md
 notes: notes/jafari.md
 published:
@@ -543,6 +550,280 @@ rows:
     force control on the nominal plane, has {{ force_error_rms_after_impact @ experiment=jafari, controller=smc, uncertainty=surface | sig=3
     }} N with the plane 5 mm off and {{ force_error_rms_after_impact @ experiment=jafari, controller=smc, uncertainty=stiffness
     | sig=3 }} N with k_e told half
+- claim: the objective impedance bounds the free-space approach speed, n1·ṙ <= F_d/C_d = 66.7 mm/s (every fuzzy fsmhic
+    run of the jafari sweeps, max)
+  source: J §III.A, eq. (16)
+  published: approach velocity limited by the commanded impedance
+  label: 'F_d/C_d = 10 N / 150 N·s/m, to 3 significant figures; with no reaching term (E = 0, jafari_no_reaching) the
+    approach is the same ({{ max approach_speed_max @ experiment=jafari_no_reaching | scale=1000, sig=4 }} mm/s), as eq.
+    (16) says: the bound is the objective impedance''s. The hybrid PI baseline, without it, approaches at {{ approach_speed_max
+    @ experiment=jafari, controller=hybrid_pi, uncertainty=exact | scale=1000, sig=3 }} mm/s'
+  check:
+    metric: approach_speed_max
+    where:
+      experiment: jafari
+      controller: fsmhic
+      controller.reaching: fuzzy
+    stat: max
+    op: <=
+    value: 0.0667
+- claim: 'on the sliding surface the error obeys the objective impedance M_d ë_I + C_d ė_I + K_d e = −e_f: residual RMS
+    after the impact < 0.05 F_d = 0.5 N (every fuzzy fsmhic run of the jafari sweeps, max)'
+  source: J §III.B, eqs. (18)–(23)
+  published: the objective impedance holds on s_s = 0
+  label: 'target ours; the residual is taken from the logged motion and the measured force over the samples with every |s_s,i|
+    <= σ_i, from 0.2 s after the first contact: with the exact model all of them ({{ impedance_on_surface_share @ experiment=jafari,
+    controller=fsmhic, controller.reaching=fuzzy, uncertainty=exact | scale=100, sig=3 }} %, residual {{ impedance_residual_rms_after_impact
+    @ experiment=jafari, controller=fsmhic, controller.reaching=fuzzy, uncertainty=exact | sig=2 }} N), with ±30 % links only
+    {{ impedance_on_surface_share @ experiment=jafari, controller=fsmhic, controller.reaching=fuzzy, uncertainty=mass30, uncertainty.pattern=random,
+    uncertainty.seed=0 | scale=100, sig=2 }} % of them'
+  check:
+    metric: impedance_residual_rms_after_impact
+    where:
+      experiment: jafari
+      controller: fsmhic
+      controller.reaching: fuzzy
+    stat: max
+    op: <
+    value: 0.5
+  by_construction: 'with the compensator gains of eq. (23) the residual is M_d(ṡ_s − F2AF2⁻¹s_s), so the row measures how
+    still s_s is held, and the equivalent control with −D s_s holds it without any reaching term: E = 0 (jafari_no_reaching)
+    gives {{ max impedance_residual_rms_after_impact @ experiment=jafari_no_reaching | sig=3 }} N at most ({{ impedance_residual_rms_after_impact
+    @ experiment=jafari_no_reaching, uncertainty=exact | sig=2 }} N exact). The row shows the surface design of eqs. (19)–(23),
+    not the fuzzy reaching law; the sign law, which chatters on the surface, leaves {{ impedance_residual_rms_after_impact
+    @ experiment=jafari_disturbance, controller.reaching=sign, controller.reaching_gain=[20.0, 20.0, 20.0, 2.0, 2.0, 2.0] | sig=3
+    }} N under ±50 % links and the disturbance'
+- claim: Theorem 3.1's robust term K τ_df lowers the force error under model error and disturbance (force error K = 1 /
+    K = 0 < 0.8; ±50 % links, 10 N·m joint disturbance, fuzzy law)
+  source: J Theorem 3.1, eqs. (31)–(33)
+  published: robust to parametric uncertainty and external disturbance
+  label: 'set-up, K and target ours (J prints neither K nor δ_T): jafari_robust_gain; δ_T = 0.3 |M̂_r||r̈_eq| + 0.3 |Ĝ_r|
+    is our reading of eq. (31). K = 0.5: {{ force_error_rms_after_impact @ experiment=jafari_robust_gain, controller.robust_gain=0.5
+    | sig=3 }} N; K = 2: {{ force_error_rms_after_impact @ experiment=jafari_robust_gain, controller.robust_gain=2.0 | sig=3
+    }} N, the torque clipped {{ saturated_fraction @ experiment=jafari_robust_gain, controller.robust_gain=2.0 | scale=100,
+    sig=2 }} % of the time'
+  check:
+    ratio:
+      metric: force_error_rms_after_impact
+      where:
+        experiment: jafari_robust_gain
+        controller.robust_gain: 1.0
+      over:
+        experiment: jafari_robust_gain
+        controller.robust_gain: 0.0
+    op: <
+    value: 0.8
+  by_construction: 'the same extra gain without the model-error bound does as well: K = 0 with E raised by δ_T''s mean over
+    the K = 1 run (jafari_robust_gain_constant) gives {{ force_error_rms_after_impact @ experiment=jafari_robust_gain_constant
+    | sig=3 }} N against {{ force_error_rms_after_impact @ experiment=jafari_robust_gain, controller.robust_gain=1.0 | sig=3
+    }} N with K = 1 and {{ force_error_rms_after_impact @ experiment=jafari_robust_gain, controller.robust_gain=0.0 | sig=3
+    }} N at K = 0: the term acts as a larger reaching gain, and δ_T''s dependence on |M̂_r||r̈_eq| and |Ĝ_r| adds nothing
+    measurable'
+- claim: '... and keeps the torque chattering-free (chattering K = 1 / K = 0 < 2, same set-up)'
+  source: J Theorem 3.1, §III.C
+  published: chattering-free robust control
+  label: 'target ours: jafari_robust_gain'
+  check:
+    ratio:
+      metric: chattering_index
+      where:
+        experiment: jafari_robust_gain
+        controller.robust_gain: 1.0
+      over:
+        experiment: jafari_robust_gain
+        controller.robust_gain: 0.0
+    op: <
+    value: 2.0
+  mechanism: 'δ_T contains |r̈_eq| = |S r̈_d − F1 ė − F2 ż|, which the law evaluates from the sampled state, so K δ_T τ_fs
+    multiplies the fuzzy output by a signal that moves from sample to sample: {{ chattering_index @ experiment=jafari_robust_gain,
+    controller.robust_gain=1.0 | sig=3 }} against {{ chattering_index @ experiment=jafari_robust_gain, controller.robust_gain=0.0
+    | sig=3 }} N·m/s, and {{ chattering_index @ experiment=jafari_robust_gain, controller.robust_gain=2.0 | sig=3 }} N·m/s at
+    K = 2. The constant gain of the same mean (jafari_robust_gain_constant) chatters no more than K = 0 ({{ chattering_index
+    @ experiment=jafari_robust_gain_constant | sig=3 }} N·m/s)'
+- claim: with the robust term (K = 1) the fuzzy law reaches s_s = 0 in finite time and before the impact (t_r / t_imp < 1;
+    start 20 mm off the circle, z(0) = 0)
+  source: J §III.D, Theorem 3.1, eqs. (34)–(40)
+  published: finite-time reaching
+  label: 'set-up ours: jafari_reaching_robust; t_r = {{ reaching_time @ experiment=jafari_reaching_robust, controller.reaching=fuzzy
+    | sig=3 }} s, impact at {{ impact_time @ experiment=jafari_reaching_robust, controller.reaching=fuzzy | sig=3 }} s, eq. (40)''s
+    bound {{ reaching_time_bound @ experiment=jafari_reaching_robust, controller.reaching=fuzzy | sig=3 }} s. At K = 0 the fuzzy
+    law crosses only with the impact (t_r / t_imp = {{ reaching_time_over_impact_time @ experiment=jafari_reaching, controller.reaching=fuzzy,
+    controller.reaching_gain=[20.0, 20.0, 20.0, 2.0, 2.0, 2.0] | sig=3 }}; E = 0: {{ reaching_time_over_impact_time @ experiment=jafari_reaching,
+    controller.reaching=fuzzy, controller.reaching_gain=[0.0, 0.0, 0.0, 0.0, 0.0, 0.0] | sig=3 }}); the boundary-layer law
+    with K = 1 reaches at {{ reaching_time @ experiment=jafari_reaching_robust, controller.reaching=saturation | sig=3 }} s'
+  check:
+    metric: reaching_time_over_impact_time
+    where:
+      experiment: jafari_reaching_robust
+      controller.reaching: fuzzy
+    op: <
+    value: 1.0
+- claim: fsmhic tracks the circle better than the same VSMRC with a boundary-layer reaching term (J's comparator read as
+    −E sat(s_s/φ), φ = σ; path error ratio < 0.9, J's 1 kHz, exact model)
+  source: J abstract, §IV ("improves tracking error as well"), §I ("traditional sliding mode ... using boundary layer")
+  published: better tracking than traditional SMC
+  label: 'comparator and target ours: J does not define its SMC; "better" read as at least 10 % lower, the index''s rule for
+    a "beats" row; φ = σ gives the saturation law the fuzzy law''s slope E/σ at s_s = 0 (jafari_saturation)'
+  check:
+    ratio:
+      metric: path_error_rms
+      where:
+        experiment: jafari
+        controller: fsmhic
+        controller.reaching: fuzzy
+        uncertainty: exact
+      over:
+        experiment: jafari_saturation
+        controller.boundary_layer: '[0.02, 0.02, 0.02, 0.05, 0.05, 0.05]'
+        uncertainty: exact
+    op: <
+    value: 0.9
+  mechanism: 'both laws keep s_s inside their layers, where the fuzzy law''s ZE row is the saturation law''s slope, so both
+    leave the friction floor μF_d/K_d of eq. (17): {{ path_error_rms @ experiment=jafari, controller=fsmhic, controller.reaching=fuzzy,
+    uncertainty=exact | scale=1000, sig=4 }} mm against {{ path_error_rms @ experiment=jafari_saturation, controller.boundary_layer=[0.02,
+    0.02, 0.02, 0.05, 0.05, 0.05], uncertainty=exact | scale=1000, sig=4 }} mm (±30 % links: {{ path_error_rms @ experiment=jafari,
+    controller=fsmhic, controller.reaching=fuzzy, uncertainty=mass30, uncertainty.pattern=random, uncertainty.seed=0 | scale=1000,
+    sig=4 }} against {{ path_error_rms @ experiment=jafari_saturation, controller.boundary_layer=[0.02, 0.02, 0.02, 0.05, 0.05,
+    0.05], uncertainty=mass30 | scale=1000, sig=4 }} mm)'
+- claim: fsmhic's torques chatter less than the boundary-layer VSMRC's (chattering ratio < 0.5, φ = σ, J's 1 kHz, exact
+    model)
+  source: J abstract, §I ("removing the chattering in comparison with the traditional sliding mode controller technique using
+    boundary layer"), Fig. 5
+  published: chattering removed relative to boundary-layer SMC
+  label: 'comparator and target ours: "removing" read as at least halving; jafari_saturation'
+  check:
+    ratio:
+      metric: chattering_index
+      where:
+        experiment: jafari
+        controller: fsmhic
+        controller.reaching: fuzzy
+        uncertainty: exact
+      over:
+        experiment: jafari_saturation
+        controller.boundary_layer: '[0.02, 0.02, 0.02, 0.05, 0.05, 0.05]'
+        uncertainty: exact
+    op: <
+    value: 0.5
+  mechanism: 'near s_s = 0 the fuzzy law is the saturation law (same slope E/σ), and neither leaves the layer after the impact:
+    {{ chattering_index @ experiment=jafari, controller=fsmhic, controller.reaching=fuzzy, uncertainty=exact | sig=4 }} against
+    {{ chattering_index @ experiment=jafari_saturation, controller.boundary_layer=[0.02, 0.02, 0.02, 0.05, 0.05, 0.05], uncertainty=exact
+    | sig=4 }} N·m/s. What chatters is a thin layer: with φ = σ/4 the boundary-layer law reaches {{ chattering_index @ experiment=jafari_saturation,
+    controller.boundary_layer=[0.005, 0.005, 0.005, 0.0125, 0.0125, 0.0125], uncertainty=exact | sig=3 }} N·m/s (row below)'
+- claim: the same against a layer four times thinner (φ = σ/4; chattering ratio < 0.5)
+  source: J §I, Fig. 5
+  published: chattering removed relative to boundary-layer SMC
+  label: 'φ = σ/4 ours (J prints no layer width): its slope E/φ is four times the fuzzy law''s at s_s = 0'
+  check:
+    ratio:
+      metric: chattering_index
+      where:
+        experiment: jafari
+        controller: fsmhic
+        controller.reaching: fuzzy
+        uncertainty: exact
+      over:
+        experiment: jafari_saturation
+        controller.boundary_layer: '[0.005, 0.005, 0.005, 0.0125, 0.0125, 0.0125]'
+        uncertainty: exact
+    op: <
+    value: 0.5
+  by_construction: 'any law that does not steepen the loop passes: with no reaching term at all (E = 0, jafari_no_reaching)
+    the torque varies {{ chattering_index @ experiment=jafari_no_reaching, uncertainty=exact | sig=3 }} N·m/s against the thin
+    layer''s {{ chattering_index @ experiment=jafari_saturation, controller.boundary_layer=[0.005, 0.005, 0.005, 0.0125, 0.0125,
+    0.0125], uncertainty=exact | sig=3 }} N·m/s: the ratio shows the thin layer''s slope E/φ = 4000 N·s/m at 1 kHz, not the fuzzy
+    law'
+- claim: fsmhic holds the force better than the boundary-layer VSMRC under ±50 % links and a 10 N·m joint disturbance (force
+    error ratio < 0.9, φ = σ, 1 kHz)
+  source: J §I, §III.D (robust hybrid impedance control vs traditional SMC)
+  published: more robust than traditional SMC
+  label: 'set-up, comparator and target ours: jafari_disturbance_saturation'
+  check:
+    ratio:
+      metric: force_error_rms_after_impact
+      where:
+        experiment: jafari_disturbance
+        controller: fsmhic
+        controller.reaching: fuzzy
+        controller.reaching_gain: '[20.0, 20.0, 20.0, 2.0, 2.0, 2.0]'
+      over:
+        experiment: jafari_disturbance_saturation
+        controller.robust_gain: 0.0
+    op: <
+    value: 0.9
+  mechanism: 'the force error is set by the linear part both laws share near s_s = 0 (E/σ beside D): {{ force_error_rms_after_impact
+    @ experiment=jafari_disturbance, controller.reaching=fuzzy, controller.reaching_gain=[20.0, 20.0, 20.0, 2.0, 2.0, 2.0] | sig=4
+    }} N (fuzzy) against {{ force_error_rms_after_impact @ experiment=jafari_disturbance_saturation, controller.robust_gain=0.0
+    | sig=4 }} N (saturation); with K = 1 {{ force_error_rms_after_impact @ experiment=jafari_robust_gain, controller.robust_gain=1.0
+    | sig=4 }} against {{ force_error_rms_after_impact @ experiment=jafari_disturbance_saturation, controller.robust_gain=1.0
+    | sig=4 }} N'
+- claim: force tracking needs no knowledge of the surface friction (force error RMS after the impact < 0.1 N for μ = 0, 0.1,
+    0.2, 0.4; fsmhic, exact model, max)
+  source: J §II eq. (9), §IV ("unknown friction coefficient μ = 0.2")
+  published: unknown friction coefficient
+  label: 'μ values ours (J runs μ = 0.2 only): jafari_friction'
+  check:
+    metric: force_error_rms_after_impact
+    where:
+      experiment: jafari_friction
+      controller.reaching_gain: '[20.0, 20.0, 20.0, 2.0, 2.0, 2.0]'
+    stat: max
+    op: <
+    value: 0.1
+  by_construction: 'the law reads no μ (the measured friction force enters e_f as it is), with or without its reaching term:
+    E = 0 keeps {{ max force_error_rms_after_impact @ experiment=jafari_friction, controller.reaching_gain=[0.0, 0.0, 0.0, 0.0,
+    0.0, 0.0] | sig=3 }} N at most over the same μ'
+- claim: '... and the circle error does not grow with μ (path error RMS μ = 0.4 / μ = 0.1 within 1 ± 0.5)'
+  source: J §IV, Fig. 3 (circle tracked with unknown μ)
+  published: stable desired circle tracking with unknown friction
+  label: 'target ours: jafari_friction'
+  check:
+    ratio:
+      metric: path_error_rms
+      where:
+        experiment: jafari_friction
+        task.friction: 0.4
+        controller.reaching_gain: '[20.0, 20.0, 20.0, 2.0, 2.0, 2.0]'
+      over:
+        experiment: jafari_friction
+        task.friction: 0.1
+        controller.reaching_gain: '[20.0, 20.0, 20.0, 2.0, 2.0, 2.0]'
+    op: within
+    value:
+    - 1.0
+    - 0.5
+  mechanism: 'J eq. (17) puts the measured friction force into e_f on the position axes, so K_d e = −e_f holds the tool μF_d/K_d
+    behind the circle: {{ path_error_rms @ experiment=jafari_friction, task.friction=0.0, controller.reaching_gain=[20.0, 20.0,
+    20.0, 2.0, 2.0, 2.0] | scale=1000, sig=2 }} / {{ path_error_rms @ experiment=jafari_friction, task.friction=0.1, controller.reaching_gain=[20.0,
+    20.0, 20.0, 2.0, 2.0, 2.0] | scale=1000, sig=3 }} / {{ path_error_rms @ experiment=jafari_friction, task.friction=0.2, controller.reaching_gain=[20.0,
+    20.0, 20.0, 2.0, 2.0, 2.0] | scale=1000, sig=3 }} / {{ path_error_rms @ experiment=jafari_friction, task.friction=0.4, controller.reaching_gain=[20.0,
+    20.0, 20.0, 2.0, 2.0, 2.0] | scale=1000, sig=3 }} mm at μ = 0 / 0.1 / 0.2 / 0.4 (μF_d/K_d = 0 / 0.25 / 0.5 / 1 mm); with e_f
+    zeroed there (controller.tangential_force_error=false, our variant) the floor goes: {{ path_error_rms @ experiment=jafari_samerate_friction
+    | scale=1000000, sig=2 }} µm at μ = 0.2 (2 kHz, jafari_samerate_friction)'
+- claim: '... and the torque stays chattering-free (chattering μ = 0.4 / μ = 0.2 < 2)'
+  source: J §IV, Fig. 5
+  published: no chattering
+  label: 'target ours: jafari_friction'
+  check:
+    ratio:
+      metric: chattering_index
+      where:
+        experiment: jafari_friction
+        task.friction: 0.4
+        controller.reaching_gain: '[20.0, 20.0, 20.0, 2.0, 2.0, 2.0]'
+      over:
+        experiment: jafari_friction
+        task.friction: 0.2
+        controller.reaching_gain: '[20.0, 20.0, 20.0, 2.0, 2.0, 2.0]'
+    op: <
+    value: 2.0
+  mechanism: 'the plant''s Coulomb friction on the plane is smoothed over v_ε = 1 mm/s (task.friction_smoothing, our model), so
+    its slope μf_n/v_ε along the tangential speed, 4000 N·s/m at μ = 0.4, enters the loop the law closes at 1 kHz: {{ chattering_index
+    @ experiment=jafari_friction, task.friction=0.4, controller.reaching_gain=[20.0, 20.0, 20.0, 2.0, 2.0, 2.0] | sig=3 }} against
+    {{ chattering_index @ experiment=jafari_friction, task.friction=0.2, controller.reaching_gain=[20.0, 20.0, 20.0, 2.0, 2.0, 2.0]
+    | sig=3 }} N·m/s; with no reaching term (E = 0) {{ chattering_index @ experiment=jafari_friction, task.friction=0.4, controller.reaching_gain=[0.0,
+    0.0, 0.0, 0.0, 0.0, 0.0] | sig=3 }} N·m/s, and μ = 0.4 with v_ε = 2 mm/s (the slope of μ = 0.2; jafari_friction_smoothing)
+    {{ chattering_index @ experiment=jafari_friction_smoothing | sig=3 }} N·m/s: the plant''s friction model, not the reaching law'
 - claim: J requires no acceleration or force-derivative measurement
   source: J §I
   published: no acceleration, no force derivative
@@ -552,5 +833,6 @@ rows:
 - claim: J's initial pose q(0) = [0.22, 2.1, 2.5, 0, 2.43, −0.28] rad
   source: J §IV
   published: the simulation's start
-  not_studied: 'not usable: q3 = 143° and q5 = 139° lie outside the PUMA 560''s joint limits; we start at rest 19 mm above
-    the circle''s first point by inverse kinematics (task.start_height, task.q_guess)'
+  not_studied: 'not usable: q5 = 139° lies outside the PUMA 560''s ±100° for every whole turn (q3 = 143° is −217° after
+    one turn, inside its [−225°, 45°]; the start pose is checked modulo whole turns); we start at rest 19 mm above the circle''s
+    first point by inverse kinematics (task.start_height, task.q_guess)'
