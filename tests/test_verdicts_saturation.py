@@ -50,3 +50,5 @@ def test_shares_are_the_largest_over_each_sides_runs():
     df = pd.concat([runs(0.2, 0.0), runs(0.05, 0.4)], ignore_index=True)
     assert saturated_shares(df, ROW["check"]) == [0.2, 0.4]
     assert saturated_shares(df, {"metric": "chattering_index", "where": {"controller": "smc"}}) == [0.4]
+    row = {**ROW, "check": {**ROW["check"], "op": "<", "value": 1.0}}
+    assert evaluate_row(df, row)["ours"].endswith("(actuators clip ≤ 20 % / ≤ 40 % of the time)")

@@ -190,18 +190,25 @@ def evaluate_check(df: pd.DataFrame, check: Mapping) -> dict:
     return {"value": value, "text": text, "target": target, "holds": bool(holds), "missing": None}
 
 
+def _sides(check: Mapping) -> list:
+    if "ordering" in check:
+        return []
+    return [check["ratio"]["where"], check["ratio"]["over"]] if "ratio" in check else [check.get("where")]
+
+
 def saturated_shares(df: pd.DataFrame, check: Mapping) -> list[float]:
     """The largest ``saturated_fraction`` (share of samples with any actuator clipped) over the runs of each side
     of ``check`` — one value for a metric check, two (``where``, ``over``) for a ratio; NaN for a side whose runs
     lack the metric (no actuator limits). Empty for an ordering."""
-    if "ordering" in check:
-        return []
-    sides = [check["ratio"]["where"], check["ratio"]["over"]] if "ratio" in check else [check.get("where")]
-    return [metric_value(df, "saturated_fraction", where, "max") for where in sides]
+    return [metric_value(df, "saturated_fraction", where, "max") for where in _sides(check)]
 
 
-def _saturation_text(shares: list[float]) -> str:
-    shown = [f"{format_number(100 * v, 2)} %" if math.isfinite(v) else DASH for v in shares]
+def _saturation_text(df: pd.DataFrame, check: Mapping, shares: list[float]) -> str:
+    """"actuators clip 0 % / 52 % of the time", "≤ 34 %" for a side of several runs (its largest)."""
+    shown = []
+    for where, value in zip(_sides(check), shares, strict=True):
+        several = metric_values(df, "saturated_fraction", where).size > 1
+        shown.append(f"{'≤ ' if several else ''}{format_number(100 * value, 2)} %" if math.isfinite(value) else DASH)
     return f"actuators clip {' / '.join(shown)} of the time"
 
 
@@ -225,10 +232,10 @@ def evaluate_row(df: pd.DataFrame, row: Mapping) -> dict:
         return {**out, "verdict": NOT_STUDIED, "why": why, "evidence": False}
     shares = saturated_shares(df, row["check"])
     if any(math.isfinite(v) and v > SATURATION_SHOWN for v in shares):
-        out["ours"] = f"{out['ours']} ({_saturation_text(shares)})"
+        out["ours"] = f"{out['ours']} ({_saturation_text(df, row['check'], shares)})"
     if len(shares) == 2 and all(math.isfinite(v) and v > SATURATION_LIMIT for v in shares):
         why = (f"both laws clip the actuators more than {format_number(100 * SATURATION_LIMIT)} % of the time "
-               f"({_saturation_text(shares)}): the comparison measures the torque limits, not the laws")
+               f"({_saturation_text(df, row['check'], shares)}): the comparison measures the torque limits, not the laws")
         return {**out, "verdict": NOT_STUDIED, "why": why, "evidence": False}
     if row.get("by_construction"):
         check_word = "check holds" if result["holds"] else "check fails"

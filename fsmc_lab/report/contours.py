@@ -12,7 +12,7 @@ import pandas as pd
 
 from fsmc_lab.report.common import where_runs
 from fsmc_lab.report.load import read_timeseries, run_config
-from fsmc_lab.report.plots import MAX_LINES_PER_AXIS, line_label, place_legend, save_figure, varying_keys
+from fsmc_lab.report.plots import MAX_LINES_PER_AXIS, line_label, line_keys, place_legend, save_figure
 
 
 def contour_plot(df: pd.DataFrame, spec: Mapping, label_keys: list[str], plots_dir: Path) -> list[tuple]:
@@ -20,7 +20,7 @@ def contour_plot(df: pd.DataFrame, spec: Mapping, label_keys: list[str], plots_d
     origin, desired path x_d dashed, for the runs ``spec["where"]`` selects; beside it the tangential error
     ‖(e_1, e_2)‖ against time. ``spec``: origin (3), axes (2 × 3), labels (2), where, t_from (s, optional)."""
     runs = where_runs(df, spec.get("where"))
-    label_keys = varying_keys(runs.iloc[:MAX_LINES_PER_AXIS], label_keys)
+    label_keys = line_keys(runs.iloc[:MAX_LINES_PER_AXIS], label_keys)
     origin, axes = np.asarray(spec["origin"], dtype=float), np.asarray(spec["axes"], dtype=float)
     columns = ["t", "x_x", "x_y", "x_z", "x_d_x", "x_d_y", "x_d_z", "e_1", "e_2"]
     from matplotlib.figure import Figure

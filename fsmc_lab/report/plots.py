@@ -24,6 +24,7 @@ from fsmc_lab.report.common import (
     metric_display,
     ok_runs,
     safe_name,
+    varying_keys,
     where_runs,
 )
 from fsmc_lab.report.load import read_timeseries
@@ -64,8 +65,14 @@ def place_legend(fig, ax, fontsize: float = 7):
     return legend
 
 
-def varying_keys(runs: pd.DataFrame, keys: list[str]) -> list[str]:
-    """The ``keys`` whose values differ among ``runs`` (what tells their lines apart)."""
+def line_keys(runs: pd.DataFrame, keys: list[str]) -> list[str]:
+    """The ``keys`` that tell the lines of ``runs`` apart: those with two or more set values among them
+    (:func:`~fsmc_lab.report.common.varying_keys`: a key only some runs have, with one value, is dropped), or,
+    when that leaves two runs alike, every key whose cells differ at all."""
+    chosen = varying_keys(runs, keys)
+    labels = [tuple(format_value(row.get(k)) for k in chosen) for _, row in runs.iterrows()]
+    if len(set(labels)) == len(labels):
+        return chosen
     return [k for k in keys if k in runs.columns and len(set(cell_keys(runs[k]))) > 1]
 
 
@@ -231,7 +238,7 @@ def selected_plot(df: pd.DataFrame, spec: Mapping, label_keys: list[str], plots_
     from the first run, optional, e.g. f_d), norm (a y label: draw the Euclidean norm of the columns in one
     subplot instead, optional), label (the keys that name a line, optional; default every varying key)."""
     runs = where_runs(df, spec.get("where"))
-    label_keys = list(spec["label"]) if "label" in spec else varying_keys(runs.iloc[:MAX_LINES_PER_AXIS], label_keys)
+    label_keys = list(spec["label"]) if "label" in spec else line_keys(runs.iloc[:MAX_LINES_PER_AXIS], label_keys)
     columns = list(spec["columns"])
     reference = spec.get("reference")
     wanted = ["t", *columns, *([reference] if reference else [])]
@@ -274,7 +281,7 @@ def lap_plots(df: pd.DataFrame, spec: Mapping, label_keys: list[str], plots_dir:
     one line per run that ``spec["where"]`` selects. ``spec``: name, caption, where, metrics (mappings metric,
     label, factor, scale), label (as in :func:`selected_plot`)."""
     runs = where_runs(df[df["status"] == "ok"], spec.get("where"))
-    label_keys = list(spec["label"]) if "label" in spec else varying_keys(runs.iloc[:MAX_LINES_PER_AXIS], label_keys)
+    label_keys = list(spec["label"]) if "label" in spec else line_keys(runs.iloc[:MAX_LINES_PER_AXIS], label_keys)
     metrics = [(m["metric"], m["label"], float(m.get("factor", 1.0)), m.get("scale", "linear"))
                for m in spec["metrics"] if m["metric"] in runs.columns]
     if not len(runs) or not metrics:
