@@ -104,3 +104,42 @@ def test_sensor_set_up_stiffness_floor_is_a_third_of_a_millimetre():
     ke_hat = task.new_reference(experiment.uncertainty).ke_nominal
     floor = task.force_final * (1.0 / ke_hat - 1.0 / task.ke)
     assert floor == pytest.approx(0.000333, abs=1e-6)
+
+
+def test_the_robust_gain_control_is_k_zero_with_e_raised_by_the_mean_of_delta_t():
+    """jafari_robust_gain_constant (the control of J's robust-term rows) is jafari_robust_gain at K = 0 with E
+    raised by δ_T's mean over the K = 1 run: same model draw, disturbance, sliding damping and gains otherwise."""
+    robust = _built("+experiment=jafari_robust_gain", "controller.robust_gain=1.0")
+    constant = _built("+experiment=jafari_robust_gain_constant")
+    assert constant.controller.robust_gain == 0.0 and robust.controller.robust_gain == 1.0
+    np.testing.assert_array_equal(constant.controller.sliding_damping, robust.controller.sliding_damping)
+    assert constant.uncertainty.record() == robust.uncertainty.record()
+    assert constant.task.duration == robust.task.duration and constant.sim == robust.sim
+    raised = constant.controller.gains.reaching_gain - robust.controller.gains.reaching_gain
+    np.testing.assert_allclose(raised, [10.25, 15.70, 1.31, 0.142, 0.214, 1.632], atol=1e-9)
+
+
+@pytest.mark.slow
+def test_the_raise_is_the_mean_of_delta_t_over_the_k_one_run():
+    """The figures of jafari_robust_gain_constant.yaml, remeasured: the mean of δ_T (J eq. 31, our reading) over
+    the 5 s of the K = 1 run with the Python law, per task axis, to 1 % (or 0.002 on the small rotation axes)."""
+    from fsmc_lab.core.controllers.fsmhic import FsmhicController
+    from fsmc_lab.core.sim import simulate
+
+    built = build(compose("config", overrides=["+experiment=jafari_robust_gain", "controller.robust_gain=1.0",
+                                               "sim.backend=python"]))
+    bounds = []
+    original = built.controller._robust_bound
+
+    def record(*args):
+        value = original(*args)
+        bounds.append(value.copy())
+        return value
+
+    built.controller._robust_bound = record
+    assert isinstance(built.controller, FsmhicController)
+    result = simulate(built.robot, built.task, built.controller, built.uncertainty, built.sim)
+    assert result.status == "ok" and len(bounds) == len(result.timeseries)
+    constant = _built("+experiment=jafari_robust_gain_constant").controller.gains.reaching_gain
+    raised = constant - built.controller.gains.reaching_gain
+    np.testing.assert_allclose(np.mean(bounds, axis=0), raised, rtol=0.01, atol=0.002)
