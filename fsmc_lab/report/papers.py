@@ -18,9 +18,9 @@ import sys
 from collections.abc import Callable
 from pathlib import Path
 
-from fsmc_lab.report.registry import REPORTS_DIR, VERDICTS, load_registry
 from fsmc_lab.report import load_runs, write_report
 from fsmc_lab.report.checks import claims_table, evaluate_rows, verdict_summary
+from fsmc_lab.report.registry import REPORTS_DIR, VERDICTS, load_registry
 from fsmc_lab.store.runs import PROJECT_ROOT
 
 __all__ = ["index_section", "load_registry", "reproduce_papers", "run_experiment", "run_experiments",
@@ -46,7 +46,7 @@ KEEP_OLD_AFTER_FAILURE = 1
 
 def subprocess_invoke(arguments: list[str]) -> int:
     """``fsmc-lab ARGUMENTS`` in a fresh process (Hydra keeps global state per process); its exit code."""
-    return subprocess.run([sys.executable, "-m", "fsmc_lab.cli.commands", *arguments], cwd=PROJECT_ROOT).returncode
+    return subprocess.run([sys.executable, "-m", "fsmc_lab.cli", *arguments], cwd=PROJECT_ROOT).returncode
 
 
 def in_process_invoke(app) -> Callable[[list[str]], int]:
