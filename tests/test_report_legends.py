@@ -67,6 +67,13 @@ def _axes_share(fig) -> tuple[float, float]:
     return (max(b.x1 for b in boxes) - min(b.x0 for b in boxes), max(b.y1 for b in boxes) - min(b.y0 for b in boxes))
 
 
+def _legends_apart(fig) -> bool:
+    """No two legends of the figure overlap."""
+    legends = list(fig.legends) + [ax.get_legend() for ax in fig.axes if ax.get_legend() is not None]
+    boxes = [legend.get_window_extent() for legend in legends]
+    return not any(a.overlaps(b) for i, a in enumerate(boxes) for b in boxes[i + 1:])
+
+
 def _legends_inside_the_figure(fig) -> bool:
     renderer = fig.canvas.get_renderer() if hasattr(fig.canvas, "get_renderer") else None
     legends = list(fig.legends) + [ax.get_legend() for ax in fig.axes if ax.get_legend() is not None]
@@ -85,6 +92,7 @@ def test_every_legend_leaves_the_axes_at_least_half_the_figure(tmp_path: Path, f
     out.mkdir()
     made = []
     made += plots.trace_plots(df, None, keys, out)
+    made += plots.trace_plots(df, "experiment", keys, out)  # two panels of several runs: two large legends
     made += plots.selected_plot(df, {"name": "torques", "columns": [f"tau_{j}" for j in range(6)]}, keys, out)
     made += plots.selected_plot(df, {"name": "impact", "columns": ["f_n"], "reference": "f_d",
                                      "label": keys}, keys, out)
@@ -98,6 +106,7 @@ def test_every_legend_leaves_the_axes_at_least_half_the_figure(tmp_path: Path, f
         width, height = _axes_share(fig)
         assert width >= 0.5 and height >= 0.5, (caption, width, height)
         assert _legends_inside_the_figure(fig), caption
+        assert _legends_apart(fig), caption
         assert Path(path).is_file()
 
 

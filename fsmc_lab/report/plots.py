@@ -48,20 +48,35 @@ def place_legend(fig, ax, fontsize: float = 7):
     """The legend of ``ax``'s labelled artists, placed so that it never squeezes the axes.
 
     A small one (≤ :data:`LEGEND_INSIDE_LINES` labels of ≤ :data:`LEGEND_INSIDE_CHARS` characters) goes inside
-    the axes (``loc="best"``). A larger one becomes a figure legend below all axes, its labels wrapped to the
+    the axes (``loc="best"``). A larger one becomes the figure legend below all axes, its labels wrapped to the
     figure's width, and the figure grows by the legend's height: constrained layout would otherwise take that
-    height (or, for an over-wide legend inside the axes, the width) from the axes. Returns the legend or None.
+    height (or, for an over-wide legend inside the axes, the width) from the axes. The large legends of several
+    panels of one figure share that legend (each entry prefixed with its panel's title), so they never overlap.
+    Returns the legend or None.
     """
     handles, labels = ax.get_legend_handles_labels()
     if not handles:
         return None
     if len(labels) <= LEGEND_INSIDE_LINES and max(len(label) for label in labels) <= LEGEND_INSIDE_CHARS:
         return ax.legend(fontsize=fontsize, loc="best")
+    groups = getattr(fig, "_outside_legend_groups", [])
+    groups.append((ax.get_title(), handles, labels))
+    several = len(groups) > 1
+    entries = [(h, f"{title}: {label}" if several and title else label)
+               for title, hs, ls in groups for h, label in zip(hs, ls, strict=True)]
+    old = getattr(fig, "_outside_legend", None)
+    grown = 0.0
+    if old is not None:
+        old.remove()
+        grown = fig._outside_legend_height
     width = max(20, int(fig.get_figwidth() * 72 / (0.62 * fontsize)) - 12)  # characters per line at this size
-    wrapped = [textwrap.fill(label, width, subsequent_indent="  ") for label in labels]
-    legend = fig.legend(handles, wrapped, fontsize=fontsize, loc="outside lower center", ncol=1)
+    legend = fig.legend([h for h, _ in entries],
+                        [textwrap.fill(label, width, subsequent_indent="  ") for _, label in entries],
+                        fontsize=fontsize, loc="outside lower center", ncol=1)
     fig.draw_without_rendering()
-    fig.set_figheight(fig.get_figheight() + legend.get_window_extent().height / fig.dpi + 0.15)
+    height = legend.get_window_extent().height / fig.dpi + 0.15
+    fig.set_figheight(fig.get_figheight() - grown + height)
+    fig._outside_legend_groups, fig._outside_legend, fig._outside_legend_height = groups, legend, height
     return legend
 
 
