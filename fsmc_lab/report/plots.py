@@ -119,9 +119,10 @@ def trace_plots(df: pd.DataFrame, by: str | None, label_keys: list[str], plots_d
         fig, axes = new_figure(1 if overlay else len(panels))
         for i, ((value,), labels) in enumerate(panels):
             ax = axes[0] if overlay else axes[i]
+            keys = line_keys(runs.loc[labels[:MAX_LINES_PER_AXIS]], label_keys)  # what tells this panel's lines apart
             for j, label in enumerate(labels[:MAX_LINES_PER_AXIS]):
                 ts, row = series[label], runs.loc[label]
-                name_of_line = str(value) if overlay else line_label(row, label_keys)
+                name_of_line = str(value) if overlay else line_label(row, keys)
                 if name == "force":
                     ax.plot(ts["t"], ts["f_n"], lw=0.9, label=name_of_line)
                     if "f_d" in ts.columns and (j == 0 and (not overlay or i == 0)):
