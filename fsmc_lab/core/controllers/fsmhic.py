@@ -381,9 +381,9 @@ class FsmhicController:
 
         Per axis: the objective impedance, max(C_d/M_d, √(K_d/M_d)); and, once D is known (the task's q0),
         the coupled velocity loop of the sliding variable, the spectral radius of
-        M̂_r⁻¹(D + M̂_r(M_d⁻¹C_d + A) + diag(E·slope/σ)) at q0 (slope = the fuzzy law's normalized slope
-        along s_s at the origin, 1; the sign law is a relay that switches at the sample rate anyway, so its
-        term is left out). The coupled loop is not per axis: every entry is raised to it. 0.7–0.8 at 1 kHz
+        M̂_r⁻¹(D + M̂_r(M_d⁻¹C_d + A) + diag(E/w)) at q0 (E/w = the reaching term's slope along s_s at the
+        origin: w = σ for the fuzzy law, whose normalized slope there is 1, w = φ for the saturation law; the sign
+        law is a relay that switches at the sample rate anyway, so its term is left out). The coupled loop is not per axis: every entry is raised to it. 0.7–0.8 at 1 kHz
         with the docs/controllers.md#fsmhic gains; the plant's joint friction (not in this estimate) moves the real
         margin (``reports/jafari.md``).
         """
