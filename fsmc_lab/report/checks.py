@@ -39,6 +39,10 @@ OPS = {"<": operator.lt, "<=": operator.le, ">": operator.gt, ">=": operator.ge}
 STATS = {"median": np.median, "min": np.min, "max": np.max, "mean": np.mean}
 #: Verdicts that count as evidence about the controller.
 EVIDENCE = (REPRODUCED, DEVIATION, NOT_REPRODUCED)
+#: A comparison whose both sides clip the actuators longer than this share of the time compares the limits,
+#: not the laws: ``not studied``. A share above SATURATION_SHOWN (any clipping) is printed beside our figure.
+SATURATION_LIMIT = 0.1
+SATURATION_SHOWN = 0.0
 _METRIC = re.compile(r"(\w+)(?:\[(\d+)\])?")
 
 
@@ -186,6 +190,28 @@ def evaluate_check(df: pd.DataFrame, check: Mapping) -> dict:
     return {"value": value, "text": text, "target": target, "holds": bool(holds), "missing": None}
 
 
+def _sides(check: Mapping) -> list:
+    if "ordering" in check:
+        return []
+    return [check["ratio"]["where"], check["ratio"]["over"]] if "ratio" in check else [check.get("where")]
+
+
+def saturated_shares(df: pd.DataFrame, check: Mapping) -> list[float]:
+    """The largest ``saturated_fraction`` (share of samples with any actuator clipped) over the runs of each side
+    of ``check`` — one value for a metric check, two (``where``, ``over``) for a ratio; NaN for a side whose runs
+    lack the metric (no actuator limits). Empty for an ordering."""
+    return [metric_value(df, "saturated_fraction", where, "max") for where in _sides(check)]
+
+
+def _saturation_text(df: pd.DataFrame, check: Mapping, shares: list[float]) -> str:
+    """"actuators clip 0 % / 52 % of the time", "≤ 34 %" for a side of several runs (its largest)."""
+    shown = []
+    for where, value in zip(_sides(check), shares, strict=True):
+        several = metric_values(df, "saturated_fraction", where).size > 1
+        shown.append(f"{'≤ ' if several else ''}{format_number(100 * value, 2)} %" if math.isfinite(value) else DASH)
+    return f"actuators clip {' / '.join(shown)} of the time"
+
+
 def evaluate_row(df: pd.DataFrame, row: Mapping) -> dict:
     """One registry row → its verdict over ``df`` (see the module docstring for the rules).
 
@@ -203,6 +229,13 @@ def evaluate_row(df: pd.DataFrame, row: Mapping) -> dict:
     out.update(ours=result["text"], target=out["target"] or result["target"], holds=result["holds"])
     if result["holds"] is None:
         why = result["missing"] + (f"; {fill(row['not_studied'])}" if row.get("not_studied") else "")
+        return {**out, "verdict": NOT_STUDIED, "why": why, "evidence": False}
+    shares = saturated_shares(df, row["check"])
+    if any(math.isfinite(v) and v > SATURATION_SHOWN for v in shares):
+        out["ours"] = f"{out['ours']} ({_saturation_text(df, row['check'], shares)})"
+    if len(shares) == 2 and all(math.isfinite(v) and v > SATURATION_LIMIT for v in shares):
+        why = (f"both laws clip the actuators more than {format_number(100 * SATURATION_LIMIT)} % of the time "
+               f"({_saturation_text(df, row['check'], shares)}): the comparison measures the torque limits, not the laws")
         return {**out, "verdict": NOT_STUDIED, "why": why, "evidence": False}
     if row.get("by_construction"):
         check_word = "check holds" if result["holds"] else "check fails"

@@ -9,6 +9,7 @@ import pinocchio as pin
 from fsmc_lab.core.controllers.task_space import CompiledTaskSpace
 from fsmc_lab.kernels.fsmhic import (
     BOUND,
+    BOUNDARY_LAYER,
     COND,
     DAMPING,
     F1,
@@ -17,13 +18,13 @@ from fsmc_lab.kernels.fsmhic import (
     F2_INV_F1,
     FLAGS,
     FORCE_AXES,
-    FUZZY,
     GAIN_ROWS,
     KFZ,
     KPZ,
     KVZ,
     MASS,
     MATRICES,
+    REACHING_CODES,
     REACHING_GAIN,
     ROBUST,
     S_PREV,
@@ -32,7 +33,6 @@ from fsmc_lab.kernels.fsmhic import (
     SETTINGS,
     SIGMA,
     SIGMA_DOT,
-    SIGN,
     TIMING,
     A,
     S,
@@ -51,10 +51,11 @@ def pack_gains(controller) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     gains = np.zeros((GAIN_ROWS, m))
     gains[SEL], gains[FORCE_AXES] = controller._sel, controller._force_axes
     gains[SIGMA], gains[REACHING_GAIN], gains[BOUND] = g.s_normalization, g.reaching_gain, controller.robust_bound
-    gains[SETTINGS, :3] = (FUZZY if controller.reaching == "fuzzy" else SIGN,
+    gains[SETTINGS, :3] = (REACHING_CODES[controller.reaching],
                            float(controller.z_initial == "sliding"), float(controller.tangential_force_error))
     gains[TIMING, :2] = controller.period, controller._alpha
     gains[ROBUST, :3] = (controller.robust_gain, controller.robust_inertia_error, controller.robust_gravity_error)
+    gains[BOUNDARY_LAYER] = controller.boundary_layer
     matrices = np.zeros((MATRICES, m, m))
     matrices[A], matrices[F1], matrices[F2] = g.a, g.f1, g.f2
     matrices[KPZ], matrices[KVZ], matrices[KFZ] = g.kpz, g.kvz, g.kfz
