@@ -55,6 +55,7 @@ class RobotConf:
     lump_wrist: bool = param(False)       # 3-link: wrist links as a point mass at the wrist centre
     tool_length: float | None = param(None, "m", "> 0")   # 5/6 DOF
     coulomb_smoothing: float = param(0.01, "rad/s", ">= 0")   # omega_eps of tanh(qd/omega_eps); 0 = exact sign
+    friction: bool = param(True)          # false: a frictionless plant (HF96 neglects the friction forces)
     # N m, peak joint torques for joints 1, 2, ... (the plant saturates at them); null = no actuator limits
     torque_limits: list[float] | None = param(list(PUMA560_TORQUE_LIMITS), "N m", "> 0")
 

@@ -27,13 +27,18 @@ NOT_REPRODUCED = "not reproduced"
 BY_CONSTRUCTION = "by construction"
 NOT_STUDIED = "not studied"
 VERDICTS = (REPRODUCED, DEVIATION, NOT_REPRODUCED, BY_CONSTRUCTION, NOT_STUDIED)
-#: Verdicts a row may declare for a check that passes (``pass``) or fails (``fail``).
+#: Verdicts a row may declare for a check that passes (``pass``) or fails (``fail``): a failed check is
+#: ``not reproduced``; ``with a deviation`` is for a check that holds while a stated secondary figure departs.
 OUTCOMES = (REPRODUCED, DEVIATION, NOT_REPRODUCED)
+PASS_OUTCOMES = (REPRODUCED, DEVIATION)
+FAIL_OUTCOMES = (NOT_REPRODUCED,)
 
-PAPER_KEYS = ("title", "order", "experiments", "report", "notes", "published", "presentation", "rows")
+PAPER_KEYS = ("title", "order", "ours", "experiments", "report", "notes", "published", "presentation", "rows")
 PUBLISHED_KEYS = ("from", "title", "where", "pool", "by", "metric", "unit", "reference", "values", "claims")
 ROW_KEYS = ("claim", "source", "published", "check", "target", "unit", "label", "pass", "fail", "deviation",
-            "mechanism", "by_construction", "not_studied")
+            "mechanism", "by_construction", "not_studied", "control", "no_control", "alternative")
+#: A row's falsification control (``control``) and a second reading printed beside it (``alternative``).
+CONTROL_KEYS = ("off", "where", "over", "check")
 CHECK_KEYS = ("metric", "where", "stat", "ratio", "ordering", "op", "value", "scale")
 OPS = ("<", "<=", ">", ">=", "within")
 STATS = ("median", "min", "max", "mean")
@@ -72,20 +77,99 @@ def _check_check(where: str, check) -> None:
         raise RegistryError(f"{where}.ordering: needs metric, by and order")
 
 
-def _check_row(where: str, row) -> None:
+def control_check(check: Mapping, control: Mapping) -> dict:
+    """The check a ``control`` (or ``alternative``) runs: its ``check`` (op and value inherited unless given),
+    or the row's check with the control's ``where`` merged over the check's selection (a metric's ``where``, a
+    ratio's ``where``, an ordering's ``where``) and its ``over`` over a ratio's ``over``; a key set to null in
+    the control drops it from the selection."""
+    def merged(base, extra):
+        out = {**(base or {}), **(extra or {})}
+        return {k: v for k, v in out.items() if v is not None}
+
+    if "check" in control:
+        return {**{k: check[k] for k in ("op", "value", "stat") if k in check}, **control["check"]}
+    out = dict(check)
+    if "ratio" in check:
+        out["ratio"] = {**check["ratio"], "where": merged(check["ratio"]["where"], control.get("where")),
+                        "over": merged(check["ratio"]["over"], control.get("over"))}
+    elif "ordering" in check:
+        out["ordering"] = {**check["ordering"], "where": merged(check["ordering"].get("where"), control.get("where"))}
+    else:
+        out["where"] = merged(check.get("where"), control.get("where"))
+    return out
+
+
+def _selected_experiments(check: Mapping) -> set:
+    """The experiments a check names in its selections."""
+    spec = check.get("ratio") or check.get("ordering") or check
+    names = set()
+    for key in ("where", "over"):
+        value = (spec.get(key) or {}).get("experiment") if isinstance(spec.get(key), Mapping) else None
+        if value is not None:
+            names.update(value if isinstance(value, list) else [value])
+    return {str(n) for n in names}
+
+
+def control_off(control: Mapping):
+    """A control's ``off`` text: YAML 1.1 reads a bare ``off:`` key as the boolean false, so both count."""
+    return control.get("off", control.get(False))
+
+
+def _check_control(where: str, row: Mapping, key: str, experiments) -> None:
+    control = row[key]
+    if isinstance(control, dict) and False in control and "off" not in control:
+        control["off"] = control.pop(False)
+    if not isinstance(control, Mapping) or not isinstance(control.get("off"), str) or not control["off"].strip():
+        raise RegistryError(f"{where}.{key}: a mapping with `off` (what is switched off, a few words) and `where`, "
+                            f"`over` or `check`")
+    _unknown(f"{where}.{key}", control, CONTROL_KEYS)
+    if "check" in control and ({"where", "over"} & set(control)):
+        raise RegistryError(f"{where}.{key}: `check` replaces the row's check; it takes no `where` or `over`")
+    if not {"where", "over", "check"} & set(control):
+        raise RegistryError(f"{where}.{key}: needs `where`, `over` or `check` (the control's selection)")
+    if "over" in control and "ratio" not in row["check"]:
+        raise RegistryError(f"{where}.{key}.over: only a ratio check has an `over`")
+    check = control_check(row["check"], control)
+    _check_check(f"{where}.{key}", check)
+    missing = sorted(_selected_experiments(check) - set(experiments))
+    if missing:
+        raise RegistryError(f"{where}.{key}: selects experiment {missing[0]}, which is not in the paper's "
+                            f"`experiments` (reproduce-papers would not run it)")
+
+
+def _check_row(where: str, row, experiments=()) -> None:
     if not isinstance(row, Mapping) or "claim" not in row:
         raise RegistryError(f"{where}: a row is a mapping with at least `claim`")
     _unknown(where, row, ROW_KEYS)
-    for key in ("pass", "fail"):
-        if key in row and row[key] not in OUTCOMES:
-            raise RegistryError(f"{where}.{key}: {row[key]!r} is not allowed; allowed: {', '.join(OUTCOMES)} "
-                                f"(`by construction` and `not studied` have keys of their own)")
-    if DEVIATION in (row.get("pass"), row.get("fail")) and not row.get("deviation"):
+    for key, allowed in (("pass", PASS_OUTCOMES), ("fail", FAIL_OUTCOMES)):
+        if key in row and row[key] not in allowed:
+            raise RegistryError(f"{where}.{key}: {row[key]!r} is not allowed; allowed: {', '.join(allowed)} "
+                                f"(a failed check is `{NOT_REPRODUCED}`; `{DEVIATION}` is for a check that holds "
+                                f"while a stated secondary figure departs; `by construction` and `not studied` "
+                                f"have keys of their own)")
+    if DEVIATION == row.get("pass") and not row.get("deviation"):
         raise RegistryError(f"{where}.deviation: missing; a row that can be `{DEVIATION}` says what deviates")
     if "check" in row:
         _check_check(f"{where}.check", row["check"])
     elif not row.get("not_studied"):
         raise RegistryError(f"{where}: no `check`; a row without one says why in `not_studied`")
+    if "control" in row and "no_control" in row:
+        raise RegistryError(f"{where} (claim {_short(row['claim'])!r}): both `control` and `no_control`; one of them")
+    evidence = "check" in row and not row.get("by_construction")
+    if evidence and "control" not in row and not (isinstance(row.get("no_control"), str) and row["no_control"].strip()):
+        raise RegistryError(f"{where} (claim {_short(row['claim'])!r}): an evidence row names its falsification "
+                            f"`control` (the set-up with the method's key term off) or says in `no_control` why none "
+                            f"exists")
+    for key in ("control", "alternative"):
+        if key in row:
+            if "check" not in row:
+                raise RegistryError(f"{where}.{key}: a row without `check` has nothing to control")
+            _check_control(where, row, key, experiments)
+
+
+def _short(text, limit: int = 70) -> str:
+    text = " ".join(str(text).split())
+    return text if len(text) <= limit else text[: limit - 1] + "…"
 
 
 def validate_paper(name: str, entry, *, experiments_dir: Path = EXPERIMENTS_DIR) -> dict:
@@ -104,7 +188,7 @@ def validate_paper(name: str, entry, *, experiments_dir: Path = EXPERIMENTS_DIR)
     if "published" in entry:
         _unknown(f"{where}: published", entry["published"], PUBLISHED_KEYS)
     for i, row in enumerate(entry.get("rows") or []):
-        _check_row(f"{where}: rows[{i}]", row)
+        _check_row(f"{where}: rows[{i}]", row, entry["experiments"])
     return dict(entry)
 
 

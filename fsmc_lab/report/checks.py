@@ -8,8 +8,11 @@ one word of :data:`fsmc_lab.registry.VERDICTS`:
   run matches, or the runs lack the metric) — never ``reproduced``;
 - ``by construction`` when the row names the reason the setup guarantees the result (``by_construction``),
   whatever the check gives — never counted as evidence;
-- otherwise the row's ``pass`` verdict (default ``reproduced``) when the check holds, its ``fail`` verdict
-  (default ``not reproduced``) when it does not.
+- when the check holds and the row names a falsification ``control`` (the same check on the set-up with the
+  method's key term off): ``not studied`` if the control finds no value, ``by construction`` if it passes too,
+  whatever the row declares; the control's figure is printed beside ours either way;
+- otherwise the row's ``pass`` verdict (default ``reproduced``) when the check holds, ``not reproduced`` when
+  it does not.
 
 Selection: a ``where`` value matches a run's cell by value — numbers as numbers (``controller.d_gain: 2``
 matches 2.0), lists element by element (written as a list or as its text ``"[-2.0, 2.0]"``), booleans with
@@ -32,7 +35,16 @@ import numpy as np
 import pandas as pd
 import yaml
 
-from fsmc_lab.registry import BY_CONSTRUCTION, DEVIATION, NOT_REPRODUCED, NOT_STUDIED, REPRODUCED, VERDICTS
+from fsmc_lab.registry import (
+    BY_CONSTRUCTION,
+    DEVIATION,
+    NOT_REPRODUCED,
+    NOT_STUDIED,
+    REPRODUCED,
+    VERDICTS,
+    control_check,
+    control_off,
+)
 from fsmc_lab.report.common import DASH, format_number, md_table
 
 OPS = {"<": operator.lt, "<=": operator.le, ">": operator.gt, ">=": operator.ge}
@@ -186,21 +198,47 @@ def evaluate_check(df: pd.DataFrame, check: Mapping) -> dict:
     return {"value": value, "text": text, "target": target, "holds": bool(holds), "missing": None}
 
 
+def evaluate_control(df: pd.DataFrame, row: Mapping, key: str = "control") -> dict | None:
+    """The row's check on its control's (or ``alternative``'s) selection: ``holds`` (None: no value) and
+    ``text`` ("E = 0 → 0.0015, passes"); None when the row has no such key."""
+    control = row.get(key)
+    if not control or "check" not in row:
+        return None
+    result = evaluate_check(df, control_check(row["check"], control))
+    off = fill_template(str(control_off(control)), df)[0]
+    word = {True: "passes", False: "fails", None: "no runs"}[result["holds"]]
+    figure = f"{result['text']}, {word}" if result["holds"] is not None else word
+    return {**result, "off": off, "figure": figure, "text": f"{off} → {figure}"}
+
+
 def evaluate_row(df: pd.DataFrame, row: Mapping) -> dict:
     """One registry row → its verdict over ``df`` (see the module docstring for the rules).
 
     Returns the row's texts (``claim``, ``source``, ``published``, ``label``; placeholders filled from ``df``),
-    ``ours``, ``target``, ``holds``, ``verdict`` (one of :data:`~fsmc_lab.registry.VERDICTS`), ``why`` (the
-    deviation, mechanism or reason, or "") and ``evidence`` (whether the verdict says something about the
-    controller: never for ``by construction`` or ``not studied``).
+    ``ours``, ``target``, ``holds``, ``control`` (the control's figure and whether it passes, its reason when
+    none exists, or ""), ``verdict`` (one of :data:`~fsmc_lab.registry.VERDICTS`), ``why`` (the deviation,
+    mechanism or reason, or "") and ``evidence`` (whether the verdict says something about the controller:
+    never for ``by construction`` or ``not studied``).
     """
     fill = lambda text: fill_template(str(text), df)[0] if text else ""  # noqa: E731
     out = {"claim": fill(row["claim"]), "source": fill(row.get("source")), "published": fill(row.get("published")),
-           "label": fill(row.get("label")), "ours": DASH, "target": fill(row.get("target")), "holds": None}
+           "label": fill(row.get("label")), "ours": DASH, "target": fill(row.get("target")), "holds": None,
+           "control": "", "control_holds": None}
     if "check" not in row:
         return {**out, "verdict": NOT_STUDIED, "why": fill(row.get("not_studied")), "evidence": False}
     result = evaluate_check(df, row["check"])
     out.update(ours=result["text"], target=out["target"] or result["target"], holds=result["holds"])
+    control = evaluate_control(df, row)
+    alternative = evaluate_control(df, row, "alternative")
+    texts = []
+    if control is not None:
+        texts.append(control["text"])
+        out["control_holds"] = control["holds"]
+    elif row.get("no_control"):
+        texts.append(f"none: {fill(row['no_control'])}")
+    if alternative is not None:
+        texts.append(f"alternative: {alternative['text']}")
+    out["control"] = "; ".join(texts)
     if result["holds"] is None:
         why = result["missing"] + (f"; {fill(row['not_studied'])}" if row.get("not_studied") else "")
         return {**out, "verdict": NOT_STUDIED, "why": why, "evidence": False}
@@ -208,6 +246,13 @@ def evaluate_row(df: pd.DataFrame, row: Mapping) -> dict:
         check_word = "check holds" if result["holds"] else "check fails"
         return {**out, "verdict": BY_CONSTRUCTION, "why": f"{fill(row['by_construction'])} ({check_word})",
                 "evidence": False}
+    if result["holds"] and control is not None and control["holds"] is None:
+        return {**out, "verdict": NOT_STUDIED, "evidence": False,
+                "why": f"its control has no runs ({control['off']}: {control['missing']})"}
+    if result["holds"] and control is not None and control["holds"]:
+        return {**out, "verdict": BY_CONSTRUCTION, "evidence": False,
+                "why": f"the control passes too ({control['off']} → {control['figure']}): the check cannot tell "
+                       f"the method from its control"}
     verdict = row.get("pass", REPRODUCED) if result["holds"] else row.get("fail", NOT_REPRODUCED)
     if verdict == DEVIATION:
         why = fill(row.get("deviation"))
@@ -238,13 +283,16 @@ def verdict_summary(results: list[dict]) -> str:
 
 
 def claims_table(results: list[dict]) -> str:
-    """The rows as a Markdown table: claim (with its label), source, published, ours (target), verdict, why."""
+    """The rows as a Markdown table: claim (with its label), source, published, ours (target), control, verdict,
+    why."""
     table = []
     for r in results:
         claim = r["claim"] + (f" — *{r['label']}*" if r["label"] else "")
         ours = r["ours"] + (f" (target {r['target']})" if r["target"] else "")
-        table.append([claim, r["source"] or DASH, r["published"] or DASH, ours, r["verdict"], r["why"] or DASH])
-    return md_table(["claim", "source", "published", "ours", "verdict", "deviation, mechanism or reason"], table)
+        table.append([claim, r["source"] or DASH, r["published"] or DASH, ours, r.get("control") or DASH,
+                      r["verdict"], r["why"] or DASH])
+    return md_table(["claim", "source", "published", "ours", "control", "verdict", "deviation, mechanism or reason"],
+                    table)
 
 
 # --------------------------------------------------------------------------------------------------

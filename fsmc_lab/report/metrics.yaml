@@ -31,6 +31,7 @@ units:
   force_rms_per_lap: {unit: N, factor: 1.0}
   position_rms_per_lap: {unit: mm, factor: 1000.0}
   tangential_rms_per_lap: {unit: mm, factor: 1000.0}
+  height_rms_per_lap: {unit: mm, factor: 1000.0}
   contact_point_error_rms_per_lap: {unit: mm, factor: 1000.0}
   contact_lag_per_lap: {unit: deg, factor: 57.29577951308232}
   virtual_lag_per_lap: {unit: deg, factor: 57.29577951308232}

@@ -46,6 +46,8 @@ class RobotSpec:
         3-link only: wrist links as a point mass at the wrist centre.
     coulomb_smoothing : float
         ω_ε of the smooth Coulomb sign tanh(q̇/ω_ε), rad/s; 0 = exact sign.
+    friction : bool
+        Whether the plant has joint friction (False: a frictionless plant, HF96's assumption).
     torque_limits : tuple or None
         Peak joint torques the actuators can give, N m, for joints 1, 2, … (values beyond the robot's
         joints are ignored); the plant saturates the commanded torque at ±these. None = no limits.
@@ -57,6 +59,7 @@ class RobotSpec:
     tool_length: float = 0.0
     lump_wrist: bool = False
     coulomb_smoothing: float = 0.01
+    friction: bool = True
     torque_limits: tuple[float, ...] | None = PUMA560_TORQUE_LIMITS
     links: tuple[DHLink, ...] = field(default=PUMA560_LINKS, repr=False)
 
@@ -134,7 +137,8 @@ class Robot:
     def perturbed(self, inertia_scale: np.ndarray, friction_modelled: bool = False) -> Robot:
         """A copy with link masses and inertias scaled (the controller's nominal model,
         docs/uncertainty.md#mass-and-inertia)."""
-        return Robot(self.spec, inertia_scale=inertia_scale, friction_modelled=friction_modelled)
+        # a model of a frictionless plant has no friction to model
+        return Robot(self.spec, inertia_scale=inertia_scale, friction_modelled=friction_modelled and self.spec.friction)
 
     # ------------------------------------------------------------------ joint space
     def friction_torque(self, qd: np.ndarray) -> np.ndarray:
@@ -286,15 +290,16 @@ def load_robot(name: str, **params) -> Robot:
         ``puma560_3link``, ``arm5dof`` or ``puma560``.
     **params
         Overrides of :class:`RobotSpec` fields: ``tool_length`` (m), ``lump_wrist`` (3-link),
-        ``coulomb_smoothing`` (rad/s), ``torque_limits`` (N m per joint, or None for none).
+        ``coulomb_smoothing`` (rad/s), ``friction`` (False: a frictionless plant), ``torque_limits`` (N m per
+        joint, or None for none).
     """
     if name not in ROBOTS:
         raise ValueError(f"unknown robot {name!r}; allowed: {', '.join(ROBOTS)}")
     base = ROBOTS[name]
-    unknown = set(params) - {"tool_length", "lump_wrist", "coulomb_smoothing", "torque_limits"}
+    unknown = set(params) - {"tool_length", "lump_wrist", "coulomb_smoothing", "friction", "torque_limits"}
     if unknown:
         raise ValueError(f"unknown robot parameter(s) {sorted(unknown)} for {name!r}")
     fields = {**base.__dict__, **params}
     if fields["torque_limits"] is not None:
         fields["torque_limits"] = tuple(float(v) for v in fields["torque_limits"])
-    return Robot(RobotSpec(**fields))
+    return Robot(RobotSpec(**fields), friction_modelled=bool(fields["friction"]))

@@ -631,6 +631,8 @@ class EllipseTask:
             "force_rms_per_lap": per_window_rms(t, force_error, self.period),
             "position_rms_per_lap": per_window_rms(t, position_error, self.period),
             "tangential_rms_per_lap": per_window_rms(t, tangential, self.period),
+            # the height z of the path (HF96's ellipse rises and falls along the lap)
+            "height_rms_per_lap": per_window_rms(t, series["x_d"][:, 2] - series["x"][:, 2], self.period),
         }
         n_laps = min(len(out["force_rms_per_lap"]), len(self._contours))
         theta = np.linspace(0.0, 2.0 * math.pi, METRIC_POINTS, endpoint=False)

@@ -89,6 +89,13 @@ rows:
       controller: afhc
     op: <=
     value: 0.5
+  control:
+    off: 'environment adaptation off (γ1 = γ2 = 0): |e_p| < 1 N by 0.5 s, read as the period-1 e_p RMS < 1 N'
+    check:
+      metric: ep_rms_per_period[0]
+      where: {experiment: hsufu1995_noadapt, controller.fuzzy: true}
+      op: <
+      value: 1.0
 - claim: e_p RMS in period 3 [N]
   source: HF95 §5, Fig. 4
   published: → 0
@@ -99,6 +106,9 @@ rows:
       controller: afhc
     op: <
     value: 0.05
+  control:
+    off: environment adaptation off (γ1 = γ2 = 0)
+    where: {experiment: hsufu1995_noadapt, controller.fuzzy: true}
 - claim: 'e_p needs the environment adaptation (eqs. 9–10): with γ1 = γ2 = 0 the period-3 e_p RMS stays above 1 N'
   source: HF95 §3, eqs. (9)–(10)
   published: (the adaptation is the mechanism of Fig. 4)
@@ -111,6 +121,7 @@ rows:
     op: '>'
     value: 1.0
   mechanism: the frozen estimates k̂_e(0) = 5000 N/m, k_e x̂_s = 0 still matched the force
+  no_control: the row is itself the falsification control of the two e_p rows above (adaptation off)
 - claim: force error RMS in period 3 [N] (Fig. 3)
   source: HF95 §5, Fig. 3
   published: → 0 after the first period
@@ -129,6 +140,10 @@ rows:
     | sig=2 }} N, a quasi-static offset that jumps at every joint-velocity reversal (Coulomb friction of joints 2–3) and decays
     over 1–2 s; with the adaptation off (hsufu1995_noadapt) the tool presses on the nominal surface and the error is {{ force_rms_per_period[2]
     @ experiment=hsufu1995_noadapt, controller.fuzzy=true | sig=2 }} N'
+  control:
+    off: fuzzy term off (PD with the stiffness adaptation)
+    where: {experiment: hsufu1995_afhc, controller.fuzzy: false, controller.gravity_compensation: false,
+            controller.xd_rate_includes_adaptation: true}
 - claim: force error RMS in period 3, with / without the fuzzy term
   source: HF95 §5, Fig. 3 (Θ(0) = 0, PD-like in the first period)
   published: PD-like without
@@ -148,6 +163,7 @@ rows:
     op: <=
     value: 0.3
   label: 'our default: learned slopes bounded from the sampling rate (controller.slope_bound=sampling)'
+  no_control: 'the ratio''s denominator is the law with its fuzzy term off: the control is the check itself'
 - claim: the same with HF95's unbounded update of the tables (controller.slope_bound=none)
   source: HF95 §4.2, eqs. (32)–(34), §5 Fig. 3
   published: PD-like without
@@ -171,9 +187,11 @@ rows:
     | sig=3 }} bounded)'
   mechanism: the unbounded tables reach {{ force_rms_per_period[2] @ experiment=hsufu1995_slope_bound, controller.slope_bound=none
     | sig=3 }} N in period 3
+  no_control: 'the ratio''s denominator is the law with its fuzzy term off: the control is the check itself'
 - claim: 'the first period is PD-like (Θ(0) = 0): period-1 force error RMS with / without the fuzzy term within 1 ± 0.3'
   source: HF95 §5 (Fig. 3 text)
   published: like a PD controller in the first period
+  label: 'our default: the exact derivative of x̂_d1 (controller.xd_rate_includes_adaptation=true); HF95''s literal rate in the next row'
   check:
     ratio:
       metric: force_rms_per_period[0]
@@ -191,12 +209,36 @@ rows:
     value:
     - 1.0
     - 0.3
-  fail: reproduced with a deviation
-  deviation: with our exact derivative of x̂_d1 (controller.xd_rate_includes_adaptation=true, default) the first contact spike
+  no_control: 'a likeness to the law''s own PD part, which is the ratio''s denominator (fuzzy term off): no term left to switch off'
+  mechanism: with our exact derivative of x̂_d1 (controller.xd_rate_includes_adaptation=true, default) the first contact spike
     is small and the tables already halve period 1; with HF95's reading (false) the ratio is {{ force_rms_per_period[0] @
     experiment=hsufu1995_afhc, controller.fuzzy=true, controller.gravity_compensation=false, controller.xd_rate_includes_adaptation=false
     / force_rms_per_period[0] @ experiment=hsufu1995_afhc, controller.fuzzy=false, controller.gravity_compensation=false,
     controller.xd_rate_includes_adaptation=false | sig=2 }}
+- claim: 'the first period is PD-like with HF95''s literal x̂_d1 rate (controller.xd_rate_includes_adaptation=false): period-1
+    force error RMS with / without the fuzzy term within 1 ± 0.3'
+  source: HF95 §4.1 (x̂_d1 from the adaptive estimates), §5 (Fig. 3 text)
+  published: like a PD controller in the first period
+  label: 'the paper''s reading: x̂_d1''s rate without the adaptation terms, as HF95 writes it'
+  check:
+    ratio:
+      metric: force_rms_per_period[0]
+      where:
+        experiment: hsufu1995_afhc
+        controller.fuzzy: true
+        controller.gravity_compensation: false
+        controller.xd_rate_includes_adaptation: false
+      over:
+        experiment: hsufu1995_afhc
+        controller.fuzzy: false
+        controller.gravity_compensation: false
+        controller.xd_rate_includes_adaptation: false
+    op: within
+    value: [1.0, 0.3]
+  no_control: 'a likeness to the law''s own PD part, which is the ratio''s denominator (fuzzy term off): no term left to switch off'
+  mechanism: the ratio is {{ force_rms_per_period[0] @ experiment=hsufu1995_afhc, controller.fuzzy=true, controller.gravity_compensation=false,
+    controller.xd_rate_includes_adaptation=false / force_rms_per_period[0] @ experiment=hsufu1995_afhc, controller.fuzzy=false,
+    controller.gravity_compensation=false, controller.xd_rate_includes_adaptation=false | sig=3 }}
 - claim: 'tracking errors converge (Theorem 1): period-3 tangential error RMS with / without the fuzzy term <= 0.5'
   source: HF95 Proposition 1, Theorem 1
   published: to a neighbourhood of zero
@@ -216,6 +258,7 @@ rows:
         controller.xd_rate_includes_adaptation: true
     op: <=
     value: 0.5
+  no_control: 'the ratio''s denominator is the law with its fuzzy term off: the control is the check itself'
 - claim: 'k̂_e identifies k_e = 10 000 N/m in the paper''s task (k̂_e(0) = 5000, x_s = 5 mm): within 10 % at 12 s'
   source: HF95 §3, eqs. (9)–(10), §5
   published: (HF95 claims only e_p → 0, not parameter convergence)
@@ -232,6 +275,9 @@ rows:
     the f_d ramp), so only the combination is determined: k̂_e sits on the projection floor σ = 1000 N/m ({{ ke_hat_final
     @ experiment=hsufu1995, controller=afhc | sig=4 }} N/m at 12 s) and ξ̂ at {{ xi_hat_final @ experiment=hsufu1995, controller=afhc
     | sig=3 }} N instead of k_e x_s = −50 N, while e_p → 0'
+  control:
+    off: environment adaptation off (γ1 = γ2 = 0)
+    where: {experiment: hsufu1995_noadapt, controller.fuzzy: true}
 - claim: k̂_e at 12 s in the identifiable case (zero offset) [N/m], k_e = 10 000
   source: HF95 §3 (adaptive k̂_e)
   published: (not studied)
@@ -246,6 +292,43 @@ rows:
   pass: reproduced with a deviation
   deviation: only with the surface offset removed and γ1 = 10⁸, γ2 = 2; in the paper's task k̂_e ends at {{ ke_hat_final @
     experiment=hsufu1995, controller=afhc | sig=3 }} N/m (row above)
+  no_control: 'with the adaptation off k̂_e stays at its initial 5000 N/m by definition: no run can tell more'
+- claim: 'tangential tracking converges: period-3 tangential error RMS < 0.1 mm (afhc)'
+  source: HF95 Proposition 1, Theorem 1 ("to a neighbourhood of zero")
+  published: to a neighbourhood of zero
+  label: 'target ours, fixed before the run: M99''s precision ε = 0.1 mm (HF95 prints no figure)'
+  check:
+    metric: tangential_rms_per_period[2]
+    where: {experiment: hsufu1995, controller: afhc}
+    op: <
+    value: 0.0001
+  control:
+    off: fuzzy term off (PD with the stiffness adaptation)
+    where: {experiment: hsufu1995_afhc, controller.fuzzy: false, controller.gravity_compensation: false,
+            controller.xd_rate_includes_adaptation: true}
+  mechanism: '{{ tangential_rms_per_period[2] @ experiment=hsufu1995, controller=afhc | scale=1000, sig=3 }} mm in period 3
+    ({{ tangential_rms_per_period[0] @ experiment=hsufu1995, controller=afhc | scale=1000, sig=3 }} mm in period 1)'
+- claim: 'every signal stays bounded (Theorem 1): the demanded joint torque stays below the smallest actuator limit of joints
+    1–3 (89.4 N·m), afhc, worst run of the HF95 experiments'
+  source: HF95 Theorem 1 (boundedness of all signals)
+  published: all signals bounded
+  label: 'target ours: a torque the arm can give; a diverged run would fail it (and is listed as not ok)'
+  check:
+    metric: peak_torque_demanded
+    where: {controller: afhc}
+    stat: max
+    op: <
+    value: 89.4
+  control:
+    off: fuzzy term off (PD with the stiffness adaptation)
+    where: {experiment: hsufu1995_afhc, controller.fuzzy: false}
+  mechanism: '{{ max peak_torque_demanded @ controller=afhc | sig=3 }} N·m'
+- claim: 'Proposition 2: at most the corners of the current cell fire (2ⁿ rules for n inputs)'
+  source: HF95 §4.1, Proposition 2
+  published: fired rules ≤ corners of the cell
+  not_studied: 'a property of the input partition, not of a run: with triangular sets that overlap only their neighbours each
+    input lies in at most two sets, so at most 2 × 2 of the 21 × 21 rules of a table fire (fsmc_lab/fuzzy.py); the runs log
+    no count of fired rules'
 - claim: 'the robust terms of the full law (eqs. 29–34: the d(t) switching, f_rs with sgn(s), Θ_M‖ẍ_r‖)'
   source: HF95 §4.2, eqs. (29)–(34)
   published: part of Theorem 1

@@ -12,6 +12,8 @@ experiments:
 - hsufu1996_sensor_nofuzzy
 - hsufu1996_bias
 - hsufu1996_slope_bound
+- hsufu1996_frictionless
+- hsufu1996_gamma
 report: hsufu1996.md
 notes: notes/hsufu1996.md
 published:
@@ -242,6 +244,7 @@ rows:
         experiment: hsufu1996_sensor_nofuzzy
     op: <=
     value: 0.5
+  no_control: 'the ratio''s denominator is the law with its fuzzy term off: the control is the check itself'
 - claim: contact kept when the force sensor reads a 0.71 N bias (above the moving frame's 0.5 N threshold), afcf [s out of
     contact]
   source: HF96 §2 (n1 = f_c/‖f_c‖; assumption "f_c measurable")
@@ -261,6 +264,9 @@ rows:
     @ experiment=hsufu1996_bias, controller=afcf | sig=3 }} s out of contact); smc keeps contact ({{ time_out_of_contact @
     experiment=hsufu1996_bias, controller=smc | sig=2 }} s) and its contour carries the bias/k_e offset ({{ contour_rms_per_lap[2]
     @ experiment=hsufu1996_bias, controller=smc | scale=1000, sig=2 }} mm in lap 3)
+  control:
+    off: smc in afcf's place (a baseline that keeps contact)
+    where: {controller: smc}
 - claim: 'lap-3 contour error RMS with k̂_e = 5000, afcf [m]: the floor f_n (1/k̂_e − 1/k_e) = 1 mm'
   source: HF96 eqs. (9)–(12) (HF96 assumes k_e known)
   published: (k_e known)
@@ -295,8 +301,8 @@ rows:
     op: <=
     value: 0.3
   label: 'our default: learned slopes bounded from the sampling rate (controller.slope_bound=sampling)'
-  fail: reproduced with a deviation
-  deviation: 'the sampling bound on the learned slopes (ours, to keep the loop inside the zero-order-hold limit) limits what
+  no_control: 'the ratio''s denominator is the law with its fuzzy term off: the control is the check itself'
+  mechanism: 'the sampling bound on the learned slopes (ours, to keep the loop inside the zero-order-hold limit) limits what
     the tables learn: lap 2 → 3 {{ force_rms_per_lap[1] @ experiment=hsufu1996, controller=afcf | sig=3 }} → {{ force_rms_per_lap[2]
     @ experiment=hsufu1996, controller=afcf | sig=3 }} N; with HF96''s unbounded update (next row) the ratio is {{ force_rms_per_lap[2]
     @ experiment=hsufu1996_slope_bound, controller.slope_bound=none / force_rms_per_lap[2] @ experiment=hsufu1996_afcf, controller.fuzzy=false,
@@ -324,6 +330,7 @@ rows:
     | sig=3 }} bounded)'
   mechanism: the unbounded tables reach {{ force_rms_per_lap[2] @ experiment=hsufu1996_slope_bound, controller.slope_bound=none
     | sig=3 }} N in lap 3
+  no_control: 'the ratio''s denominator is the law with its fuzzy term off: the control is the check itself'
 - claim: 'the force error converges to zero: lap-7 force error RMS, afcf [N] < 0.2 N'
   source: HF96 §4, Fig. 6 ("the error is converging to zero"), Theorem 1
   published: converges to zero
@@ -341,7 +348,35 @@ rows:
     @ experiment=hsufu1996_long, controller.fuzzy=false | sig=3 }} N): the floor is the plant''s joint Coulomb friction (≈
     45 N at the tool), which reverses with each joint''s velocity along the contour while a table indexed by x_cj and s_j
     cannot tell the two sides of the ellipse apart, and our default bound on the learned slopes (controller.slope_bound=sampling)
-    stops the tables earlier still; HF96 assumes the friction negligible (the notes'' frictionless-plant run)'
+    stops the tables earlier still. HF96''s eq. (3) has this robot friction in it, D(x_c, ẋ_c), and its f_s is meant to
+    compensate it with the rest of the dynamics; what HF96 neglects ("the friction forces are small") is the friction of
+    the contact, which the plant here has none of. On a plant without joint friction (next row) afcf reaches {{ force_rms_per_lap[6]
+    @ experiment=hsufu1996_frictionless, controller.fuzzy=true | sig=2 }} N in lap 7'
+  control:
+    off: fuzzy term off (PD on s)
+    where: {controller.fuzzy: false}
+- claim: 'the same on a plant without joint friction (robot.friction=false): lap-7 force error RMS, afcf [N] < 0.2 N'
+  source: HF96 §4, Fig. 6, Theorem 1
+  published: converges to zero
+  label: 'set-up ours: hsufu1996_frictionless; HF96 models the robot friction (eq. 3), so this is not its plant but the
+    plant on which its f_s has no friction to learn; target as above'
+  check:
+    metric: force_rms_per_lap[6]
+    where:
+      experiment: hsufu1996_frictionless
+      controller.fuzzy: true
+    op: <
+    value: 0.2
+  control:
+    off: fuzzy term off (PD on s)
+    where: {controller.fuzzy: false}
+  pass: reproduced with a deviation
+  deviation: 'only without the plant''s joint friction, which HF96''s eq. (3) includes: laps 1–7 {{ force_rms_per_lap[0] @
+    experiment=hsufu1996_frictionless, controller.fuzzy=true | sig=2 }} → {{ force_rms_per_lap[2] @ experiment=hsufu1996_frictionless,
+    controller.fuzzy=true | sig=2 }} → {{ force_rms_per_lap[6] @ experiment=hsufu1996_frictionless, controller.fuzzy=true
+    | sig=2 }} N; on the PUMA plant {{ force_rms_per_lap[6] @ experiment=hsufu1996_long, controller.fuzzy=true | sig=2 }} N
+    (row above)'
+  mechanism: '{{ force_rms_per_lap[6] @ experiment=hsufu1996_frictionless, controller.fuzzy=true | sig=3 }} N in lap 7'
 - claim: 'the first period is PD-like (Θ(0) = 0): lap-1 force error RMS with / without the fuzzy term within 1 ± 0.3'
   source: HF96 §4 (Figs. 5–6 text)
   published: like a PD controller in the first period
@@ -362,9 +397,10 @@ rows:
     value:
     - 1.0
     - 0.3
-  fail: reproduced with a deviation
-  deviation: our tables learn within the first lap (γ = 2·10⁴ N/(m/s) per s, docs/controllers.md#afhc; HF96 gives no gains), so lap 1 is
-    already better than the PD alone; from lap 2 on the paper's picture holds (rows above and below)
+  no_control: 'the ratio''s denominator is the law with its fuzzy term off: a likeness to the law''s own PD part, no term left to switch off'
+  mechanism: 'HF96 gives no adaptation gain γ, and on this plant none passes both this row and the lap-3 row (ratio <= 0.3):
+    lap-1 / lap-3 force RMS against the PD alone, γ = 2000: {{ force_rms_per_lap[0] @ experiment=hsufu1996_gamma, controller.gamma=[2000.0, 2000.0, 2000.0] / force_rms_per_lap[0] @ experiment=hsufu1996_afcf, controller.fuzzy=false, controller.gravity_compensation=true, controller.rotation.s_universe=[-2.0, 2.0] | sig=3 }} / {{ force_rms_per_lap[2] @ experiment=hsufu1996_gamma, controller.gamma=[2000.0, 2000.0, 2000.0] / force_rms_per_lap[2] @ experiment=hsufu1996_afcf, controller.fuzzy=false, controller.gravity_compensation=true, controller.rotation.s_universe=[-2.0, 2.0] | sig=3 }}; γ = 7000: {{ force_rms_per_lap[0] @ experiment=hsufu1996_gamma, controller.gamma=[7000.0, 7000.0, 7000.0] / force_rms_per_lap[0] @ experiment=hsufu1996_afcf, controller.fuzzy=false, controller.gravity_compensation=true, controller.rotation.s_universe=[-2.0, 2.0] | sig=3 }} / {{ force_rms_per_lap[2] @ experiment=hsufu1996_gamma, controller.gamma=[7000.0, 7000.0, 7000.0] / force_rms_per_lap[2] @ experiment=hsufu1996_afcf, controller.fuzzy=false, controller.gravity_compensation=true, controller.rotation.s_universe=[-2.0, 2.0] | sig=3 }}; γ = 2·10⁴ (default): {{ force_rms_per_lap[0] @ experiment=hsufu1996_gamma, controller.gamma=[20000.0, 20000.0, 20000.0] / force_rms_per_lap[0] @ experiment=hsufu1996_afcf, controller.fuzzy=false, controller.gravity_compensation=true, controller.rotation.s_universe=[-2.0, 2.0] | sig=3 }} / {{ force_rms_per_lap[2] @ experiment=hsufu1996_gamma, controller.gamma=[20000.0, 20000.0, 20000.0] / force_rms_per_lap[2] @ experiment=hsufu1996_afcf, controller.fuzzy=false, controller.gravity_compensation=true, controller.rotation.s_universe=[-2.0, 2.0] | sig=3 }}; γ = 7·10⁴: {{ force_rms_per_lap[0] @ experiment=hsufu1996_gamma, controller.gamma=[70000.0, 70000.0, 70000.0] / force_rms_per_lap[0] @ experiment=hsufu1996_afcf, controller.fuzzy=false, controller.gravity_compensation=true, controller.rotation.s_universe=[-2.0, 2.0] | sig=3 }} / {{ force_rms_per_lap[2] @ experiment=hsufu1996_gamma, controller.gamma=[70000.0, 70000.0, 70000.0] / force_rms_per_lap[2] @ experiment=hsufu1996_afcf, controller.fuzzy=false, controller.gravity_compensation=true, controller.rotation.s_universe=[-2.0, 2.0] | sig=3 }} (hsufu1996_gamma, values fixed before the run): a γ small enough
+    to leave lap 1 PD-like learns too little by lap 3, and the default learns within lap 1 already'
 - claim: position error ‖e_p‖ RMS lap 3, afcf with / without the fuzzy term (Fig. 5)
   source: HF96 §4, Fig. 5
   published: quickly driven towards zero after the first period
@@ -383,6 +419,7 @@ rows:
         controller.rotation.s_universe: '[-2.0, 2.0]'
     op: <=
     value: 0.5
+  no_control: 'the ratio''s denominator is the law with its fuzzy term off: the control is the check itself'
 - claim: contact kept, afcf with gravity compensation [s out of contact]
   source: HF96 §2 (the analysis assumes the end effector always in contact)
   published: contact kept
@@ -418,6 +455,9 @@ rows:
     x_pd moves with the tool and the approach speed is limited to λ f_d/k̂_e, so it is off the wall until ≈ 3 s (time series) ({{ time_out_of_contact
     @ experiment=hsufu1996_afcf, controller.fuzzy=true, controller.gravity_compensation=false, controller.rotation.s_universe=[-2.0,
     2.0] | sig=3 }} s out of contact in all)
+  control:
+    off: fuzzy term off (PD on s, no model terms)
+    where: {controller.fuzzy: false}
 - claim: contact kept on other shapes and centres (55 × 50 and 65 × 40 mm, two centres), afcf, worst of 4 [s out of contact]
   source: HF96 (one ellipse; ours)
   published: (one ellipse)
@@ -437,3 +477,36 @@ rows:
     controller=fsmc2 | sig=2 }} s) with lap-2 contours {{ min contour_max_per_lap[1] @ experiment=hsufu1996_shapes, controller=fsmc2
     | scale=1000000, sig=2 }}–{{ max contour_max_per_lap[1] @ experiment=hsufu1996_shapes, controller=fsmc2 | scale=1000000,
     sig=2 }} µm off (by construction, as on the main ellipse)'
+
+  control:
+    off: fsmc2 in afcf's place (a model-based law that keeps contact)
+    where: {controller: fsmc2}
+- claim: 'the position error is driven towards zero: lap-3 ‖e_p‖ RMS, afcf < 0.1 mm'
+  source: HF96 §4, Fig. 5 ("quickly driven toward zero")
+  published: quickly driven towards zero after the first period
+  label: 'target ours, fixed before the run: M99''s precision ε = 0.1 mm (HF96 prints no figure)'
+  check:
+    metric: position_rms_per_lap[2]
+    where: {experiment: hsufu1996, controller: afcf}
+    op: <
+    value: 0.0001
+  control:
+    off: fuzzy term off (PD on s)
+    where: {experiment: hsufu1996_afcf, controller: null, controller.fuzzy: false, controller.gravity_compensation: true,
+            controller.rotation.s_universe: '[-2.0, 2.0]'}
+  mechanism: '{{ position_rms_per_lap[2] @ experiment=hsufu1996, controller=afcf | scale=1000, sig=3 }} mm in lap 3 ({{ position_rms_per_lap[0]
+    @ experiment=hsufu1996, controller=afcf | scale=1000, sig=3 }} mm in lap 1)'
+- claim: 'the height of the path is tracked: lap-3 RMS of z_d − z, afcf < 0.1 mm'
+  source: HF96 §4 (the path rises and falls by 25 mm along the lap, z = z_0 + 0.025 (1 − cos θ))
+  published: (Fig. 5 shows ‖e_p‖ only)
+  label: 'target ours, fixed before the run: M99''s precision ε = 0.1 mm'
+  check:
+    metric: height_rms_per_lap[2]
+    where: {experiment: hsufu1996, controller: afcf}
+    op: <
+    value: 0.0001
+  control:
+    off: fuzzy term off (PD on s)
+    where: {experiment: hsufu1996_afcf, controller: null, controller.fuzzy: false, controller.gravity_compensation: true,
+            controller.rotation.s_universe: '[-2.0, 2.0]'}
+  mechanism: '{{ height_rms_per_lap[2] @ experiment=hsufu1996, controller=afcf | scale=1000, sig=3 }} mm in lap 3'

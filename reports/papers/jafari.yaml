@@ -13,6 +13,8 @@ experiments:
 - jafari_disturbance_smc
 - jafari_samerate
 - jafari_samerate_friction
+- jafari_samerate_no_reaching
+- jafari_disturbance_smc_no_reaching
 report: jafari.md
 notes: notes/jafari.md
 published:
@@ -203,6 +205,9 @@ rows:
     stat: max
     op: <
     value: 15.0
+  control:
+    off: E = 0
+    where: {controller.reaching_gain: '[0.0, 0.0, 0.0, 0.0, 0.0, 0.0]'}
 - claim: contact is kept after the impact (every fsmhic run, max) [s]
   source: J §IV, Figs. 3–4
   published: stable contact
@@ -254,6 +259,9 @@ rows:
     force, the surface friction included, into e_f, and on the position axes K_d e = −e_f then holds the tool behind the circle;
     with e_f zeroed there (controller.tangential_force_error=false) it is {{ path_error_rms @ experiment=jafari_samerate_friction
     | scale=1000000, sig=2 }} µm'
+  control:
+    off: E = 0
+    where: {experiment: jafari_no_reaching}
 - claim: fsmhic tracks the circle better than boundary-layer SMC at the same control rate (2 kHz, exact model; path error
     ratio < 1)
   source: J abstract, §IV ("improves tracking error as well")
@@ -274,6 +282,9 @@ rows:
     controller=fsmhic, controller.tangential_force_error=true | scale=1000, sig=3 }} mm), while smc (M99's gains, implicit
     force control on the known plane) tracks to {{ path_error_rms @ experiment=jafari_samerate, controller=smc | scale=1000000,
     sig=2 }} µm
+  control:
+    off: E = 0
+    where: {experiment: jafari_samerate_no_reaching, controller: fsmhic, controller.tangential_force_error: true}
 - claim: the same with e_f zeroed on the position axes (our variant of J eq. 17, controller.tangential_force_error=false)
   source: J eq. (17); ours
   published: better tracking than traditional SMC
@@ -292,6 +303,9 @@ rows:
   deviation: 'only without the friction in e_f on the position axes, which J''s eq. (17) keeps: {{ path_error_rms @ experiment=jafari_samerate_friction
     | scale=1000000, sig=2 }} µm against smc''s {{ path_error_rms @ experiment=jafari_samerate, controller=smc | scale=1000000,
     sig=2 }} µm'
+  control:
+    off: E = 0
+    where: {experiment: jafari_samerate_no_reaching, controller.tangential_force_error: false}
 - claim: fsmhic's torques chatter less than boundary-layer SMC's at the same control rate (2 kHz, exact model; chattering
     ratio < 0.5)
   source: J abstract, §I ("removing the chattering in comparison with the traditional sliding mode controller technique using
@@ -316,6 +330,9 @@ rows:
     is smc''s earlier, harder touch-down. With ±30 % models at 2 kHz (jafari_rate) it is {{ chattering_index @ experiment=jafari_rate,
     controller=fsmhic, sim.control_period=0.0005 | sig=3 }} against {{ chattering_index @ experiment=jafari_rate, controller=smc,
     sim.control_period=0.0005 | sig=3 }} N·m/s'
+  control:
+    off: E = 0
+    where: {experiment: jafari_samerate_no_reaching, controller: fsmhic, controller.tangential_force_error: true}
 - claim: at J's 1 kHz fsmhic chatters far less than smc (chattering ratio < 0.05, exact model)
   source: J Fig. 5
   published: chattering removed relative to boundary-layer SMC
@@ -358,6 +375,9 @@ rows:
     0.0, 0.0, 0.0, 0.0, 0.0] | sig=3 }} against {{ chattering_index @ experiment=jafari_reaching, controller.reaching=fuzzy,
     controller.reaching_gain=[20.0, 20.0, 20.0, 2.0, 2.0, 2.0] | sig=3 }} N·m/s with the fuzzy law); what the fuzzy law buys
     is in the disturbance rows below'
+  control:
+    off: E = 0
+    where: {experiment: jafari_no_reaching}
 - claim: the same with ±30 % models (mass30 draws 0–4)
   source: J §III.C, Table 1 vs eq. (30)
   published: no chattering, unlike sign-based SMC
@@ -377,6 +397,9 @@ rows:
         uncertainty.pattern: random
     op: <
     value: 0.05
+  control:
+    off: E = 0
+    where: {experiment: jafari_no_reaching, controller.reaching_gain: '[0.0, 0.0, 0.0, 0.0, 0.0, 0.0]'}
 - claim: under model error and disturbance the fuzzy reaching law lowers the force error (fuzzy / E = 0 < 0.8; ±50 % links,
     10 N·m joint disturbance)
   source: J §III.C–D, Theorem 3.1 (robustness against modelling errors and F(t))
@@ -405,6 +428,9 @@ rows:
     @ experiment=jafari_disturbance, controller=fsmhic, controller.reaching=fuzzy, controller.reaching_gain=[20.0, 20.0, 20.0,
     2.0, 2.0, 2.0], sim.control_period=0.001 | sig=3 }} N with the fuzzy law and {{ force_error_rms_after_impact @ experiment=jafari_disturbance,
     controller.reaching_gain=[0.0, 0.0, 0.0, 0.0, 0.0, 0.0], controller.reaching=fuzzy | sig=3 }} N without'
+  control:
+    off: 'fuzzy law made linear: E = 0 with D raised by E/σ'
+    where: {experiment: jafari_disturbance_damping, controller.reaching_gain: null, sim.control_period: null}
 - claim: the fuzzy law keeps the sign law's disturbance rejection (force error fuzzy / sign <= 1, same set-up)
   source: J §III.C (fuzzy engine in place of eq. 30)
   published: robustness of sliding mode without its chattering
@@ -425,6 +451,9 @@ rows:
         controller.reaching_gain: '[20.0, 20.0, 20.0, 2.0, 2.0, 2.0]'
     op: <=
     value: 1.0
+  control:
+    off: E = 0
+    where: {controller.reaching_gain: '[0.0, 0.0, 0.0, 0.0, 0.0, 0.0]'}
 - claim: '... and without the sign law''s chattering (chattering fuzzy / sign < 0.05, same set-up)'
   source: J §III.C
   published: no chattering, unlike sign-based SMC
@@ -445,6 +474,9 @@ rows:
         controller.reaching_gain: '[20.0, 20.0, 20.0, 2.0, 2.0, 2.0]'
     op: <
     value: 0.05
+  control:
+    off: E = 0
+    where: {controller.reaching_gain: '[0.0, 0.0, 0.0, 0.0, 0.0, 0.0]', sim.control_period: null}
 - claim: fsmhic holds the force better than boundary-layer smc under the same disturbance at the same 2 kHz (force error ratio
     < 1)
   source: J §I, §III.D (robust hybrid impedance control vs traditional SMC)
@@ -461,6 +493,9 @@ rows:
         controller: smc
     op: <
     value: 1.0
+  control:
+    off: E = 0
+    where: {experiment: jafari_disturbance_smc_no_reaching}
 - claim: the reaching law shortens the reaching phase from a large sliding error (start 20 mm off the circle, z(0) = 0; sliding-variable
     RMS fuzzy / E = 0 < 0.8)
   source: J abstract, §III.B–C ("the reaching transient response is undertaken with prescribed quality")
@@ -489,6 +524,7 @@ rows:
     controller.reaching=fuzzy, controller.reaching_gain=[20.0, 20.0, 20.0, 2.0, 2.0, 2.0] | sig=3 }} and {{ sliding_variable_rms
     @ experiment=jafari_reaching, controller.reaching=fuzzy, controller.reaching_gain=[0.0, 0.0, 0.0, 0.0, 0.0, 0.0] | sig=3
     }} with E = 0); impact, peak and path error are the same'
+  no_control: 'the ratio''s denominator is the law with its reaching term off (E = 0): the control is the check itself'
 - claim: the sliding surface is reached in finite time, t_r <= t_max of eq. (40) (fsmhic, fuzzy law, start 20 mm off the
     circle, jafari_reaching)
   source: J §III.D, eqs. (34)–(40)

@@ -2,7 +2,8 @@
 # Marques & Sá da Costa 1999, ablation: boundary-layer SMC with the boundary layer the fuzzy laws act like.
 # FSMC1's F1 has slope 1/0.9 at the origin, i.e. sat(s/phi) with phi 0.9 times as wide: phi = 0.0045 m/s.
 # FSMC2's loop runs at the sampling figure K_d T = 1.67 (zoh_figure_max); SMC reaches it with phi = 0.00334 m/s.
-# Same plant, task and five draws as marques1999.yaml; only the controller's phi differs from smc's default.
+# Same plant, task and five draws as marques1999.yaml; only the controller's phi differs; smc's default
+# phi = 0.005 m/s is swept too, so that the three widths make one ordering (the M99 rows' alternative).
 #   fsmc-lab run -m +experiment=marques1999_boundary_layer hydra/launcher=joblib
 defaults:
   - override /task: plane
@@ -15,5 +16,5 @@ experiment: marques1999_boundary_layer
 hydra:
   sweeper:
     params:
-      controller.phi: "[0.0045,0.0045,0.0045],[0.00334,0.00334,0.00334]"
+      controller.phi: "[0.005,0.005,0.005],[0.0045,0.0045,0.0045],[0.00334,0.00334,0.00334]"
       uncertainty.seed: range(0,5)
