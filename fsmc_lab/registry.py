@@ -36,7 +36,9 @@ FAIL_OUTCOMES = (NOT_REPRODUCED,)
 PAPER_KEYS = ("title", "order", "ours", "experiments", "report", "notes", "published", "presentation", "rows")
 PUBLISHED_KEYS = ("from", "title", "where", "pool", "by", "metric", "unit", "reference", "values", "claims")
 ROW_KEYS = ("claim", "source", "published", "check", "target", "unit", "label", "pass", "fail", "deviation",
-            "mechanism", "by_construction", "not_studied", "control", "no_control", "alternative")
+            "mechanism", "by_construction", "not_studied", "control", "no_control", "alternative", "short")
+#: Words of a row's ``short`` claim (the index's at-a-glance tables).
+SHORT_WORDS = 10
 #: A row's falsification control (``control``) and a second reading printed beside it (``alternative``).
 CONTROL_KEYS = ("off", "where", "over", "check")
 CHECK_KEYS = ("metric", "where", "stat", "ratio", "ordering", "op", "value", "scale")
@@ -153,6 +155,8 @@ def _check_row(where: str, row, experiments=()) -> None:
         _check_check(f"{where}.check", row["check"])
     elif not row.get("not_studied"):
         raise RegistryError(f"{where}: no `check`; a row without one says why in `not_studied`")
+    if "short" in row and not (isinstance(row["short"], str) and 0 < len(row["short"].split()) <= SHORT_WORDS):
+        raise RegistryError(f"{where}.short: {row['short']!r}; the claim in 1 to {SHORT_WORDS} words")
     if "control" in row and "no_control" in row:
         raise RegistryError(f"{where} (claim {_short(row['claim'])!r}): both `control` and `no_control`; one of them")
     evidence = "check" in row and not row.get("by_construction")
@@ -185,6 +189,9 @@ def validate_paper(name: str, entry, *, experiments_dir: Path = EXPERIMENTS_DIR)
         if not (experiments_dir / f"{experiment}.yaml").is_file():
             raise RegistryError(f"{where}: names experiment {experiment}, but "
                                 f"fsmc_lab/conf/experiment/{experiment}.yaml is missing")
+    if "ours" in entry and not isinstance(entry["ours"], bool):
+        raise RegistryError(f"{where}.ours: {entry['ours']!r}; allowed: true (claims of this project, counted apart), "
+                            f"false")
     if "published" in entry:
         _unknown(f"{where}: published", entry["published"], PUBLISHED_KEYS)
     for i, row in enumerate(entry.get("rows") or []):

@@ -106,7 +106,7 @@ def test_only_rewrites_the_selected_paper_and_keeps_every_other_section_as_commi
     written, swept = [], []
     monkeypatch.setattr(papers, "load_runs", lambda dirs: [Path(d).name for d in dirs])
     monkeypatch.setattr(papers, "write_report", lambda df, out, **kw: written.append(Path(out).name))
-    monkeypatch.setattr(papers, "index_section", lambda entry, df: [f"## [{entry['title']}](new)", "", "fresh", ""])
+    monkeypatch.setattr(papers, "paper_index", lambda entry, df: ([], [f"## [{entry['title']}](new)", "", "fresh", ""]))
 
     def invoke(arguments):
         swept.append(arguments[3].removeprefix("+experiment="))
@@ -118,7 +118,8 @@ def test_only_rewrites_the_selected_paper_and_keeps_every_other_section_as_commi
     assert swept == registry["marques1999_baselines"]["experiments"]
     assert [row["experiment"] for row in timings] == swept
     assert written == [registry["marques1999_baselines"]["report"]]
-    assert sorted(p.name for p in out.iterdir()) == ["README.md"]  # (the report itself was stubbed)
+    # (the report itself was stubbed); the verdict matrix is drawn from every section's counts
+    assert sorted(p.name for p in out.iterdir()) == ["README.md", papers.MATRIX_PNG]
     text = index.read_text(encoding="utf-8")
     assert text.count("fresh") == 1
     committed = (REPORTS_DIR / "README.md").read_text(encoding="utf-8")

@@ -156,7 +156,7 @@ def test_claims_table_has_one_verdict_word_per_row(m99):
     rows = [{"claim": "a", "check": {**RATIO, "op": "<", "value": 1.0}},
             {"claim": "b", "not_studied": "no experiment yet"}]
     lines = claims_table(evaluate_rows(m99, rows)).splitlines()[2:]
-    assert [line.split(" | ")[4] for line in lines] == [REPRODUCED, NOT_STUDIED]
+    assert [line.split(" | ")[5] for line in lines] == [REPRODUCED, NOT_STUDIED]
 
 
 # --------------------------------------------------------------------------------- registry
@@ -365,3 +365,120 @@ def test_where_matches_settings_by_value(m99, where, n):
 
     df = m99.assign(gains=[[1, 2.5]] * len(m99), flag=True)
     assert len(select(df, where)) == n  # 6 ok runs (the diverged fsmc2 run never counts), fsmc2 has d_gain 1
+
+
+# ------------------------------------------------------------------------- falsification controls
+CONTROLLED = {"claim": "FSMC1 beats SMC", "check": {**RATIO, "op": "<", "value": 0.9}}  # 0.81 on m99
+
+
+def test_a_control_that_passes_too_demotes_the_row_to_by_construction(m99):
+    # fsmc2/smc is 0.468 < 0.9: the check cannot tell fsmc1 from this "control"
+    row = {**CONTROLLED, "pass": DEVIATION, "deviation": "d",
+           "control": {"off": "fuzzy term off", "where": {"controller": "fsmc2"}}}
+    result = evaluate_row(m99, row)
+    assert result["holds"] is True
+    assert (result["verdict"], result["evidence"], result["control_holds"]) == (BY_CONSTRUCTION, False, True)
+    assert result["control"] == "fuzzy term off → 0.4682, passes"
+    assert "the control passes too (fuzzy term off → 0.4682, passes)" in result["why"]
+    text = "\n".join(index_section({"title": "P", "report": "p.md", "rows": [row]}, m99))
+    line = next(x for x in text.splitlines() if x.startswith("| FSMC1 beats SMC"))
+    assert "| 0.81 (target < 0.9) | fuzzy term off → 0.4682, passes | by construction |" in line
+
+
+def test_a_control_that_fails_keeps_the_row_and_prints_its_figure(m99):
+    row = {**CONTROLLED, "control": {"off": "fuzzy term off", "where": {"controller": "smc"}}}  # smc/smc = 1
+    result = evaluate_row(m99, row)
+    assert (result["verdict"], result["evidence"]) == (REPRODUCED, True)
+    assert result["control"] == "fuzzy term off → 1, fails"
+    # a replacement check inherits op and value: smc over fsmc1 is 1.23, not < 0.9
+    row["control"] = {"off": "swapped", "check": {"ratio": {"metric": "force_sse", "where": {"controller": "smc"},
+                                                           "over": {"controller": "fsmc1"}}}}
+    assert evaluate_row(m99, row)["control"] == "swapped → 1.235, fails"
+    # a failed check stays not reproduced whatever its control gives
+    failing = {**row, "check": {**RATIO, "op": "<", "value": 0.5}, "control": {"off": "x", "where": {"controller": "fsmc2"}}}
+    assert evaluate_row(m99, failing)["verdict"] == NOT_REPRODUCED
+
+
+def test_a_control_without_runs_leaves_the_row_not_studied_never_reproduced(m99):
+    row = {**CONTROLLED, "control": {"off": "E = 0", "where": {"controller": "afcf"}}}
+    result = evaluate_row(m99, row)
+    assert (result["verdict"], result["evidence"]) == (NOT_STUDIED, False)
+    assert result["why"].startswith("its control has no runs (E = 0: no ok run")
+    assert result["control"] == "E = 0 → no runs"
+
+
+def test_the_control_merges_over_the_selection_and_null_drops_a_key(m99):
+    from fsmc_lab.registry import control_check
+
+    check = {"ratio": {"metric": "m", "where": {"controller": "fsmc2", "controller.d_gain": 2.0},
+                       "over": {"controller": "smc"}}, "op": "<", "value": 1}
+    merged = control_check(check, {"off": "x", "where": {"controller": "smc", "controller.d_gain": None},
+                                   "over": {"experiment": "e"}})
+    assert merged["ratio"]["where"] == {"controller": "smc"}
+    assert merged["ratio"]["over"] == {"controller": "smc", "experiment": "e"}
+    assert (merged["op"], merged["value"]) == ("<", 1)
+
+
+def _paper_file(tmp_path: Path, rows: list) -> Path:
+    (tmp_path / "exp").mkdir(exist_ok=True)
+    (tmp_path / "exp" / "e.yaml").write_text("{}\n")
+    (tmp_path / "papers").mkdir(exist_ok=True)
+    (tmp_path / "papers" / "p.yaml").write_text(yaml.safe_dump(
+        {"title": "t", "experiments": ["e"], "report": "t.md", "rows": rows}, allow_unicode=True))
+    return tmp_path / "papers"
+
+
+def test_an_evidence_row_without_control_or_reason_is_refused_naming_file_and_claim(tmp_path: Path):
+    check = {"metric": "m", "op": "<", "value": 1}
+    directory = _paper_file(tmp_path, [{"claim": "the fuzzy law lowers the error", "check": check}])
+    with pytest.raises(RegistryError) as error:
+        load_registry(directory, experiments_dir=tmp_path / "exp")
+    message = str(error.value)
+    assert "\n" not in message
+    assert message.startswith("reports/papers/p.yaml: rows[0] (claim 'the fuzzy law lowers the error'): an evidence "
+                              "row names its falsification `control`")
+    # by construction, not studied (no check) and a stated reason need none; a bare YAML `off:` key is read
+    (directory / "p.yaml").write_text(
+        "title: t\nexperiments: [e]\nreport: t.md\nrows:\n"
+        "- {claim: a, check: {metric: m, op: <, value: 1}, by_construction: geometry}\n"
+        "- {claim: b, not_studied: not built}\n"
+        "- {claim: c, check: {metric: m, op: <, value: 1}, no_control: an absolute level}\n"
+        "- claim: d\n  check: {metric: m, op: <, value: 1}\n  control:\n    off: E = 0\n    where: {experiment: e}\n")
+    rows = load_registry(directory, experiments_dir=tmp_path / "exp")["p"]["rows"]
+    assert rows[3]["control"]["off"] == "E = 0"
+    # a control that selects an experiment the paper does not run is refused
+    (directory / "p.yaml").write_text(
+        "title: t\nexperiments: [e]\nreport: t.md\nrows:\n"
+        "- claim: d\n  check: {metric: m, op: <, value: 1}\n  control: {'off': E = 0, where: {experiment: other}}\n")
+    with pytest.raises(RegistryError, match=r"rows\[0\]\.control: selects experiment other, which is not in"):
+        load_registry(directory, experiments_dir=tmp_path / "exp")
+
+
+def test_a_failed_check_cannot_be_declared_a_reproduction(tmp_path: Path):
+    row = {"claim": "absolute SSE of SMC", "check": {"metric": "m", "op": "<", "value": 1}, "fail": DEVIATION,
+           "deviation": "the level is the friction's", "no_control": "an absolute level"}
+    with pytest.raises(RegistryError) as error:
+        load_registry(_paper_file(tmp_path, [row]), experiments_dir=tmp_path / "exp")
+    assert str(error.value).startswith("reports/papers/p.yaml: rows[0].fail: 'reproduced with a deviation' is not "
+                                       "allowed; allowed: not reproduced")
+
+
+def test_our_own_claims_are_counted_apart_from_the_papers(m99):
+    from fsmc_lab.papers import overview, paper_index, verdict_matrix_figure
+
+    paper = index_section({"title": "P", "report": "p.md", "rows": [
+        {**CONTROLLED, "control": {"off": "off", "where": {"controller": "smc"}}}]}, m99)
+    mine = index_section({"title": "Bench", "report": "b.md", "rows": [
+        {**CONTROLLED, "no_control": "tuning rows"}, {**CONTROLLED, "no_control": "tuning rows"}]}, m99)
+    lines = overview([paper, mine], ours=[False, True])
+    first, second = lines.index("| [P](p.md) | 1 | 0 | 0 | 0 | 0 |"), lines.index("| [Bench](b.md) | 2 | 0 | 0 | 0 | 0 |")
+    assert first < lines.index("Ours — claims of this project (tuning, baselines), in no paper's tally:") < second
+    assert not any(line.startswith("| **the papers**") for line in lines)  # one paper: no total row
+    fig = verdict_matrix_figure([paper, mine], [False, True])
+    assert [t.get_text() for t in fig.axes[0].get_yticklabels()] == ["P", "Bench (ours)"]
+    glance, _ = paper_index({"title": "P — long subtitle", "report": "p.md", "rows": [
+        {**CONTROLLED, "claim": "one two three four five six seven eight nine ten eleven (aside)",
+         "published": "0.81", "control": {"off": "fuzzy term off", "where": {"controller": "smc"}}}]}, m99)
+    assert glance[0] == "### [P](p.md)"
+    assert "\n".join(glance).splitlines()[4] == ("| one two three four five six seven eight nine ten… | reproduced | 0.81 vs 0.81 "
+                         "| fuzzy term off → 1, fails |")

@@ -3,6 +3,7 @@
 # conf/gains/tuned/; the studies: +experiment=tune_<controller>_<task>). Format: reports/papers/README.md.
 title: Cross-paper benchmark — every controller on every task, same draws, baselines tuned
 order: 90
+ours: true                 # our claims, not a paper's: counted apart in the index
 experiments: [benchmark_plane, benchmark_plane_tuned, benchmark_circle, benchmark_circle_tuned, benchmark_ellipse,
               benchmark_ellipse_tuned, benchmark_tilted_plane, benchmark_tilted_plane_tuned]
 report: benchmark.md
@@ -41,6 +42,9 @@ rows:
       over: {controller: smc, task: plane}
     op: <=
     value: 10
+  control:
+    off: tuning off (default gains)
+    where: {gain_set: default}
 - claim: tuning lowers impedance control's lost contact on the M99 plane below 0.1 s (median over the draws)
   source: ours (issue 13)
   published: (not in any paper)
@@ -49,6 +53,9 @@ rows:
     where: {controller: impedance, gain_set: tuned, task: plane}
     op: <
     value: 0.1
+  control:
+    off: tuning off (default gains)
+    where: {gain_set: default}
 - claim: the tuned hybrid_pi has a force error RMS at least 10 % lower than its default gains on the plane task
     (median over the draws)
   source: ours (issue 13; the study's objective also weighs lost contact, saturation, HF torque and path error)
@@ -61,6 +68,8 @@ rows:
       over: {controller: hybrid_pi, task: plane, gain_set: default}
     op: <=
     value: 0.9
+  no_control: 'the ratio''s denominator is the default gain set: the control is the check itself'
+
 - claim: the tuned hybrid_pi has a force error RMS at least 10 % lower than its default gains on the circle task
     (median over the draws)
   source: ours (issue 13; the study's objective also weighs lost contact, saturation, HF torque and path error)
@@ -73,6 +82,8 @@ rows:
       over: {controller: hybrid_pi, task: circle, gain_set: default}
     op: <=
     value: 0.9
+  no_control: 'the ratio''s denominator is the default gain set: the control is the check itself'
+
 - claim: the tuned hybrid_pi has a force error RMS at least 10 % lower than its default gains on the ellipse task
     (median over the draws)
   source: ours (issue 13; the study's objective also weighs lost contact, saturation, HF torque and path error)
@@ -85,6 +96,8 @@ rows:
       over: {controller: hybrid_pi, task: ellipse, gain_set: default}
     op: <=
     value: 0.9
+  no_control: 'the ratio''s denominator is the default gain set: the control is the check itself'
+
 - claim: the tuned hybrid_pi has a force error RMS at least 10 % lower than its default gains on the tilted_plane task
     (median over the draws)
   source: ours (issue 13; the study's objective also weighs lost contact, saturation, HF torque and path error)
@@ -97,6 +110,8 @@ rows:
       over: {controller: hybrid_pi, task: tilted_plane, gain_set: default}
     op: <=
     value: 0.9
+  no_control: 'the ratio''s denominator is the default gain set: the control is the check itself'
+
 - claim: the tuned impedance has a force error RMS at least 10 % lower than its default gains on the plane task
     (median over the draws)
   source: ours (issue 13; the study's objective also weighs lost contact, saturation, HF torque and path error)
@@ -109,6 +124,8 @@ rows:
       over: {controller: impedance, task: plane, gain_set: default}
     op: <=
     value: 0.9
+  no_control: 'the ratio''s denominator is the default gain set: the control is the check itself'
+
 - claim: the tuned impedance has a force error RMS at least 10 % lower than its default gains on the circle task
     (median over the draws)
   source: ours (issue 13; the study's objective also weighs lost contact, saturation, HF torque and path error)
@@ -127,6 +144,8 @@ rows:
     whatever K_n; the study's gains remove the lost contact instead
     ({{ time_out_of_contact @ controller=impedance, gain_set=default, task=circle }} s →
     {{ time_out_of_contact @ controller=impedance, gain_set=tuned, task=circle }} s), which its objective weighs
+  no_control: 'the ratio''s denominator is the default gain set: the control is the check itself'
+
 - claim: the tuned impedance has a force error RMS at least 10 % lower than its default gains on the ellipse task
     (median over the draws)
   source: ours (issue 13; the study's objective also weighs lost contact, saturation, HF torque and path error)
@@ -145,6 +164,8 @@ rows:
     gain_set=default, task=ellipse | sig=3 }}) and the contact lost as well ({{ time_out_of_contact @ controller=impedance,
     gain_set=default, task=ellipse | sig=2 }} s → {{ time_out_of_contact @ controller=impedance, gain_set=tuned, task=ellipse
     | sig=2 }} s); the earlier ordering check called a 0.1 % difference a reproduction
+  no_control: 'the ratio''s denominator is the default gain set: the control is the check itself'
+
 - claim: the tuned impedance has a force error RMS at least 10 % lower than its default gains on the tilted_plane task
     (median over the draws)
   source: ours (issue 13; the study's objective also weighs lost contact, saturation, HF torque and path error)
@@ -157,3 +178,4 @@ rows:
       over: {controller: impedance, task: tilted_plane, gain_set: default}
     op: <=
     value: 0.9
+  no_control: 'the ratio''s denominator is the default gain set: the control is the check itself'

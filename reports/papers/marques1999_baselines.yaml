@@ -2,6 +2,7 @@
 # impedance on the M99 task beside SMC, FSMC1 and FSMC2. Format: reports/papers/README.md.
 title: Practitioners' baselines on the M99 task — hybrid PI and impedance control beside SMC, FSMC1, FSMC2
 order: 15
+ours: true                 # a statement about our baselines, not a claim of M99: counted apart
 experiments: [marques1999, marques1999_baselines]
 report: marques1999_baselines.md
 published:

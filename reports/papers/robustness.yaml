@@ -20,3 +20,11 @@ rows:
       per_draw: uncertainty.seed
     op: '>='
     value: 1.0
+  control:
+    off: fuzzy terms off (FSMC1 and FSMC2 become SMC)
+    check:
+      ordering:
+        metric: force_sse
+        by: controller
+        order: [smc, smc, smc]
+        where: {experiment: robustness}
