@@ -96,6 +96,7 @@ rows:
       where: {experiment: hsufu1995_noadapt, controller.fuzzy: true}
       op: <
       value: 1.0
+  short: 'e_p below 1 N within 0.5 s'
 - claim: e_p RMS in period 3 [N]
   source: HF95 §5, Fig. 4
   published: → 0
@@ -109,6 +110,7 @@ rows:
   control:
     off: environment adaptation off (γ1 = γ2 = 0)
     where: {experiment: hsufu1995_noadapt, controller.fuzzy: true}
+  short: 'e_p → 0 by period 3'
 - claim: 'e_p needs the environment adaptation (eqs. 9–10): with γ1 = γ2 = 0 the period-3 e_p RMS stays above 1 N'
   source: HF95 §3, eqs. (9)–(10)
   published: (the adaptation is the mechanism of Fig. 4)
@@ -122,6 +124,7 @@ rows:
     value: 1.0
   mechanism: the frozen estimates k̂_e(0) = 5000 N/m, k_e x̂_s = 0 still matched the force
   no_control: the row is itself the falsification control of the two e_p rows above (adaptation off)
+  short: 'e_p needs the environment adaptation'
 - claim: force error RMS in period 3 [N] (Fig. 3)
   source: HF95 §5, Fig. 3
   published: → 0 after the first period
@@ -144,6 +147,7 @@ rows:
     off: fuzzy term off (PD with the stiffness adaptation)
     where: {experiment: hsufu1995_afhc, controller.fuzzy: false, controller.gravity_compensation: false,
             controller.xd_rate_includes_adaptation: true}
+  short: force error ≤ 0.2 N in period 3
 - claim: force error RMS in period 3, with / without the fuzzy term
   source: HF95 §5, Fig. 3 (Θ(0) = 0, PD-like in the first period)
   published: PD-like without
@@ -164,6 +168,7 @@ rows:
     value: 0.3
   label: 'our default: learned slopes bounded from the sampling rate (controller.slope_bound=sampling)'
   no_control: 'the ratio''s denominator is the law with its fuzzy term off: the control is the check itself'
+  short: fuzzy term cuts period-3 force error, bounded slopes
 - claim: the same with HF95's unbounded update of the tables (controller.slope_bound=none)
   source: HF95 §4.2, eqs. (32)–(34), §5 Fig. 3
   published: PD-like without
@@ -188,6 +193,7 @@ rows:
   mechanism: the unbounded tables reach {{ force_rms_per_period[2] @ experiment=hsufu1995_slope_bound, controller.slope_bound=none
     | sig=3 }} N in period 3
   no_control: 'the ratio''s denominator is the law with its fuzzy term off: the control is the check itself'
+  short: fuzzy term cuts period-3 force error, unbounded tables
 - claim: 'the first period is PD-like (Θ(0) = 0): period-1 force error RMS with / without the fuzzy term within 1 ± 0.3'
   source: HF95 §5 (Fig. 3 text)
   published: like a PD controller in the first period
@@ -215,6 +221,7 @@ rows:
     experiment=hsufu1995_afhc, controller.fuzzy=true, controller.gravity_compensation=false, controller.xd_rate_includes_adaptation=false
     / force_rms_per_period[0] @ experiment=hsufu1995_afhc, controller.fuzzy=false, controller.gravity_compensation=false,
     controller.xd_rate_includes_adaptation=false | sig=2 }}
+  short: first period PD-like, our x̂_d1 rate
 - claim: 'the first period is PD-like with HF95''s literal x̂_d1 rate (controller.xd_rate_includes_adaptation=false): period-1
     force error RMS with / without the fuzzy term within 1 ± 0.3'
   source: HF95 §4.1 (x̂_d1 from the adaptive estimates), §5 (Fig. 3 text)
@@ -239,6 +246,7 @@ rows:
   mechanism: the ratio is {{ force_rms_per_period[0] @ experiment=hsufu1995_afhc, controller.fuzzy=true, controller.gravity_compensation=false,
     controller.xd_rate_includes_adaptation=false / force_rms_per_period[0] @ experiment=hsufu1995_afhc, controller.fuzzy=false,
     controller.gravity_compensation=false, controller.xd_rate_includes_adaptation=false | sig=3 }}
+  short: first period PD-like, HF95's literal x̂_d1 rate
 - claim: 'tracking errors converge (Theorem 1): period-3 tangential error RMS with / without the fuzzy term <= 0.5'
   source: HF95 Proposition 1, Theorem 1
   published: to a neighbourhood of zero
@@ -259,6 +267,7 @@ rows:
     op: <=
     value: 0.5
   no_control: 'the ratio''s denominator is the law with its fuzzy term off: the control is the check itself'
+  short: fuzzy term halves period-3 tangential error
 - claim: 'k̂_e identifies k_e = 10 000 N/m in the paper''s task (k̂_e(0) = 5000, x_s = 5 mm): within 10 % at 12 s'
   source: HF95 §3, eqs. (9)–(10), §5
   published: (HF95 claims only e_p → 0, not parameter convergence)
@@ -278,6 +287,7 @@ rows:
   control:
     off: environment adaptation off (γ1 = γ2 = 0)
     where: {experiment: hsufu1995_noadapt, controller.fuzzy: true}
+  short: k̂_e identifies k_e in the paper's task
 - claim: k̂_e at 12 s in the identifiable case (zero offset) [N/m], k_e = 10 000
   source: HF95 §3 (adaptive k̂_e)
   published: (not studied)
@@ -293,6 +303,7 @@ rows:
   deviation: only with the surface offset removed and γ1 = 10⁸, γ2 = 2; in the paper's task k̂_e ends at {{ ke_hat_final @
     experiment=hsufu1995, controller=afhc | sig=3 }} N/m (row above)
   no_control: 'with the adaptation off k̂_e stays at its initial 5000 N/m by definition: no run can tell more'
+  short: k̂_e identifies k_e without surface offset
 - claim: 'tangential tracking converges: period-3 tangential error RMS < 0.1 mm (afhc)'
   source: HF95 Proposition 1, Theorem 1 ("to a neighbourhood of zero")
   published: to a neighbourhood of zero
@@ -308,6 +319,7 @@ rows:
             controller.xd_rate_includes_adaptation: true}
   mechanism: '{{ tangential_rms_per_period[2] @ experiment=hsufu1995, controller=afhc | scale=1000, sig=3 }} mm in period 3
     ({{ tangential_rms_per_period[0] @ experiment=hsufu1995, controller=afhc | scale=1000, sig=3 }} mm in period 1)'
+  short: tangential error below 0.1 mm in period 3
 - claim: 'every signal stays bounded (Theorem 1): the demanded joint torque stays below the smallest actuator limit of joints
     1–3 (89.4 N·m), afhc, worst run of the HF95 experiments'
   source: HF95 Theorem 1 (boundedness of all signals)
@@ -323,15 +335,19 @@ rows:
     off: fuzzy term off (PD with the stiffness adaptation)
     where: {experiment: hsufu1995_afhc, controller.fuzzy: false}
   mechanism: '{{ max peak_torque_demanded @ controller=afhc | sig=3 }} N·m'
+  short: every signal bounded (demanded torque)
 - claim: 'Proposition 2: at most the corners of the current cell fire (2ⁿ rules for n inputs)'
   source: HF95 §4.1, Proposition 2
   published: fired rules ≤ corners of the cell
   not_studied: 'a property of the input partition, not of a run: with triangular sets that overlap only their neighbours each
     input lies in at most two sets, so at most 2 × 2 of the 21 × 21 rules of a table fire (fsmc_lab/fuzzy.py); the runs log
     no count of fired rules'
+  short: 'Proposition 2: fired rules ≤ cell corners'
 - claim: 'the robust terms of the full law (eqs. 29–34: the d(t) switching, f_rs with sgn(s), Θ_M‖ẍ_r‖)'
   source: HF95 §4.2, eqs. (29)–(34)
   published: part of Theorem 1
   not_studied: 'not implemented: afhc has the adaptive fuzzy compensator f_s with its deadzone (eqs. 24, 33, 35) and the stiffness
     adaptation, as HF95''s own simulation ("we will neglect the compensation function f_h"); the switching to f_rs and the
     Θ_M‖ẍ_r‖ term are left out'
+
+  short: robust terms of the full law

@@ -189,6 +189,7 @@ rows:
     - 1.0e-05
   by_construction: 'geometry: lap 1 runs on the initial virtual contour, a 50 mm circle, and its distance from the 60 × 45
     mm ellipse is fixed before any controller acts'
+  short: lap-1 contour error is the initial circle's
 - claim: 'lap-2 contour error max, afcf [m]: the virtual contour lies on the real one after one lap'
   source: HF96 §4, Fig. 7 (k = 2), eqs. (9)–(12)
   published: lap 2 on the real contour
@@ -206,6 +207,7 @@ rows:
     µm left is the 8-harmonic fit; impedance, which loses contact, ends lap 2 {{ contour_max_per_lap[1] @ experiment=hsufu1996,
     controller=impedance | scale=1000, sig=2 }} mm off): it reproduces HF96''s repetitive update law (eqs. 9–12), which HF96
     states for a known k_e, and says nothing about afcf'
+  short: virtual contour on the real one after lap 1
 - claim: 'lap-3 contour error RMS with a wrong stiffness and a poor sensor (k̂_e = 7500 N/m, 0.5 N noise, 0.28 N bias, 1 ms
     delay), afcf [m]: the floor f_n (1/k̂_e − 1/k_e) = 0.333 mm ± 25 %'
   source: HF96 eqs. (9)–(12) beyond their assumptions (HF96 assumes k_e known, f_c measured)
@@ -228,6 +230,7 @@ rows:
     @ experiment=hsufu1996_sensor, controller=afcf, controller.fuzzy=true | scale=1000, sig=3 }} mm (afcf): the noise averages
     out in the Fourier fit, the bias adds ≈ bias/k̂_e = 0.04 mm, and a controller enters only through its force error times
     (1/k̂_e − 1/k_e) = 0.033 mm/N'
+  short: contour floor with wrong k̂_e, poor sensor
 - claim: with the same wrong stiffness and poor sensor afcf's force error still falls lap by lap because of the fuzzy term
     (lap-3 force RMS with / without <= 0.5)
   source: HF96 §4, Fig. 6, beyond its assumptions
@@ -245,6 +248,7 @@ rows:
     op: <=
     value: 0.5
   no_control: 'the ratio''s denominator is the law with its fuzzy term off: the control is the check itself'
+  short: fuzzy term cuts force error, wrong k̂_e, poor sensor
 - claim: contact kept when the force sensor reads a 0.71 N bias (above the moving frame's 0.5 N threshold), afcf [s out of
     contact]
   source: HF96 §2 (n1 = f_c/‖f_c‖; assumption "f_c measurable")
@@ -267,6 +271,7 @@ rows:
   control:
     off: smc in afcf's place (a baseline that keeps contact)
     where: {controller: smc}
+  short: contact kept with a 0.71 N sensor bias
 - claim: 'lap-3 contour error RMS with k̂_e = 5000, afcf [m]: the floor f_n (1/k̂_e − 1/k_e) = 1 mm'
   source: HF96 eqs. (9)–(12) (HF96 assumes k_e known)
   published: (k_e known)
@@ -282,6 +287,7 @@ rows:
   by_construction: the floor is the geometry of x_s = x_p − f/k̂_e at f ≈ f_d, the same for smc ({{ contour_rms_per_lap[2]
     @ experiment=hsufu1996_stiffness, controller=smc | scale=1000, sig=3 }} mm) and fsmc2 ({{ contour_rms_per_lap[2] @ experiment=hsufu1996_stiffness,
     controller=fsmc2 | scale=1000, sig=3 }} mm)
+  short: contour floor with k̂_e = 5000
 - claim: force error RMS lap 3, afcf with / without the fuzzy term (Fig. 6; per-lap values in the report)
   source: HF96 §4, Fig. 6
   published: converges to zero; PD-like in the first period
@@ -307,6 +313,7 @@ rows:
     @ experiment=hsufu1996, controller=afcf | sig=3 }} N; with HF96''s unbounded update (next row) the ratio is {{ force_rms_per_lap[2]
     @ experiment=hsufu1996_slope_bound, controller.slope_bound=none / force_rms_per_lap[2] @ experiment=hsufu1996_afcf, controller.fuzzy=false,
     controller.gravity_compensation=true, controller.rotation.s_universe=[-2.0, 2.0] | sig=2 }}'
+  short: fuzzy term cuts lap-3 force error, bounded slopes
 - claim: the same with HF96's unbounded update of the tables (controller.slope_bound=none)
   source: HF96 §3, eq. (22), §4 Fig. 6
   published: converges to zero; PD-like in the first period
@@ -331,6 +338,7 @@ rows:
   mechanism: the unbounded tables reach {{ force_rms_per_lap[2] @ experiment=hsufu1996_slope_bound, controller.slope_bound=none
     | sig=3 }} N in lap 3
   no_control: 'the ratio''s denominator is the law with its fuzzy term off: the control is the check itself'
+  short: fuzzy term cuts lap-3 force error, unbounded tables
 - claim: 'the force error converges to zero: lap-7 force error RMS, afcf [N] < 0.2 N'
   source: HF96 §4, Fig. 6 ("the error is converging to zero"), Theorem 1
   published: converges to zero
@@ -355,6 +363,7 @@ rows:
   control:
     off: fuzzy term off (PD on s)
     where: {controller.fuzzy: false}
+  short: force error → 0 by lap 7, PUMA plant
 - claim: 'the same on a plant without joint friction (robot.friction=false): lap-7 force error RMS, afcf [N] < 0.2 N'
   source: HF96 §4, Fig. 6, Theorem 1
   published: converges to zero
@@ -377,6 +386,7 @@ rows:
     | sig=2 }} N; on the PUMA plant {{ force_rms_per_lap[6] @ experiment=hsufu1996_long, controller.fuzzy=true | sig=2 }} N
     (row above)'
   mechanism: '{{ force_rms_per_lap[6] @ experiment=hsufu1996_frictionless, controller.fuzzy=true | sig=3 }} N in lap 7'
+  short: force error → 0 by lap 7, frictionless plant
 - claim: 'the first period is PD-like (Θ(0) = 0): lap-1 force error RMS with / without the fuzzy term within 1 ± 0.3'
   source: HF96 §4 (Figs. 5–6 text)
   published: like a PD controller in the first period
@@ -401,6 +411,7 @@ rows:
   mechanism: 'HF96 gives no adaptation gain γ, and on this plant none passes both this row and the lap-3 row (ratio <= 0.3):
     lap-1 / lap-3 force RMS against the PD alone, γ = 2000: {{ force_rms_per_lap[0] @ experiment=hsufu1996_gamma, controller.gamma=[2000.0, 2000.0, 2000.0] / force_rms_per_lap[0] @ experiment=hsufu1996_afcf, controller.fuzzy=false, controller.gravity_compensation=true, controller.rotation.s_universe=[-2.0, 2.0] | sig=3 }} / {{ force_rms_per_lap[2] @ experiment=hsufu1996_gamma, controller.gamma=[2000.0, 2000.0, 2000.0] / force_rms_per_lap[2] @ experiment=hsufu1996_afcf, controller.fuzzy=false, controller.gravity_compensation=true, controller.rotation.s_universe=[-2.0, 2.0] | sig=3 }}; γ = 7000: {{ force_rms_per_lap[0] @ experiment=hsufu1996_gamma, controller.gamma=[7000.0, 7000.0, 7000.0] / force_rms_per_lap[0] @ experiment=hsufu1996_afcf, controller.fuzzy=false, controller.gravity_compensation=true, controller.rotation.s_universe=[-2.0, 2.0] | sig=3 }} / {{ force_rms_per_lap[2] @ experiment=hsufu1996_gamma, controller.gamma=[7000.0, 7000.0, 7000.0] / force_rms_per_lap[2] @ experiment=hsufu1996_afcf, controller.fuzzy=false, controller.gravity_compensation=true, controller.rotation.s_universe=[-2.0, 2.0] | sig=3 }}; γ = 2·10⁴ (default): {{ force_rms_per_lap[0] @ experiment=hsufu1996_gamma, controller.gamma=[20000.0, 20000.0, 20000.0] / force_rms_per_lap[0] @ experiment=hsufu1996_afcf, controller.fuzzy=false, controller.gravity_compensation=true, controller.rotation.s_universe=[-2.0, 2.0] | sig=3 }} / {{ force_rms_per_lap[2] @ experiment=hsufu1996_gamma, controller.gamma=[20000.0, 20000.0, 20000.0] / force_rms_per_lap[2] @ experiment=hsufu1996_afcf, controller.fuzzy=false, controller.gravity_compensation=true, controller.rotation.s_universe=[-2.0, 2.0] | sig=3 }}; γ = 7·10⁴: {{ force_rms_per_lap[0] @ experiment=hsufu1996_gamma, controller.gamma=[70000.0, 70000.0, 70000.0] / force_rms_per_lap[0] @ experiment=hsufu1996_afcf, controller.fuzzy=false, controller.gravity_compensation=true, controller.rotation.s_universe=[-2.0, 2.0] | sig=3 }} / {{ force_rms_per_lap[2] @ experiment=hsufu1996_gamma, controller.gamma=[70000.0, 70000.0, 70000.0] / force_rms_per_lap[2] @ experiment=hsufu1996_afcf, controller.fuzzy=false, controller.gravity_compensation=true, controller.rotation.s_universe=[-2.0, 2.0] | sig=3 }} (hsufu1996_gamma, values fixed before the run): a γ small enough
     to leave lap 1 PD-like learns too little by lap 3, and the default learns within lap 1 already'
+  short: lap 1 PD-like
 - claim: position error ‖e_p‖ RMS lap 3, afcf with / without the fuzzy term (Fig. 5)
   source: HF96 §4, Fig. 5
   published: quickly driven towards zero after the first period
@@ -420,6 +431,7 @@ rows:
     op: <=
     value: 0.5
   no_control: 'the ratio''s denominator is the law with its fuzzy term off: the control is the check itself'
+  short: fuzzy term halves lap-3 position error
 - claim: contact kept, afcf with gravity compensation [s out of contact]
   source: HF96 §2 (the analysis assumes the end effector always in contact)
   published: contact kept
@@ -438,6 +450,7 @@ rows:
     controller.fuzzy=true, controller.gravity_compensation=false | sig=3 }} s; on the same runs smc ({{ time_out_of_contact
     @ experiment=hsufu1996, controller=smc | sig=3 }} s) and hybrid_pi ({{ time_out_of_contact @ experiment=hsufu1996, controller=hybrid_pi
     | sig=3 }} s) keep contact too'
+  short: contact kept, with our gravity compensation
 - claim: contact kept with HF96's own law (no model terms, controller.gravity_compensation=false) [s out of contact]
   source: HF96 §3, eq. (16)
   published: contact kept
@@ -458,6 +471,7 @@ rows:
   control:
     off: fuzzy term off (PD on s, no model terms)
     where: {controller.fuzzy: false}
+  short: contact kept with HF96's own law
 - claim: contact kept on other shapes and centres (55 × 50 and 65 × 40 mm, two centres), afcf, worst of 4 [s out of contact]
   source: HF96 (one ellipse; ours)
   published: (one ellipse)
@@ -481,6 +495,7 @@ rows:
   control:
     off: fsmc2 in afcf's place (a model-based law that keeps contact)
     where: {controller: fsmc2}
+  short: contact kept on other ellipses
 - claim: 'the position error is driven towards zero: lap-3 ‖e_p‖ RMS, afcf < 0.1 mm'
   source: HF96 §4, Fig. 5 ("quickly driven toward zero")
   published: quickly driven towards zero after the first period
@@ -496,6 +511,7 @@ rows:
             controller.rotation.s_universe: '[-2.0, 2.0]'}
   mechanism: '{{ position_rms_per_lap[2] @ experiment=hsufu1996, controller=afcf | scale=1000, sig=3 }} mm in lap 3 ({{ position_rms_per_lap[0]
     @ experiment=hsufu1996, controller=afcf | scale=1000, sig=3 }} mm in lap 1)'
+  short: lap-3 position error below 0.1 mm
 - claim: 'the height of the path is tracked: lap-3 RMS of z_d − z, afcf < 0.1 mm'
   source: HF96 §4 (the path rises and falls by 25 mm along the lap, z = z_0 + 0.025 (1 − cos θ))
   published: (Fig. 5 shows ‖e_p‖ only)
@@ -510,3 +526,5 @@ rows:
     where: {experiment: hsufu1996_afcf, controller: null, controller.fuzzy: false, controller.gravity_compensation: true,
             controller.rotation.s_universe: '[-2.0, 2.0]'}
   mechanism: '{{ height_rms_per_lap[2] @ experiment=hsufu1996, controller=afcf | scale=1000, sig=3 }} mm in lap 3'
+
+  short: lap-3 height error below 0.1 mm

@@ -64,6 +64,7 @@ rows:
         order: ['[0.005, 0.005, 0.005]', '[0.0045, 0.0045, 0.0045]', '[0.00334, 0.00334, 0.00334]']
         where: {experiment: marques1999_boundary_layer}
         per_draw: uncertainty.seed
+  short: SSE ordering SMC > FSMC1 > FSMC2, our sampling
 - claim: force SSE ordering at M99's literal 1 ms, law evaluated at every RK4 stage
   source: M99 §5 ("time step of 1 ms", RK4 in Simulink)
   published: 143.8 / 116.5 / 61.32
@@ -91,6 +92,7 @@ rows:
         by: controller
         order: [smc, smc, smc]
         where: {experiment: marques1999_sampling, sim.control_mode: per_stage}
+  short: SSE ordering at 1 ms, law per RK4 stage
 - claim: force SSE ordering at 1 ms read as a sampled controller (1 kHz, zero-order hold)
   source: M99 §5 ("time step of 1 ms")
   published: 143.8 / 116.5 / 61.32
@@ -122,7 +124,9 @@ rows:
         by: controller
         order: [smc, smc, smc]
         where: {experiment: marques1999_sampling, sim.control_mode: zoh}
+  short: SSE ordering at 1 ms, sampled 1 kHz controller
 - claim: FSMC1/SMC force SSE ratio
+  short: FSMC1/SMC SSE ratio 0.81
   source: M99 §5 (SSE 143.8 → 116.5, Figs. 4–5)
   published: '0.81'
   check:
@@ -168,6 +172,7 @@ rows:
   control:
     off: fuzzy term off (FSMC2 as SMC at FSMC2's loop figure)
     where: {experiment: marques1999_boundary_layer, controller: smc, controller.phi: '[0.00334, 0.00334, 0.00334]'}
+  short: FSMC2 beats SMC at the same loop figure
 - claim: FSMC2/SMC force SSE ratio on our default G_d = 1 (the literal normalization of d to [0, √2])
   source: M99 §5 (SSE 143.8 → 61.32, Figs. 4 and 6), §4.2
   published: '0.43'
@@ -193,6 +198,7 @@ rows:
   control:
     off: fuzzy term off (FSMC2 as SMC)
     where: {controller: smc}
+  short: FSMC2/SMC SSE ratio 0.43, G_d = 1
 - claim: FSMC2/SMC force SSE ratio with the literal Table 2 (controller fsmc2_literal)
   source: M99 §5 (SSE 143.8 → 61.32, Figs. 4 and 6), Table 2
   published: '0.43'
@@ -229,7 +235,9 @@ rows:
     off: 'SMC with FSMC2''s loop figure (φ = 3.34 mm/s)'
     where: {experiment: marques1999_boundary_layer, controller: smc, controller.d_gain: null,
             controller.phi: '[0.00334, 0.00334, 0.00334]'}
+  short: FSMC2/SMC SSE ratio 0.43, literal Table 2, G_d = 2
 - claim: absolute force SSE of SMC within 10 % of 143.8 N²
+  short: SMC SSE level 143.8 N²
   source: M99 §5, Fig. 4
   published: '143.8'
   check:
@@ -247,6 +255,7 @@ rows:
     @ experiment=marques1999_narrow_friction, controller=smc | sig=4 }} N² (median of the same 5 draws; rows below); the path (M99 Fig. 3 is
     unreadable) and the perturbation pattern are reconstructions too; the ratios above do not depend on it'
 - claim: absolute force SSE of FSMC1 within 10 % of 116.5 N²
+  short: FSMC1 SSE level 116.5 N²
   source: M99 §5, Fig. 5
   published: '116.5'
   check:
@@ -263,6 +272,7 @@ rows:
     @ experiment=marques1999_narrow_friction, controller=fsmc1 | sig=4 }} N² at ω_ε = 0.001 rad/s
     (see the SMC row)'
 - claim: absolute force SSE of FSMC2 within 10 % of 61.32 N²
+  short: FSMC2 SSE level 61.32 N²
   source: M99 §5, Fig. 6
   published: '61.32'
   check:
@@ -306,6 +316,7 @@ rows:
   control:
     off: fuzzy term off (FSMC2 as SMC)
     where: {controller: smc}
+  short: FSMC2 chattering free (default table)
 - claim: FSMC2 with the literal Table 2 is chattering free (chattering index <= 1.1 × SMC's)
   source: M99 §5 ("allowing a free chattering"), Table 2, Figs. 4 and 6
   published: chattering free
@@ -328,6 +339,7 @@ rows:
   control:
     off: fuzzy term off (FSMC2 as SMC)
     where: {controller: smc}
+  short: FSMC2 chattering free (literal Table 2)
 - claim: FSMC1 is chattering free (chattering index <= 1.1 × SMC's)
   source: M99 §6 ("an improvement in performance and chattering free")
   published: chattering free
@@ -345,6 +357,7 @@ rows:
   by_construction: FSMC1 differs from SMC only by the slope of its switching curve (1/0.9 at the origin, both within the
     zero-order-hold limit), so SMC itself — the fuzzy term switched off — passes this check with ratio 1; the row cannot
     tell a chattering-free fuzzy law from SMC (the FSMC2 rows above, which can fail, do fail)
+  short: FSMC1 chattering free
 - claim: 'position tracking is good: tangential error RMS < 1 mm (smc, fsmc1, fsmc2, worst run)'
   source: M99 abstract, Figs. 4–6 (position error panels)
   published: good force/position tracking
@@ -358,6 +371,7 @@ rows:
     value: 0.001
   by_construction: SMC, the method with the fuzzy term switched off, passes it as well as FSMC1 and FSMC2 (the worst run is
     the maximum over all three); it shows the tangential loops work, not anything about the fuzzy laws
+  short: position tracking good, RMS < 1 mm
 - claim: contact is kept throughout (M99's standing assumption), worst run [s out of contact]
   source: M99 §5 ("the end-effector always maintains contact")
   published: contact kept
@@ -370,6 +384,7 @@ rows:
     value: 0.0
   by_construction: the task starts in contact and every controller here that holds the force keeps it (SMC with the fuzzy
     term off too); a guarantee of the set-up, not evidence about the fuzzy laws
+  short: contact kept throughout
 - claim: absolute force SSE of SMC within 10 % of 143.8 N² at joint-friction width ω_ε = 0.001 rad/s
   source: M99 §5, Fig. 4 (the plant "including ... joint friction")
   published: '143.8'
@@ -385,6 +400,7 @@ rows:
     | sig=4 }} N² (row above)'
   no_control: an absolute level of the published set-up, no term to switch off
   mechanism: '{{ force_sse @ controller=smc, experiment=marques1999_narrow_friction | sig=4 }} N²'
+  short: SMC SSE level 143.8 N², ω_ε = 0.001
 - claim: absolute force SSE of FSMC1 within 10 % of 116.5 N² at ω_ε = 0.001 rad/s
   source: M99 §5, Fig. 5
   published: '116.5'
@@ -399,6 +415,7 @@ rows:
     width'
   no_control: an absolute level of the published set-up, no term to switch off
   mechanism: '{{ force_sse @ controller=fsmc1, experiment=marques1999_narrow_friction | sig=4 }} N²'
+  short: FSMC1 SSE level 116.5 N², ω_ε = 0.001
 - claim: absolute force SSE of FSMC2 within 10 % of 61.32 N² at ω_ε = 0.001 rad/s
   source: M99 §5, Fig. 6
   published: '61.32'
@@ -411,6 +428,7 @@ rows:
   no_control: an absolute level of the published set-up, no term to switch off
   mechanism: 'the width that brings SMC and FSMC1 to the paper''s levels leaves FSMC2 at {{ force_sse @ controller=fsmc2, experiment=marques1999_narrow_friction
     | sig=4 }} N²: its ratio to SMC stays near 0.6 (next rows), so no friction width gives all three published levels'
+  short: FSMC2 SSE level 61.32 N², ω_ε = 0.001
 - claim: FSMC1/SMC force SSE ratio at ω_ε = 0.001 rad/s
   source: M99 §5 (SSE 143.8 → 116.5)
   published: '0.81'
@@ -423,6 +441,7 @@ rows:
     value: [0.81, 0.03]
   by_construction: FSMC1 is boundary-layer SMC with a 0.9 times narrower layer at any friction width (the FSMC1/SMC row above),
     so the ratio is 0.9² whatever the plant
+  short: FSMC1/SMC SSE ratio 0.81, ω_ε = 0.001
 - claim: FSMC2/SMC force SSE ratio at ω_ε = 0.001 rad/s (G_d = 1)
   source: M99 §5 (SSE 143.8 → 61.32)
   published: '0.43'
@@ -440,6 +459,7 @@ rows:
     / force_sse @ controller=smc, experiment=marques1999_narrow_friction | sig=3 }} against {{ force_sse @ experiment=marques1999,
     controller=fsmc2 / force_sse @ experiment=marques1999, controller=smc | sig=3 }} at the default width; the ratio is set by
     G_d (rows above), not by the friction'
+  short: FSMC2/SMC SSE ratio 0.43, ω_ε = 0.001
 - claim: 'position tracking within M99''s design precision ε = 0.1 mm: tangential error max < 0.1 mm (FSMC2, worst run)'
   source: M99 §5 (φ_i = λ_i ε_i with ε_i = 0.1 mm)
   published: ε = 0.1 mm
@@ -453,18 +473,21 @@ rows:
     off: fuzzy term off (SMC)
     where: {controller: smc}
   mechanism: '{{ max tangential_error_max @ controller=fsmc2, experiment=marques1999 | scale=1000, sig=3 }} mm'
+  short: position error within ε = 0.1 mm
 - claim: the distance input d of FSMC2 "improves the speed" of the approach to the sliding line
   source: M99 abstract, §4.2 (Fig. 2)
   published: faster approach
   not_studied: 'no reaching phase in M99''s task: the tool starts in contact on the desired trajectory (M99 §5, "the manipulator
     is already in contact"), so s(0) = 0 and there is no approach to time; a start off the sliding line is a set-up M99 does
     not describe'
+  short: the d input speeds up the approach
 - claim: the printed G and K follow the design rule of eqs. (22)–(25) from the 30 % model error
   source: M99 §3, eqs. (22)–(25), §5 (G = diag(0.485, 0.439, 0.389), K = diag(22.67, 25.21, 28.32))
   published: G 0.39–0.49
   not_studied: 'a computation on the model, not a run: on our PUMA model the rule gives G ≈ 0.87–1.18 (b near 1, the rotor
     inertia dominates) against the printed 0.39–0.49, and with G ≈ 1 the printed K and φ are unstable at 1–2 kHz
     (docs/controllers.md#smc, `controller.gains=design`); every row runs the printed gains'
+  short: printed G, K follow the design rule
 presentation:
   summary_metrics: [force_sse, force_error_rms, force_error_max, tangential_error_rms, chattering_index, torque_hf_rms,
                     torque_period2_share, zoh_visited_above_limit_share, peak_torque, time_out_of_contact]

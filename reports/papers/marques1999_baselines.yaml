@@ -34,3 +34,5 @@ rows:
   by_construction: >-
     one default gain set on every task and no friction model; a statement about our baselines' tuning, not
     about M99's controllers
+
+  short: baselines' SSE at least 100 × SMC's

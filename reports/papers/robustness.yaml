@@ -28,3 +28,5 @@ rows:
         by: controller
         order: [smc, smc, smc]
         where: {experiment: robustness}
+
+  short: SSE ordering on 50 perturbation draws
