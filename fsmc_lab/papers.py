@@ -217,22 +217,27 @@ def verdict_matrix_figure(sections: list[list[str]], ours: list[bool] | None = N
     ours = ours or [False] * len(sections)
     rows = [(_section_counts(sec), flag) for sec, flag in zip(sections, ours, strict=True) if "\n".join(sec).strip()]
     rows = [r for r in rows if not r[1]] + [r for r in rows if r[1]]
-    names = [re.sub(r"^\[(.*?)\]\(.*\)$", r"\1", heading).split(" — ")[0] + (" (ours)" if flag else "")
-             for (heading, _), flag in rows]
+    def name(heading: str, flag: bool) -> str:
+        text = re.sub(r"^\[(.*?)\]\(.*\)$", r"\1", heading).split(" — ")[0]
+        text = text if len(text) <= 34 else text[:33].rstrip() + "…"
+        return text + (" (ours)" if flag else "")
+
+    names = [name(heading, flag) for (heading, _), flag in rows]
     counts = np.array([[c[v] if c else 0 for v in VERDICTS] for (_, c), _ in rows], dtype=float)
-    fig = Figure(figsize=(8.0, 0.5 * len(rows) + 1.6))
+    fig = Figure(figsize=(9.0, 0.45 * len(rows) + 1.8))
     ax = fig.add_subplot()
     ax.imshow(counts, cmap="Greens", aspect="auto", vmin=0, vmax=max(1.0, counts.max()))
     for i, j in np.ndindex(counts.shape):
         ax.text(j, i, f"{int(counts[i, j])}", ha="center", va="center",
                 color="white" if counts[i, j] > 0.6 * counts.max() else "black")
-    ax.set_xticks(range(len(VERDICTS)), [v.replace(" with a ", "\nwith a ") for v in VERDICTS])
+    ax.set_xticks(range(len(VERDICTS)), [v.replace(" with a ", "\nwith a ").replace("not ", "not\n")
+                                         .replace("by ", "by\n") for v in VERDICTS])
     ax.set_yticks(range(len(names)), names)
     n_papers = sum(not flag for _, flag in rows)
     if 0 < n_papers < len(rows):
         ax.axhline(n_papers - 0.5, color="black", linewidth=1.5)
     ax.axvline(len(EVIDENCE) - 0.5, color="grey", linewidth=1.0, linestyle="--")
-    ax.set_title("claim rows per verdict (left of the dashed line: evidence about the method)", fontsize=9)
+    ax.set_title("claim rows per verdict; left of the dashed line: evidence about the method", fontsize=9)
     ax.tick_params(labelsize=8)
     fig.tight_layout()
     return fig
@@ -254,6 +259,8 @@ def glance_table(entry: dict, results: list[dict]) -> list[str]:
         control = r["control"].split("; alternative:")[0] if r["control"] else DASH
         if control.startswith("none: "):
             control = "none (reason in the table below)"
+        else:  # the asides ("(medians; order broken)", "(max)") stay in the full table
+            control = re.sub(r"\s*\([^()]*\)", "", control)
         rows.append([row.get("short") or _short_claim(r["claim"]), r["verdict"], f"{ours} vs {published}", control])
     title = f"### [{entry['title'].split(' — ')[0]}]({Path(entry['report']).name})"
     return [title, "", md_table(["claim", "verdict", "ours vs published", "control"], rows), ""]

@@ -433,3 +433,12 @@ def test_inverse_kinematics_raises_for_unreachable_target():
     robot = robot_for(3)
     with pytest.raises(ValueError):
         robot.inverse_kinematics_position(np.array([5.0, 0.0, 0.0]), np.zeros(3), max_iter=30)
+
+
+def test_a_frictionless_plant_has_no_joint_friction_and_its_model_none_to_model():
+    qd = np.array([0.3, -0.2, 0.1, 0.5, -0.4])
+    plant = load_robot("arm5dof", friction=False)
+    assert np.all(plant.friction_torque(qd) == 0.0)
+    assert np.all(load_robot("arm5dof").friction_torque(qd) != 0.0)  # the default plant has it on every joint
+    # a controller told to model the friction of a frictionless plant models none
+    assert np.all(plant.perturbed(np.ones(5), friction_modelled=True).friction_torque(qd) == 0.0)

@@ -90,7 +90,7 @@ rows:
     op: <=
     value: 0.5
   control:
-    off: 'environment adaptation off (γ1 = γ2 = 0): |e_p| < 1 N by 0.5 s, read as the period-1 e_p RMS < 1 N'
+    off: 'adaptation off (γ1 = γ2 = 0), read as period-1 e_p RMS < 1 N'
     check:
       metric: ep_rms_per_period[0]
       where: {experiment: hsufu1995_noadapt, controller.fuzzy: true}
@@ -320,22 +320,15 @@ rows:
   mechanism: '{{ tangential_rms_per_period[2] @ experiment=hsufu1995, controller=afhc | scale=1000, sig=3 }} mm in period 3
     ({{ tangential_rms_per_period[0] @ experiment=hsufu1995, controller=afhc | scale=1000, sig=3 }} mm in period 1)'
   short: tangential error below 0.1 mm in period 3
-- claim: 'every signal stays bounded (Theorem 1): the demanded joint torque stays below the smallest actuator limit of joints
-    1–3 (89.4 N·m), afhc, worst run of the HF95 experiments'
+- claim: 'every signal stays bounded (Theorem 1)'
   source: HF95 Theorem 1 (boundedness of all signals)
   published: all signals bounded
-  label: 'target ours: a torque the arm can give; a diverged run would fail it (and is listed as not ok)'
-  check:
-    metric: peak_torque_demanded
-    where: {controller: afhc}
-    stat: max
-    op: <
-    value: 89.4
-  control:
-    off: fuzzy term off (PD with the stiffness adaptation)
-    where: {experiment: hsufu1995_afhc, controller.fuzzy: false}
-  mechanism: '{{ max peak_torque_demanded @ controller=afhc | sig=3 }} N·m'
-  short: every signal bounded (demanded torque)
+  short: every signal bounded
+  not_studied: 'an asymptotic property that a finite run cannot show; no afhc run diverges (every one is ok), and the demanded
+    torque peaks at {{ max peak_torque_demanded @ controller=afhc | sig=3 }} N·m in the start transient, as high with the fuzzy
+    term off ({{ max peak_torque_demanded @ experiment=hsufu1995_afhc, controller.fuzzy=false | sig=3 }} N·m) and with the
+    adaptation off ({{ max peak_torque_demanded @ experiment=hsufu1995_noadapt | sig=3 }} N·m). A first check, demanded torque
+    below 89.4 N·m, compared every joint with joint 3''s limit (joint 2''s is 186.4 N·m) and was removed as a wrong target'
 - claim: 'Proposition 2: at most the corners of the current cell fire (2ⁿ rules for n inputs)'
   source: HF95 §4.1, Proposition 2
   published: fired rules ≤ corners of the cell
