@@ -128,6 +128,8 @@ def test_only_rewrites_the_selected_paper_and_keeps_every_other_section_as_commi
         if name != "marques1999_baselines" and section:
             assert "\n".join(section).rstrip() in text
             assert "\n".join(section).rstrip() in committed
+            glance = papers._committed_glance(entry, REPORTS_DIR / "README.md")  # its short table as committed too
+            assert glance and "\n".join(glance).rstrip() in text
 
 
 # ------------------------------------------------------------------------------- in one process
