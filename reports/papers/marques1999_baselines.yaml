@@ -2,6 +2,7 @@
 # impedance on the M99 task beside SMC, FSMC1 and FSMC2. Format: reports/papers/README.md.
 title: Practitioners' baselines on the M99 task — hybrid PI and impedance control beside SMC, FSMC1, FSMC2
 order: 15
+ours: true                 # a statement about our baselines, not a claim of M99: counted apart
 experiments: [marques1999, marques1999_baselines]
 report: marques1999_baselines.md
 published:
@@ -33,3 +34,5 @@ rows:
   by_construction: >-
     one default gain set on every task and no friction model; a statement about our baselines' tuning, not
     about M99's controllers
+
+  short: baselines' SSE at least 100 × SMC's
