@@ -567,6 +567,16 @@ rows:
     stat: max
     op: <=
     value: 0.0667
+  control:
+    'off': 'the objective impedance (hybrid PI baseline)'
+    check:
+      metric: approach_speed_max
+      where:
+        experiment: jafari
+        controller: hybrid_pi
+      stat: max
+      op: <=
+      value: 0.0667
 - claim: 'on the sliding surface the error obeys the objective impedance M_d ë_I + C_d ė_I + K_d e = −e_f: residual RMS
     after the impact < 0.05 F_d = 0.5 N (every fuzzy fsmhic run of the jafari sweeps, max)'
   source: J §III.B, eqs. (18)–(23)
@@ -593,6 +603,9 @@ rows:
     not the fuzzy reaching law; the sign law, which chatters on the surface, leaves {{ impedance_residual_rms_after_impact
     @ experiment=jafari_disturbance, controller.reaching=sign, controller.reaching_gain=[20.0, 20.0, 20.0, 2.0, 2.0, 2.0] | sig=3
     }} N under ±50 % links and the disturbance'
+  control:
+    'off': 'E = 0'
+    where: {experiment: jafari_no_reaching}
 - claim: Theorem 3.1's robust term K τ_df lowers the force error under model error and disturbance (force error K = 1 /
     K = 0 < 0.8; ±50 % links, 10 N·m joint disturbance, fuzzy law)
   source: J Theorem 3.1, eqs. (31)–(33)
@@ -619,6 +632,9 @@ rows:
     }} N with K = 1 and {{ force_error_rms_after_impact @ experiment=jafari_robust_gain, controller.robust_gain=0.0 | sig=3
     }} N at K = 0: the term acts as a larger reaching gain, and δ_T''s dependence on |M̂_r||r̈_eq| and |Ĝ_r| adds nothing
     measurable'
+  control:
+    'off': 'δ_T''s model bound (K = 0, E raised by δ_T''s mean)'
+    where: {experiment: jafari_robust_gain_constant, controller.robust_gain: 0.0}
 - claim: '... and keeps the torque chattering-free (chattering K = 1 / K = 0 < 2, same set-up)'
   source: J Theorem 3.1, §III.C
   published: chattering-free robust control
@@ -640,6 +656,9 @@ rows:
     | sig=3 }} N·m/s, and {{ chattering_index @ experiment=jafari_robust_gain, controller.robust_gain=2.0 | sig=3 }} N·m/s at
     K = 2. The constant gain of the same mean (jafari_robust_gain_constant) chatters no more than K = 0 ({{ chattering_index
     @ experiment=jafari_robust_gain_constant | sig=3 }} N·m/s)'
+  control:
+    'off': 'δ_T''s model bound (K = 0, E raised by δ_T''s mean)'
+    where: {experiment: jafari_robust_gain_constant, controller.robust_gain: 0.0}
 - claim: with the robust term (K = 1) the fuzzy law reaches s_s = 0 in finite time and before the impact (t_r / t_imp < 1;
     start 20 mm off the circle, z(0) = 0)
   source: J §III.D, Theorem 3.1, eqs. (34)–(40)
@@ -658,6 +677,9 @@ rows:
       controller.reaching: fuzzy
     op: <
     value: 1.0
+  control:
+    'off': 'K = 0'
+    where: {experiment: jafari_reaching, controller.reaching_gain: '[20.0, 20.0, 20.0, 2.0, 2.0, 2.0]'}
 - claim: fsmhic tracks the circle better than the same VSMRC with a boundary-layer reaching term (J's comparator read as
     −E sat(s_s/φ), φ = σ; path error ratio < 0.9, J's 1 kHz, exact model)
   source: J abstract, §IV ("improves tracking error as well"), §I ("traditional sliding mode ... using boundary layer")
@@ -685,6 +707,9 @@ rows:
     controller=fsmhic, controller.reaching=fuzzy, uncertainty=mass30, uncertainty.pattern=random, uncertainty.seed=0 | scale=1000,
     sig=4 }} against {{ path_error_rms @ experiment=jafari_saturation, controller.boundary_layer=[0.02, 0.02, 0.02, 0.05, 0.05,
     0.05], uncertainty=mass30 | scale=1000, sig=4 }} mm)'
+  control:
+    'off': 'E = 0'
+    where: {experiment: jafari_no_reaching}
 - claim: fsmhic's torques chatter less than the boundary-layer VSMRC's (chattering ratio < 0.5, φ = σ, J's 1 kHz, exact
     model)
   source: J abstract, §I ("removing the chattering in comparison with the traditional sliding mode controller technique using
@@ -710,6 +735,9 @@ rows:
     {{ chattering_index @ experiment=jafari_saturation, controller.boundary_layer=[0.02, 0.02, 0.02, 0.05, 0.05, 0.05], uncertainty=exact
     | sig=4 }} N·m/s. What chatters is a thin layer: with φ = σ/4 the boundary-layer law reaches {{ chattering_index @ experiment=jafari_saturation,
     controller.boundary_layer=[0.005, 0.005, 0.005, 0.0125, 0.0125, 0.0125], uncertainty=exact | sig=3 }} N·m/s (row below)'
+  control:
+    'off': 'E = 0'
+    where: {experiment: jafari_no_reaching}
 - claim: the same against a layer four times thinner (φ = σ/4; chattering ratio < 0.5)
   source: J §I, Fig. 5
   published: chattering removed relative to boundary-layer SMC
@@ -733,6 +761,9 @@ rows:
     layer''s {{ chattering_index @ experiment=jafari_saturation, controller.boundary_layer=[0.005, 0.005, 0.005, 0.0125, 0.0125,
     0.0125], uncertainty=exact | sig=3 }} N·m/s: the ratio shows the thin layer''s slope E/φ = 4000 N·s/m at 1 kHz, not the fuzzy
     law'
+  control:
+    'off': 'E = 0'
+    where: {experiment: jafari_no_reaching}
 - claim: fsmhic holds the force better than the boundary-layer VSMRC under ±50 % links and a 10 N·m joint disturbance (force
     error ratio < 0.9, φ = σ, 1 kHz)
   source: J §I, §III.D (robust hybrid impedance control vs traditional SMC)
@@ -757,6 +788,9 @@ rows:
     | sig=4 }} N (saturation); with K = 1 {{ force_error_rms_after_impact @ experiment=jafari_robust_gain, controller.robust_gain=1.0
     | sig=4 }} against {{ force_error_rms_after_impact @ experiment=jafari_disturbance_saturation, controller.robust_gain=1.0
     | sig=4 }} N'
+  control:
+    'off': 'E = 0'
+    where: {controller.reaching_gain: '[0.0, 0.0, 0.0, 0.0, 0.0, 0.0]'}
 - claim: force tracking needs no knowledge of the surface friction (force error RMS after the impact < 0.1 N for μ = 0, 0.1,
     0.2, 0.4; fsmhic, exact model, max)
   source: J §II eq. (9), §IV ("unknown friction coefficient μ = 0.2")
@@ -773,6 +807,9 @@ rows:
   by_construction: 'the law reads no μ (the measured friction force enters e_f as it is), with or without its reaching term:
     E = 0 keeps {{ max force_error_rms_after_impact @ experiment=jafari_friction, controller.reaching_gain=[0.0, 0.0, 0.0, 0.0,
     0.0, 0.0] | sig=3 }} N at most over the same μ'
+  control:
+    'off': 'E = 0'
+    where: {controller.reaching_gain: '[0.0, 0.0, 0.0, 0.0, 0.0, 0.0]'}
 - claim: '... and the circle error does not grow with μ (path error RMS μ = 0.4 / μ = 0.1 within 1 ± 0.5)'
   source: J §IV, Fig. 3 (circle tracked with unknown μ)
   published: stable desired circle tracking with unknown friction
@@ -800,6 +837,10 @@ rows:
     20.0, 20.0, 2.0, 2.0, 2.0] | scale=1000, sig=3 }} mm at μ = 0 / 0.1 / 0.2 / 0.4 (μF_d/K_d = 0 / 0.25 / 0.5 / 1 mm); with e_f
     zeroed there (controller.tangential_force_error=false, our variant) the floor goes: {{ path_error_rms @ experiment=jafari_samerate_friction
     | scale=1000000, sig=2 }} µm at μ = 0.2 (2 kHz, jafari_samerate_friction)'
+  control:
+    'off': 'E = 0'
+    where: {controller.reaching_gain: '[0.0, 0.0, 0.0, 0.0, 0.0, 0.0]'}
+    over: {controller.reaching_gain: '[0.0, 0.0, 0.0, 0.0, 0.0, 0.0]'}
 - claim: '... and the torque stays chattering-free (chattering μ = 0.4 / μ = 0.2 < 2)'
   source: J §IV, Fig. 5
   published: no chattering
@@ -824,6 +865,10 @@ rows:
     | sig=3 }} N·m/s; with no reaching term (E = 0) {{ chattering_index @ experiment=jafari_friction, task.friction=0.4, controller.reaching_gain=[0.0,
     0.0, 0.0, 0.0, 0.0, 0.0] | sig=3 }} N·m/s, and μ = 0.4 with v_ε = 2 mm/s (the slope of μ = 0.2; jafari_friction_smoothing)
     {{ chattering_index @ experiment=jafari_friction_smoothing | sig=3 }} N·m/s: the plant''s friction model, not the reaching law'
+  control:
+    'off': 'E = 0'
+    where: {controller.reaching_gain: '[0.0, 0.0, 0.0, 0.0, 0.0, 0.0]'}
+    over: {controller.reaching_gain: '[0.0, 0.0, 0.0, 0.0, 0.0, 0.0]'}
 - claim: J requires no acceleration or force-derivative measurement
   source: J §I
   published: no acceleration, no force derivative
