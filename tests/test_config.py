@@ -44,6 +44,14 @@ def hydra_conf():
     GlobalHydra.instance().clear()
 
 
+def option_name(group: str, option: str) -> str:
+    """The ``name`` an option file sets (a variant, e.g. a plane at another distance, names the task it varies)."""
+    import yaml
+
+    data = yaml.safe_load((CONF_DIR / group / f"{option}.yaml").read_text(encoding="utf-8")) or {}
+    return str(data.get("name", option))
+
+
 def cfg_of(*overrides: str, hydra: bool = False):
     return compose("config", overrides=list(overrides), return_hydra_config=hydra)
 
@@ -80,7 +88,7 @@ def test_every_option_builds(group, option):
         except ConfigError as err:
             errors.append(f"{overrides}: {err}")
             continue
-        assert cfg[group].name == option or group == "robot"
+        assert cfg[group].name == option_name(group, option) or group == "robot"
         assert experiment.robot.name == cfg.robot.name
         return
     pytest.fail(f"{group}={option} never builds: {errors}")
@@ -278,3 +286,21 @@ def test_control_period_multiple_of_dt_is_accepted(base_cfg, dt, multiple):
     cfg.sim.control_period = dt * (multiple + 0.5)
     with pytest.raises(ConfigError, match="sim.control_period"):
         validate(cfg)
+
+
+def test_a_task_variant_is_one_yaml_file(tmp_path):
+    """A variant of a task is one option file that names the task and sets what differs (here a plane 5 cm
+    nearer the robot): it composes, builds and runs under its own option name."""
+    from fsmc_lab.core.sim import simulate
+
+    (tmp_path / "task").mkdir()
+    (tmp_path / "task" / "plane_near.yaml").write_text(
+        "# The M99 plane 5 cm nearer the robot.\ndefaults:\n  - plane_schema\n  - _self_\nname: plane\n"
+        "surface_x: 0.25\n", encoding="utf-8")
+    cfg = cfg_of("task=plane_near", f"hydra.searchpath=[file://{tmp_path}]", "sim.duration=0.05")
+    experiment = build(cfg)
+    assert cfg.task.name == "plane" and experiment.task.surface_x == 0.25
+    assert experiment.robot.name == "puma560_3link" and experiment.task.radius == 0.05  # the plane's defaults
+    result = simulate(experiment.robot, experiment.task, experiment.controller, experiment.uncertainty,
+                      experiment.sim)
+    assert result.status == "ok"

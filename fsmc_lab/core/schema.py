@@ -117,6 +117,32 @@ def param(default: typing.Any = MISSING, unit: str = "", range: str | None = Non
     return dataclasses.field(default=default, metadata=metadata)
 
 
+def core_fields(schema: type, skip: typing.Iterable[str] = ()) -> type:
+    """A dataclass with the schema's fields (names, types, defaults) but those in ``skip``: the base of the core
+    class the schema configures, so that each key is declared once, in the schema, with its unit and range.
+    Lists become tuples (a core object's settings are not edited in place); dicts are copied per instance."""
+    specs = []
+    for f in dataclasses.fields(schema):
+        if f.name in skip:
+            continue
+        value = f.default if f.default is not dataclasses.MISSING else f.default_factory()
+        if isinstance(value, dict):
+            specs.append((f.name, f.type, dataclasses.field(default_factory=lambda v=value: _copy(v))))
+        else:
+            specs.append((f.name, f.type, dataclasses.field(default=_frozen(value))))
+    return dataclasses.make_dataclass(f"{schema.__name__}Fields", specs)
+
+
+def default_of(schema: type, name: str) -> typing.Any:
+    """The default of one field of a schema (a fresh copy of a list or dict)."""
+    (f,) = [f for f in dataclasses.fields(schema) if f.name == name]
+    return f.default if f.default is not dataclasses.MISSING else f.default_factory()
+
+
+def _frozen(value):
+    return tuple(_frozen(v) for v in value) if isinstance(value, list) else value
+
+
 def _copy(value):
     if isinstance(value, list):
         return [_copy(v) for v in value]

@@ -16,10 +16,15 @@ import numpy as np
 
 from fsmc_lab.core.schema import MISSING, param
 
+#: Keys of a task's config that its core class does not take: the option, its robot, the sim's steps.
+CONFIG_ONLY_KEYS = ("name", "robot", "dt", "control_period")
+
 
 @dataclass
 class TaskConf:
-    """Config keys every task has (``conf/task/*.yaml``); each task module extends it with its own."""
+    """Config keys every task has (``conf/task/*.yaml``); each task module extends it with its own. The task's
+    core class takes its fields from its schema (:func:`~fsmc_lab.core.schema.core_fields`), all but
+    :data:`CONFIG_ONLY_KEYS`."""
 
     name: str = param(MISSING)
     robot: str = param(MISSING)          # the task's default robot (conf/robot/task_default.yaml)

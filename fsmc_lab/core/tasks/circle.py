@@ -46,8 +46,8 @@ import numpy as np
 
 from fsmc_lab.core.contact import ContactModel, Plane
 from fsmc_lab.core.metrics import per_window_rms
-from fsmc_lab.core.schema import param
-from fsmc_lab.core.tasks.base import Reference, TaskConf, told_stiffness, told_surface_offset
+from fsmc_lab.core.schema import core_fields, default_of, param
+from fsmc_lab.core.tasks.base import CONFIG_ONLY_KEYS, Reference, TaskConf, told_stiffness, told_surface_offset
 
 SPEED_PROFILES = ("jump", "ramp")
 
@@ -79,7 +79,7 @@ TOOL_DOWN = np.array([[1.0, 0.0, 0.0], [0.0, -1.0, 0.0], [0.0, 0.0, -1.0]])
 
 
 @dataclass
-class CircleTask:
+class CircleTask(core_fields(CircleTaskConf, skip=CONFIG_ONLY_KEYS)):
     """HF95 circle task (docs/tasks.md#circle).
 
     Parameters
@@ -113,21 +113,8 @@ class CircleTask:
         limits; margins 15–25°, docs/robots.md#arm5dof).
     """
 
-    ke: float = 10_000.0
-    be: float = 0.0
-    ke_nominal: float | None = 5_000.0
-    surface_offset: float = 0.005
-    center: tuple = (0.50, 0.0, 0.50)
-    radius: float = 0.05
-    period: float = 4.0
-    speed_profile: str = "jump"
-    ramp_time: float = 1.0
-    force_final: float = 10.0
-    force_time_constant: float = 1.0
-    duration: float = 12.0
-    q_guess: tuple = (0.276, 0.871, -3.346, 0.0, -0.666)
     name: str = field(default="circle", init=False)
-    default_robot: str = field(default="arm5dof", init=False)
+    default_robot: str = field(default=default_of(CircleTaskConf, "robot"), init=False)
 
     def __post_init__(self) -> None:
         if self.ke <= 0:

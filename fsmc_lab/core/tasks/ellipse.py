@@ -58,8 +58,8 @@ import numpy as np
 
 from fsmc_lab.core.contact import ContactModel, EllipticCylinder
 from fsmc_lab.core.metrics import per_window_rms
-from fsmc_lab.core.schema import param
-from fsmc_lab.core.tasks.base import Reference, TaskConf, told_stiffness
+from fsmc_lab.core.schema import core_fields, default_of, param
+from fsmc_lab.core.tasks.base import CONFIG_ONLY_KEYS, Reference, TaskConf, told_stiffness
 
 CONTOUR_STORAGES = ("polar", "phase")
 
@@ -216,7 +216,7 @@ def curvature_check(surface: EllipticCylinder, points: np.ndarray) -> tuple[floa
 
 
 @dataclass
-class EllipseTask:
+class EllipseTask(core_fields(EllipseTaskConf, skip=CONFIG_ONLY_KEYS)):
     """HF96 contour following of an unknown elliptic cylinder (module docstring; docs/tasks.md#ellipse).
 
     Parameters
@@ -267,35 +267,8 @@ class EllipseTask:
         Inverse-kinematics seed of the start pose per robot name, rad.
     """
 
-    ke: float = 10_000.0
-    be: float = 0.0
-    ke_nominal: float | None = None
-    semi_axes: tuple = (0.060, 0.045)
-    center: tuple = (0.50, 0.0)
-    angle_deg: float = 0.0
-    nominal_center: tuple = (0.50, 0.0)
-    radius: float = 0.05
-    period: float = 4.0
-    table_height: float = 0.465
-    cylinder_height: float = 0.07
-    path_base: float = 0.01
-    height_amplitude: float = 0.025
-    force_final: float = 10.0
-    force_step: float = 5.0
-    force_time_constant: float = 1.0
-    force_threshold: float = 0.5
-    contour_storage: str = "polar"
-    harmonics: int = 8
-    min_coverage: float = 0.75
-    speed_ratio_warn: float = 3.0
-    duration: float = 12.0
-    q_guess: dict = field(default_factory=lambda: {
-        "arm5dof": [0.271, 0.807, -3.309, 0.0, -0.639],
-        "puma560": [0.271, 0.706, -3.289, 0.0, -0.558, 0.0],
-        "puma560_3link": [0.271, 0.494, -3.210],
-    })
     name: str = field(default="ellipse", init=False)
-    default_robot: str = field(default="arm5dof", init=False)
+    default_robot: str = field(default=default_of(EllipseTaskConf, "robot"), init=False)
 
     def __post_init__(self) -> None:
         if not self.ke > 0 or self.be < 0:

@@ -16,8 +16,9 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from fsmc_lab.core.contact import ContactModel, Plane
-from fsmc_lab.core.schema import param
+from fsmc_lab.core.schema import core_fields, default_of, param
 from fsmc_lab.core.tasks.base import (
+    CONFIG_ONLY_KEYS,
     Reference,
     TaskConf,
     cycloid,
@@ -44,7 +45,7 @@ class PlaneTaskConf(TaskConf):
 
 
 @dataclass
-class PlaneTask:
+class PlaneTask(core_fields(PlaneTaskConf, skip=CONFIG_ONLY_KEYS)):
     """M99 plane task.
 
     ke : float
@@ -67,20 +68,8 @@ class PlaneTask:
         Run length, s (the circle takes the whole run).
     """
 
-    ke: float = 10_000.0
-    be: float = 0.0
-    ke_nominal: float | None = None
-    surface_x: float = 0.30
-    force_peak: float = 10.0
-    force_rise: float = 0.25
-    force_release_start: float = 2.75
-    force_release: float = 0.25
-    center: tuple = (0.30, 0.972)
-    radius: float = 0.05
-    duration: float = 3.0
-    q_guess: tuple = (1.194, -0.314, 0.303)
     name: str = field(default="plane", init=False)
-    default_robot: str = field(default="puma560_3link", init=False)
+    default_robot: str = field(default=default_of(PlaneTaskConf, "robot"), init=False)
 
     def __post_init__(self) -> None:
         if self.ke <= 0:

@@ -57,8 +57,8 @@ import numpy as np
 
 from fsmc_lab.core.contact import ContactModel, Plane
 from fsmc_lab.core.metrics import impact_metrics
-from fsmc_lab.core.schema import param
-from fsmc_lab.core.tasks.base import Reference, TaskConf, cycloid, told_stiffness, told_surface_offset
+from fsmc_lab.core.schema import core_fields, default_of, param
+from fsmc_lab.core.tasks.base import CONFIG_ONLY_KEYS, Reference, TaskConf, cycloid, told_stiffness, told_surface_offset
 
 
 @dataclass
@@ -98,7 +98,7 @@ def tilted_frame(angle_rad: float) -> np.ndarray:
 
 
 @dataclass
-class TiltedPlaneTask:
+class TiltedPlaneTask(core_fields(TiltedPlaneTaskConf, skip=CONFIG_ONLY_KEYS)):
     """J tilted-plane task (docs/tasks.md#tilted_plane).
 
     Parameters
@@ -143,28 +143,8 @@ class TiltedPlaneTask:
         Smallest distance of q0 from a joint limit, degrees.
     """
 
-    ke: float = 10_000.0
-    be: float = 0.0
-    ke_nominal: float | None = None
-    friction: float = 0.2
-    friction_smoothing: float = 1e-3
-    angle_deg: float = 30.0
-    center: tuple = (0.45, 0.0, 0.60)
-    radius: float = 0.05
-    force: float = 10.0
-    start_height: float = 0.019
-    circle_start: float = 1.0
-    circle_ramp: float = 1.0
-    circle_period: float = 4.0
-    duration: float = 20.0
-    impact_settle: float = 0.2
-    q_guess: tuple = (0.2749, 0.9198, -3.3387, 0.1443, -1.2332, 0.1915)
-    q_initial: tuple | None = None
-    initial_offset: tuple = (0.0, 0.0, 0.0)
-    max_condition: float = 30.0
-    joint_margin_deg: float = 5.0
     name: str = field(default="tilted_plane", init=False)
-    default_robot: str = field(default="puma560", init=False)
+    default_robot: str = field(default=default_of(TiltedPlaneTaskConf, "robot"), init=False)
 
     def __post_init__(self) -> None:
         if not self.ke > 0:
