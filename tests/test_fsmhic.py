@@ -134,7 +134,7 @@ def test_reset_restores_z0_and_a_rerun_is_bit_identical():
     again = simulate(robot, task, controller, uncertainty, SimConfig(dt=PERIOD, control_period=PERIOD, duration=0.4))
     np.testing.assert_array_equal(first.timeseries.to_numpy(), again.timeseries.to_numpy())
     controller.reset()
-    assert not controller.z.any() and not controller._started
+    assert not controller.z.any() and not controller.started
 
 
 def test_sliding_initial_z_starts_on_the_surface_and_zero_z_does_not():

@@ -73,9 +73,9 @@ def test_compiled_fsmhic_step_equals_controller_step_on_random_states(robot_name
         assert _relative(got, expected) < 1e-12
         assert _relative(compiled_controller.signals, reference.signals) < 1e-12
         assert _relative(compiled_controller.z, reference.z) < 1e-12
-        assert _relative(compiled_controller._sdot, reference._sdot) < 1e-11 or k == 0
+        assert _relative(compiled_controller.sdot, reference.sdot) < 1e-11 or k == 0
         assert _relative(compiled_controller.task.e, reference.task.e) < 1e-12
-    assert compiled_controller._started and np.abs(compiled_controller._sdot).max() > 0.0
+    assert compiled_controller.started and np.abs(compiled_controller.sdot).max() > 0.0
 
 
 def test_compiled_fsmhic_without_a_task_sets_the_model_scales_at_the_first_sample_and_after_reset():
@@ -109,13 +109,13 @@ def test_controller_state_arrays_are_the_kernels_and_reset_clears_them():
         task.update_reference(ref, k * 1e-3)
         step(k * 1e-3, q0, np.full(robot.n, 0.01 * k), np.zeros(3), ref)
     assert np.shares_memory(controller.z, law) and np.shares_memory(controller.signals, law)
-    assert np.shares_memory(controller._sdot, law) and np.shares_memory(controller._s_prev, law)
-    assert controller.z.any() and controller._sdot.any() and controller.signals[-1] > 1.0  # cond J
+    assert np.shares_memory(controller.sdot, law) and np.shares_memory(controller.s_prev, law)
+    assert controller.z.any() and controller.sdot.any() and controller.signals[-1] > 1.0  # cond J
     controller.reset()
-    assert not controller.z.any() and not controller._sdot.any() and not controller.signals.any()
+    assert not controller.z.any() and not controller.sdot.any() and not controller.signals.any()
     task.update_reference(ref, 0.0)
     step(0.0, q0, np.zeros(robot.n), np.zeros(3), ref)
-    assert not controller._sdot.any()  # no difference at a first sample
+    assert not controller.sdot.any()  # no difference at a first sample
 
 
 def test_jacobian_condition_kernel_equals_numpy_cond():

@@ -329,22 +329,22 @@ class FsmhicController:
         self._given_damping = None if sliding_damping is None else per_axis(sliding_damping, m, "sliding_damping")
         self.sliding_damping = None
         self.sdot_normalization = None
-        self._sel = gains.selection
-        self._force_axes = 1.0 - gains.selection
+        self.selection = gains.selection
+        self.force_axes = 1.0 - gains.selection
         self._position_axes = gains.selection.astype(bool)
         self.signal_names = (tuple(f"s_{i}" for i in range(m)) + tuple(f"reach_{i}" for i in range(m))
                              + tuple(f"z_{i}" for i in range(m)) + ("cond_J",))
         self.signals = np.zeros(3 * m + 1)
         self.z = np.zeros(m)
-        self._s_prev = np.zeros(m)
-        self._sdot = np.zeros(m)
-        self._started = False
+        self.s_prev = np.zeros(m)
+        self.sdot = np.zeros(m)
+        self.started = False
         self._fixed_scales = False
         if q_initial is not None:
-            self._set_model_scales(np.asarray(q_initial, dtype=float), np.eye(3) if frame is None else frame)
+            self.set_model_scales(np.asarray(q_initial, dtype=float), np.eye(3) if frame is None else frame)
             self._fixed_scales = True
         alpha = self.period / (gains.sdot_filter_time_constant + self.period)
-        self._alpha = alpha
+        self.alpha = alpha
         self._frame6 = np.eye(m)
 
     # ------------------------------------------------------------------ model-dependent gains
@@ -365,7 +365,7 @@ class FsmhicController:
             rot[3:, 3:] = frame.T
         return rot
 
-    def _set_model_scales(self, q: np.ndarray, frame: np.ndarray) -> None:
+    def set_model_scales(self, q: np.ndarray, frame: np.ndarray) -> None:
         inertia_r = self.task_inertia(q, frame)
         diag = np.diag(inertia_r).copy()
         self.frame0 = np.array(frame, dtype=float)
@@ -405,10 +405,10 @@ class FsmhicController:
     def reset(self) -> None:
         """Back to z(0) (set from the first sample when ``z_initial = sliding``) and a zero ṡ_s estimate."""
         self.z[:] = 0.0
-        self._s_prev[:] = 0.0
-        self._sdot[:] = 0.0
+        self.s_prev[:] = 0.0
+        self.sdot[:] = 0.0
         self.signals[:] = 0.0
-        self._started = False
+        self.started = False
         if not self._fixed_scales:
             self.sliding_damping = None
 
@@ -426,8 +426,8 @@ class FsmhicController:
         task.evaluate(q, qd, ref)
         frame = ref.frame
         if self.sliding_damping is None:
-            self._set_model_scales(q, frame)
-        sel, force_axes = self._sel, self._force_axes
+            self.set_model_scales(q, frame)
+        sel, force_axes = self.selection, self.force_axes
         # Task-coordinate velocity ṙ, and ṙ_d = ṙ − (ṙ − ṙ_d).
         xdot = task.velocity
         rdot = np.empty(m)
@@ -446,7 +446,7 @@ class FsmhicController:
         e_f = f_r - force_axes * f_d
         if not self.tangential_force_error:
             e_f[self._position_axes] = 0.0
-        if not self._started:
+        if not self.started:
             if self.z_initial == "sliding":
                 self.z = -g.f2_inv @ (ed_i + g.f1 @ e)
             else:
@@ -455,15 +455,15 @@ class FsmhicController:
         s = ed_i + g.f1 @ e + g.f2 @ z                    # J eq. (20)
         zdot = g.a @ z + g.kpz @ e - g.f2_inv_f1 @ ed + g.kvz @ ed_i + g.kfz @ e_f   # J eq. (19)
         # ṡ_s: backward difference through a first-order low-pass (docs/controllers.md#fsmhic).
-        if self._started:
-            raw = (s - self._s_prev) * (1.0 / self.period)
-            self._sdot += self._alpha * (raw - self._sdot)
-        self._s_prev = s
+        if self.started:
+            raw = (s - self.s_prev) * (1.0 / self.period)
+            self.sdot += self.alpha * (raw - self.sdot)
+        self.s_prev = s
         rdd_eq = sel * task.xdd_d - g.f1 @ ed - g.f2 @ zdot
         # Reaching law.
         if self.reaching == "fuzzy":
             fz, sn, sdn = self.fuzzy, g.s_normalization, self.sdot_normalization
-            law = np.array([fz(s[i] / sn[i], self._sdot[i] / sdn[i]) for i in range(m)])
+            law = np.array([fz(s[i] / sn[i], self.sdot[i] / sdn[i]) for i in range(m)])
         elif self.reaching == "saturation":
             law = -np.minimum(np.maximum(s / self.boundary_layer, -1.0), 1.0)
         else:
@@ -493,7 +493,7 @@ class FsmhicController:
         tau = tau + jac[:3].T @ force + jac.T @ task.to_task_vector(extra)
         # Compensator state, forward Euler over the control period.
         self.z = z + self.period * zdot
-        self._started = True
+        self.started = True
         sig = self.signals
         sig[:m] = s
         sig[m:2 * m] = g.reaching_gain * law
@@ -553,12 +553,12 @@ class FsmhicController:
         if len(t) < 3 or not len(touching) or getattr(self, "frame0", None) is None:
             return nan
         z = np.column_stack([series["ctrl"][f"z_{i}"] for i in range(m)])
-        e = np.asarray(series["e_task"])[:, :m] * self._sel
+        e = np.asarray(series["e_task"])[:, :m] * self.selection
         ed_i = s - e @ g.f1.T - z @ g.f2.T
         edd_i = np.gradient(ed_i, t, axis=0)
         e_f = np.zeros_like(s)
         e_f[:, :3] = np.asarray(series["f_meas"]) @ self.frame0  # R_tᵀ f per sample
-        e_f[:, 0] -= self._force_axes[0] * np.asarray(series["f_d"])
+        e_f[:, 0] -= self.force_axes[0] * np.asarray(series["f_d"])
         if not self.tangential_force_error:
             e_f[:, self._position_axes] = 0.0
         residual = (edd_i @ g.inertia.T + ed_i @ g.damping.T + e @ g.stiffness.T + e_f)[:, :3]

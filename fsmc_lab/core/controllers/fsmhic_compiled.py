@@ -49,11 +49,11 @@ def pack_gains(controller) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     named above, the eight m×m matrices, and the reaching system's cores (row 0) above its table."""
     g, m = controller.gains, controller.m
     gains = np.zeros((GAIN_ROWS, m))
-    gains[SEL], gains[FORCE_AXES] = controller._sel, controller._force_axes
+    gains[SEL], gains[FORCE_AXES] = controller.selection, controller.force_axes
     gains[SIGMA], gains[REACHING_GAIN], gains[BOUND] = g.s_normalization, g.reaching_gain, controller.robust_bound
     gains[SETTINGS, :3] = (REACHING_CODES[controller.reaching],
                            float(controller.z_initial == "sliding"), float(controller.tangential_force_error))
-    gains[TIMING, :2] = controller.period, controller._alpha
+    gains[TIMING, :2] = controller.period, controller.alpha
     gains[ROBUST, :3] = (controller.robust_gain, controller.robust_inertia_error, controller.robust_gravity_error)
     gains[BOUNDARY_LAYER] = controller.boundary_layer
     matrices = np.zeros((MATRICES, m, m))
@@ -90,10 +90,10 @@ class CompiledFsmhic:
         self.law = np.zeros((law_rows(m), m))
         self.robust = controller.robust_gain > 0.0
         law = self.law
-        law[Z], law[S_PREV], law[SDOT] = controller.z, controller._s_prev, controller._sdot
+        law[Z], law[S_PREV], law[SDOT] = controller.z, controller.s_prev, controller.sdot
         law[S:COND + 1].reshape(-1)[:3 * m + 1] = controller.signals
-        law[FLAGS, 0] = float(controller._started)
-        controller.z, controller._s_prev, controller._sdot = law[Z], law[S_PREV], law[SDOT]
+        law[FLAGS, 0] = float(controller.started)
+        controller.z, controller.s_prev, controller.sdot = law[Z], law[S_PREV], law[SDOT]
         controller.signals = law[S:COND + 1].reshape(-1)[:3 * m + 1]  # s, E τ_fs, z, cond J (a view)
         controller.task.e = self.task_space.e
         self.position, self.rotation = self.task_space.position, self.task_space.rotation
@@ -101,13 +101,13 @@ class CompiledFsmhic:
     def _first_sample(self, q, ref) -> None:
         controller = self.controller
         if controller.sliding_damping is None:
-            controller._set_model_scales(np.array(q), ref.frame)
+            controller.set_model_scales(np.array(q), ref.frame)
         self.gains[DAMPING], self.gains[SIGMA_DOT] = controller.sliding_damping, controller.sdot_normalization
         self.law[FLAGS, 0] = 0.0
 
     def step(self, t, q, qd, force, ref) -> np.ndarray:
         controller = self.controller
-        if not controller._started:
+        if not controller.started:
             self._first_sample(q, ref)
         model, data, frame, world = self.model, self.data, self.frame, pin.LOCAL_WORLD_ALIGNED
         # Ĉ(q, q̇); it also fills the joint placements, Jacobians and their time variation the frame calls read.
@@ -125,7 +125,7 @@ class CompiledFsmhic:
                       ref.rotation, ref.angular_velocity, ref.angular_acceleration, force, ref.force)
         tau = pin.rnea(model, data, q, qd, self.ts[JOINT_ACC])
         vsmrc_torque(tau, self.ts, law, force)
-        controller._started = True
+        controller.started = True
         return tau
 
 
