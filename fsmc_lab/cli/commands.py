@@ -33,13 +33,47 @@ from fsmc_lab.locations import CONF_DIR, EXPERIMENTS_DIR  # noqa: E402
 GROUPS = ("robot", "task", "controller", "uncertainty", "sim", "experiment")
 #: Hydra flags that take a value (not overrides).
 HYDRA_VALUE_FLAGS = {"--cfg", "-c", "--package", "-p", "--config-path", "-cp", "--config-name", "-cn",
-                     "--config-dir", "-cd", "--experimental-rerun", "--info", "-i"}
+                     "--config-dir", "-cd", "--experimental-rerun"}
+#: Hydra flags whose value is optional, and the values they take.
+HYDRA_OPTIONAL_VALUE_FLAGS = {"--info": {"all", "config", "defaults", "defaults-tree", "plugins", "searchpath"},
+                              "-i": {"all", "config", "defaults", "defaults-tree", "plugins", "searchpath"}}
 #: Hydra's shell-completion flag: `run --shell-completion install=bash` prints the completion script.
 SHELL_COMPLETION_FLAGS = {"--shell-completion", "-sc"}
 
 app = typer.Typer(add_completion=True, no_args_is_help=True, pretty_exceptions_enable=False,
+                  context_settings={"help_option_names": ["-h", "--help"]}, rich_markup_mode="rich",
                   help="fsmc-lab: force/position control of robot manipulators with fuzzy sliding mode "
                        "and adaptive fuzzy control — runs, sweeps, recordings and reports.")
+
+
+def _usage_metavar(make_metavar):
+    """Typer writes a required argument as ``{NAME}`` in usage lines; the convention (and click's) is a bare ``NAME``."""
+    def wrapped(self, ctx, *, usage: bool = False) -> str:
+        if usage and self.required and self.metavar is not None:
+            return self.metavar
+        return make_metavar(self, ctx, usage=usage)
+    return wrapped
+
+
+typer.core.TyperArgument.make_metavar = _usage_metavar(typer.core.TyperArgument.make_metavar)
+
+
+def _version(value: bool) -> None:
+    if value:
+        from importlib.metadata import PackageNotFoundError, version
+
+        try:
+            typer.echo(f"fsmc-lab {version('fsmc-lab')}")
+        except PackageNotFoundError:
+            typer.echo("fsmc-lab (not installed: no version)")
+        raise typer.Exit(0)
+
+
+@app.callback()
+def _main(version: bool = typer.Option(False, "--version", "-V", callback=_version, is_eager=True,
+                                       help="Print the package version and exit.")) -> None:
+    """fsmc-lab: force/position control of robot manipulators with fuzzy sliding mode and adaptive fuzzy control
+    — runs, sweeps, recordings and reports."""
 
 def fail(message: str, code: int = 2) -> None:
     """One-line error on stderr, no traceback."""
@@ -59,23 +93,55 @@ def split_arguments(args: list[str]) -> tuple[list[str], list[str]]:
                 value = next(it, None)
                 if value is not None:
                     flags.append(value)
+        elif flags and flags[-1] in HYDRA_OPTIONAL_VALUE_FLAGS and arg in HYDRA_OPTIONAL_VALUE_FLAGS[flags[-1]]:
+            flags.append(arg)
         else:
             overrides.append(arg)
     return overrides, flags
 
 
+def _choices_text() -> str:
+    """The config groups and their options, as ``run --help`` lists them (internal options hidden)."""
+    from fsmc_lab.experiment.validation import group_options
+
+    lines = []
+    for group in GROUPS:
+        options = ([p.stem for p in sorted(EXPERIMENTS_DIR.glob("*.yaml"))] if group == "experiment"
+                   else group_options(group))
+        prefix = "+" if group == "experiment" else ""
+        lines.append(f"{prefix}{group}: {', '.join(options)}")
+    return "\n\n    ".join(lines)
+
+
 # --------------------------------------------------------------------------- commands
-@app.command(context_settings={"allow_extra_args": True, "ignore_unknown_options": True})
+RUN_EPILOG = "\n\n".join([
+    "[bold]Hydra's flags[/bold] (passed on to Hydra):",
+    "--cfg job|hydra|all: print the config, run nothing (--package/-p PKG: one package of it)",
+    "--info/-i \\[all|config|defaults|defaults-tree|plugins|searchpath]: Hydra's information",
+    "--hydra-help: Hydra's own help; --config-dir/-cd DIR, --config-name/-cn NAME: another config",
+    '--shell-completion/-sc install=bash: the bash completion script (eval "$(fsmc-lab -sc install=bash)")'])
+
+
+@app.command(context_settings={"allow_extra_args": True, "ignore_unknown_options": True},
+             options_metavar="[OPTIONS] [OVERRIDES]...", epilog=RUN_EPILOG)
 def run(ctx: typer.Context,
         multirun: bool = typer.Option(False, "--multirun", "-m", help="Sweep: run every combination "
                                       "of comma-separated override values through Hydra's launcher."),
         move_existing: bool = typer.Option(False, "--move-existing", help="If the run (sweep) directory "
                                            "already holds a run or sweep, move it aside to DIR.old-<time> "
-                                           "first (default: refuse, exit 2).")) -> None:
-    """Run one experiment (or a sweep with -m). OVERRIDES are Hydra overrides, e.g. controller=fsmc2.
+                                           "first (default: refuse, exit 2)."),
+        yes: bool = typer.Option(False, "--yes", "-y", help="Run a sweep of more than 5000 jobs (refused "
+                                 "without it).")) -> None:
+    """Run one experiment (or a sweep with -m). OVERRIDES are Hydra overrides: GROUP=OPTION (controller=fsmc2),
+    KEY=VALUE (sim.duration=1, controller.lam=[40,40,40]), +experiment=NAME; with -m, comma-separated values
+    or range(START,STOP) sweep.
 
     Examples: `fsmc-lab run controller=fsmc2`; `fsmc-lab run -m controller=smc,fsmc1,fsmc2
     hydra/launcher=joblib`; `fsmc-lab run -m +experiment=marques1999`; `fsmc-lab run --cfg job`.
+
+    [bold]Config groups[/bold] (`fsmc-lab list` describes each option):
+
+    {choices}
     """
     from fsmc_lab.experiment.launch import run_experiment
     from fsmc_lab.experiment.validation import UsageError
@@ -83,13 +149,15 @@ def run(ctx: typer.Context,
     overrides, flags = split_arguments(list(ctx.args))
     try:
         code, message = run_experiment(overrides, flags, multirun=multirun, move_existing=move_existing,
-                                       shell_completion=bool(SHELL_COMPLETION_FLAGS & set(flags)))
+                                       shell_completion=bool(SHELL_COMPLETION_FLAGS & set(flags)), yes=yes)
     except UsageError as err:
         fail(str(err))
     if message:
         fail(message, code)
     raise typer.Exit(code)
 
+
+run.__doc__ = run.__doc__.format(choices=_choices_text())  # typer reads it when the command is built
 
 #: Options of a group that are not choices of their own (``robot=task_default`` is the task's robot).
 ALIAS_OPTIONS = {"robot": {"task_default"}}
@@ -110,8 +178,12 @@ def _describe(path: Path) -> str:
             continue
         words += body.split()
     text = " ".join(words)
-    # A sentence ends at ". " before a capital letter or an opening parenthesis ("Fig. 3" does not end one).
-    return re.split(r"(?<=[.!?])\s+(?=[A-Z(])", text, maxsplit=1)[0]
+    # A sentence ends at ". " before a capital letter or an opening parenthesis ("Fig. 3" does not end one,
+    # nor "et al. (", "e.g. (", "vs. (").
+    for match in re.finditer(r"(?<=[.!?])\s+(?=[A-Z(])", text):
+        if not re.search(r"(\bal|\be\.g|\bi\.e|\bvs|\bcf|\bFig|\bEq|\beq|\bSec)\.$", text[:match.start()]):
+            return text[:match.start()]
+    return text
 
 
 @app.command()
@@ -150,7 +222,7 @@ def list_options() -> None:
 
 
 @app.command()
-def report(paths: list[Path] = typer.Argument(..., help="Run or sweep directories."),
+def report(paths: list[Path] = typer.Argument(..., metavar="PATHS...", help="Run or sweep directories."),
            out: Path | None = typer.Option(None, "--out", "-o", help="Markdown file to write, overwritten "
                                            "if it exists; its plots go to <name>_plots/ beside it (default: "
                                            "report.md in the first directory). A directory is refused."),
@@ -188,7 +260,7 @@ def report(paths: list[Path] = typer.Argument(..., help="Run or sweep directorie
 
 
 @app.command()
-def view(paths: list[Path] = typer.Argument(..., help="Run or sweep directories, or .rrd files."),
+def view(paths: list[Path] = typer.Argument(..., metavar="PATHS...", help="Run or sweep directories, or .rrd files."),
          web: bool = typer.Option(None, "--web/--native", help="Force the web or the native viewer."),
          web_port: int | None = typer.Option(None, "--web-port", help="HTTP port of the web viewer page on "
                                              "127.0.0.1 (default 9090, or a free port if taken)."),
@@ -215,7 +287,7 @@ def view(paths: list[Path] = typer.Argument(..., help="Run or sweep directories,
 
 
 @app.command()
-def resume(sweep_dir: Path = typer.Argument(..., help="A sweep directory (holds multirun.yaml)."),
+def resume(sweep_dir: Path = typer.Argument(..., metavar="SWEEP_DIR", help="A sweep directory (holds multirun.yaml)."),
            launcher: str | None = typer.Option(None, help="Hydra launcher (default: the sweep's own).")) -> None:
     """Re-launch only the jobs of a sweep without a complete metrics.json, with the sweep's overrides."""
     import yaml
@@ -303,7 +375,7 @@ def _find_runs(paths: list[Path], find_run_dirs) -> list[Path]:
 
 
 @app.command()
-def reproduce(paths: list[Path] = typer.Argument(..., help="Run directories (or sweeps) to rerun.")) -> None:
+def reproduce(paths: list[Path] = typer.Argument(..., metavar="PATHS...", help="Run directories (or sweeps) to rerun.")) -> None:
     """Rerun runs from their saved config and seed; compare metrics.json and the time series bit for bit.
 
     Exit 0 when every run is identical, 1 with a readable diff otherwise.
@@ -411,7 +483,7 @@ def _check_format(command: str, value: str) -> None:
 
 @app.command("runs")
 def runs_command(
-        paths: list[Path] | None = typer.Argument(None, help="Run or sweep directories, or any parent of them "
+        paths: list[Path] | None = typer.Argument(None, metavar="[PATHS]...", help="Run or sweep directories, or any parent of them "
                                                  "(default: outputs/ and multirun/ here)."),
         where: list[str] | None = typer.Option(None, "--where", "-w", help="KEY=VALUE (or !=, <, <=, >, >=) on "
                                                "a config key (controller=fsmc1 is the controller's name), a tag "
@@ -453,8 +525,8 @@ def runs_command(
 
 
 @app.command("diff")
-def diff_command(run_a: Path = typer.Argument(..., help="A run (or a sweep) directory."),
-                 run_b: Path = typer.Argument(..., help="Another run (or sweep) directory."),
+def diff_command(run_a: Path = typer.Argument(..., metavar="RUN_A", help="A run (or a sweep) directory."),
+                 run_b: Path = typer.Argument(..., metavar="RUN_B", help="Another run (or sweep) directory."),
                  output_format: str = typer.Option("md", "--format", "-f", help="md or json.")) -> None:
     """The config keys that differ between two runs, and every metric with delta = b − a.
 
@@ -477,8 +549,8 @@ def diff_command(run_a: Path = typer.Argument(..., help="A run (or a sweep) dire
 
 
 @app.command("tag")
-def tag_command(path: Path = typer.Argument(..., help="A run directory, or a sweep (tags every run in it)."),
-                tags: list[str] | None = typer.Argument(None, help="key=value, or a bare label; "
+def tag_command(path: Path = typer.Argument(..., metavar="PATH", help="A run directory, or a sweep (tags every run in it)."),
+                tags: list[str] | None = typer.Argument(None, metavar="[TAGS]...", help="key=value, or a bare label; "
                                                         "a note is note=\"text\"."),
                 remove: list[str] | None = typer.Option(None, "--remove", "-r", help="Tag key to remove.")) -> None:
     """Tag runs after the fact (stored in tags.json in each run directory; `runs` shows and filters them)."""
@@ -508,14 +580,14 @@ app.add_typer(export_app, name="export")
 
 @export_app.command("mlflow")
 def export_mlflow_command(
-        paths: list[Path] = typer.Argument(..., help="Run or sweep directories, or any parent of them."),
+        paths: list[Path] = typer.Argument(..., metavar="PATHS...", help="Run or sweep directories, or any parent of them."),
         tracking_uri: str | None = typer.Option(None, "--tracking-uri", help="MLflow tracking URI (default: "
                                                 "$MLFLOW_TRACKING_URI, else sqlite:///mlflow.db here)."),
         experiment: str | None = typer.Option(None, "--experiment", help="MLflow experiment (default: the runs' "
                                               "+experiment, else fsmc-lab).")) -> None:
     """Log each run's config (params), metrics, tags and files, and each sweep's report plots, to MLflow.
 
-    Needs the optional extra: pip install -e ".[mlflow]". Browse with `mlflow ui --backend-store-uri URI`.
+    Needs the optional extra: pip install -e ".\\[mlflow]". Browse with `mlflow ui --backend-store-uri URI`.
     """
     from fsmc_lab.report.mlflow_export import ExportError, export
     from fsmc_lab.report.mlflow_export import tracking_uri as resolve_uri

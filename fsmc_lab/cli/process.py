@@ -19,6 +19,12 @@ def complete_command_line(arguments: list[str]) -> None:
     command names for the first word; after ``run``, Hydra's own answer (config groups, options and
     keys) for the line without ``run``; nothing otherwise (the shell then completes file names).
     """
+    if any(a.startswith(("install=", "uninstall=")) for a in arguments):  # the script itself, as `run -sc` prints it
+        sys.argv = ["fsmc-lab", "--shell-completion", *arguments]
+        from fsmc_lab.experiment.launch import hydra_entry
+
+        hydra_entry()
+        return
     line = os.environ.get("COMP_LINE", "")
     words = line.split()
     completing_command = len(words) == 1 or (len(words) == 2 and not line.endswith(" "))
@@ -32,9 +38,19 @@ def complete_command_line(arguments: list[str]) -> None:
         return
     os.environ["COMP_LINE"] = " ".join([words[0], *words[2:]]) + (" " if line.endswith(" ") else "")
     sys.argv = ["fsmc-lab", "--shell-completion", *arguments]
-    from fsmc_lab.experiment.launch import hydra_entry
+    import contextlib
+    import io
 
-    hydra_entry()
+    from fsmc_lab.experiment.launch import hydra_entry
+    from fsmc_lab.experiment.validation import is_hidden_option
+
+    answer = io.StringIO()
+    with contextlib.redirect_stdout(answer):
+        hydra_entry()
+    # Hydra offers the schemas stored in its ConfigStore beside the options (controller=fsmhic_schema): hidden.
+    words = [w for w in answer.getvalue().split()
+             if not ("=" in w and is_hidden_option(w.split("=")[0].lstrip("+~"), w.split("=", 1)[1]))]
+    print(" ".join(words))
 
 
 def exit_without_teardown(code: int | str | None) -> None:

@@ -267,10 +267,25 @@ def validate(cfg: DictConfig | dict, groups: tuple[str, ...] = ("robot", "task",
     problem = check_objective(data.get("objective"))
     if problem:
         raise ConfigError(problem)
+    if sim["dt"] > sim["duration"]:
+        raise ConfigError(f"sim.dt={format_value(sim['dt'])}: longer than the run (sim.duration="
+                          f"{format_value(sim['duration'])} s); allowed: 0 < sim.dt <= sim.duration")
+    if sim["control_period"] > sim["duration"]:
+        raise ConfigError(f"sim.control_period={format_value(sim['control_period'])}: longer than the run "
+                          f"(sim.duration={format_value(sim['duration'])} s); allowed: at most sim.duration")
     ratio = sim["control_period"] / sim["dt"]
     if abs(ratio - round(ratio)) > 1e-9 * ratio or round(ratio) < 1:
         raise ConfigError(f"sim.control_period={format_value(sim['control_period'])}: must be a multiple of "
                           f"sim.dt ({format_value(sim['dt'])})")
+    # The time series (and so the SSE's grid) holds one row per control sample.
+    sse_ratio = sim["sse_sample_period"] / sim["control_period"]
+    if abs(sse_ratio - round(sse_ratio)) > 1e-9 * sse_ratio or round(sse_ratio) < 1:
+        raise ConfigError(f"sim.sse_sample_period={format_value(sim['sse_sample_period'])}: must be a multiple of "
+                          f"sim.control_period ({format_value(sim['control_period'])} s, the grid the SSE is "
+                          "sampled on)")
+    if robot["name"] != task.get("robot", robot["name"]):
+        raise ConfigError(f"robot={robot['name']}: task={task['name']} is written for task.robot={task['robot']}; "
+                          f"allowed: drop robot= (the task's robot), or set task.robot={robot['name']} as well")
     steps = sim["duration"] / sim["dt"]
     if steps > MAX_STEPS:
         raise ConfigError(f"sim.duration / sim.dt = {steps:.3g} steps; at most {MAX_STEPS:.0e} per run")

@@ -16,12 +16,27 @@ if TYPE_CHECKING:
     from omegaconf import DictConfig
 
 
-def check_jobs(overrides: list[str], multirun: bool) -> tuple[list[str], int]:
+def check_jobs(overrides: list[str], multirun: bool, *, yes: bool = False) -> tuple[list[str], int]:
     """Compose and validate every job (:func:`fsmc_lab.experiment.validation.check_run`): the overrides for Hydra and
-    the number of jobs. Raises UsageError (one line) on bad input."""
-    from fsmc_lab.experiment.validation import check_run
+    the number of jobs (more than :data:`~fsmc_lab.experiment.validation.MAX_JOBS` only with ``yes``). Raises
+    UsageError (one line) on bad input."""
+    from fsmc_lab.experiment.validation import MAX_JOBS, check_run
 
-    return check_run(overrides, multirun)
+    return check_run(overrides, multirun, max_jobs=None if yes else MAX_JOBS)
+
+
+#: Hydra's flags that do something other than run (Hydra refuses them with -m, after composing every job).
+INFO_FLAGS = {"--cfg", "-c", "--info", "-i", "--hydra-help", "--help", "-h", "--shell-completion", "-sc"}
+
+
+def check_flags(flags: list[str], multirun: bool) -> None:
+    """Refuse, before any job is validated, the flag combinations Hydra refuses only after composing them."""
+    from fsmc_lab.experiment.validation import UsageError
+
+    shown = [f.split("=")[0] for f in flags if f.split("=")[0] in INFO_FLAGS]
+    if multirun and shown:
+        raise UsageError(f"{shown[0]}: cannot be combined with -m (Hydra prints one config, not a sweep's); "
+                         f"allowed: drop -m to see the first job's ({shown[0]} job with the same overrides)")
 
 
 def set_directory_policy(*, move_existing: bool, resume_jobs: str | None) -> None:
@@ -188,12 +203,13 @@ def sweeper_override(overrides: list[str]) -> list[str]:
 
 
 def run_experiment(overrides: list[str], flags: list[str], *, multirun: bool, move_existing: bool,
-                   shell_completion: bool = False) -> tuple[int, str | None]:
+                   shell_completion: bool = False, yes: bool = False) -> tuple[int, str | None]:
     """``fsmc-lab run``: validate every job, then launch the run (composed once, :class:`SingleRun`) or the sweep
     (:func:`launch_sweep`) with ``sys.argv`` set for Hydra. Returns (exit code, the sweep's failure line or None);
     raises UsageError (exit 2, nothing written) on bad input."""
     from fsmc_lab.experiment.job import LAST_RUN
 
+    check_flags(flags, multirun)
     overrides = [*overrides, *sweeper_override(overrides)]
     # One run, no Hydra flag: composed once, validated, and launched with that config (SingleRun).
     single = SingleRun() if not multirun and not flags and not any(
@@ -213,11 +229,12 @@ def run_experiment(overrides: list[str], flags: list[str], *, multirun: bool, mo
                 start_workers(overrides)  # loky's workers import while the jobs are validated
             compose_cache.install()  # the validation and Hydra compose each structure once
             share_job_arguments()
-        overrides, n_jobs = check_jobs(overrides, multirun)
+        overrides, n_jobs = check_jobs(overrides, multirun, yes=yes)
         os.environ["FSMC_LAB_SWEEP_JOBS"] = str(n_jobs)
     os.environ["FSMC_LAB_COMMAND"] = json.dumps(["fsmc-lab", *sys.argv[1:]])
     set_directory_policy(move_existing=move_existing, resume_jobs=None)
-    sys.argv = ["fsmc-lab", *(["--multirun"] if multirun else []), *flags, *overrides]
+    # The overrides before the flags: an optional flag value (``--info [WHAT]``) never takes an override.
+    sys.argv = ["fsmc-lab", *(["--multirun"] if multirun else []), *overrides, *flags]
     LAST_RUN.clear()
     try:
         if single is not None:

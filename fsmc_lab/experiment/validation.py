@@ -31,9 +31,29 @@ class UsageError(Exception):
 
 
 # --------------------------------------------------------------------------- messages
+#: Options a user never picks by name: the schemas each option file lists first (``plane_schema``, stored in
+#: Hydra's ConfigStore under the group) and ``robot=task_default``, the default that follows ``task.robot``.
+HIDDEN_OPTIONS = {"robot": {"task_default"}}
+
+
+def is_hidden_option(group: str, option: str) -> bool:
+    """Whether ``group=option`` is internal (hidden from every list of choices a user sees)."""
+    return option.endswith("_schema") or option in HIDDEN_OPTIONS.get(group.split("/")[-1], ())
+
+
 def group_options(group: str) -> list[str]:
+    """The options of ``conf/GROUP`` a user can pick (:func:`is_hidden_option` left out)."""
     folder = CONF_DIR / group
-    return sorted(p.stem for p in folder.glob("*.yaml")) if folder.is_dir() else []
+    return sorted(p.stem for p in folder.glob("*.yaml") if not is_hidden_option(group, p.stem)) \
+        if folder.is_dir() else []
+
+
+def _closest(word: str, choices) -> str:
+    """``; did you mean X?`` for the closest of ``choices`` (difflib), or ""."""
+    import difflib
+
+    found = difflib.get_close_matches(word, list(choices), n=1, cutoff=0.6)
+    return f"; did you mean {found[0]}?" if found else ""
 
 
 def explain(err: Exception) -> str:
@@ -51,9 +71,23 @@ def explain(err: Exception) -> str:
         options = [line.strip() for line in listed.group(1).splitlines()] if listed else []
         if not options:
             options = group_options(group.split("/")[-1])
-        return f"{group}={option}: unknown option; allowed: {', '.join(options) or '(none)'}"
+        options = [o for o in options if not is_hidden_option(group, o)]
+        return (f"{group}={option}: unknown option; allowed: {', '.join(options) or '(none)'}"
+                + _closest(option, options))
+    no_match = re.search(r"Could not override '([\w/]+)'\. No match in the defaults list", text)
+    if no_match:
+        group = no_match.group(1)
+        return (f"{group}: not in the defaults list, so it cannot be overridden; to add it, prefix a +: "
+                f"+{group}=NAME (e.g. fsmc-lab run -m +experiment=marques1999)")
     if isinstance(err, OverrideParseException):
-        return f"bad override syntax: {text.splitlines()[0]} (see Hydra's override grammar)"
+        first = text.splitlines()[0]
+        detail = text.splitlines()[1] if len(text.splitlines()) > 2 else ""
+        if "missing EQUAL" in detail:  # a bare word: most often the rest of an unquoted value with a space
+            first += " (not key=value; a value with a space must be quoted: 'hydra.run.dir=\"my runs/a\"')"
+        elif "LexerNoViableAltException" in text or "token recognition error" in text:
+            first += ("; a value with spaces or special characters must be quoted, e.g. "
+                      "'hydra.run.dir=\"my runs/a\"' (the outer quotes for the shell)")
+        return f"bad override syntax: {first} (see Hydra's override grammar)"
     key = re.search(r"full_key: ([\w.\[\]]+)", cause or text)
     unknown = re.search(r"Key '([^']+)' not in '(\w+)'", cause or text)
     if unknown:
@@ -378,7 +412,28 @@ def sweep_hint(overrides: list[str], parser: _Parser) -> None:
                              f"string: {key}='{value}'")
 
 
-def check_run(overrides: list[str], multirun: bool, *, progress: bool = True) -> tuple[list[str], int]:
+#: Jobs a sweep may have without ``fsmc-lab run --yes`` (a typo such as ``range(0,100000)`` would otherwise
+#: fill the disk with 100 000 run directories).
+MAX_JOBS = 5000
+
+
+def check_sweep_size(n_jobs: int, lines: list[str], parser: _Parser, max_jobs: int | None = MAX_JOBS) -> None:
+    """Refuse a sweep of no job (a value list such as ``range(5,0)`` that is empty) or of more than
+    ``max_jobs`` jobs (None: no limit)."""
+    if n_jobs == 0:
+        for line in lines:
+            override = parser(line)
+            if override.is_sweep_override() and not list(override.sweep_string_iterator()):
+                raise UsageError(f"{line}: an empty sweep (no value), so no job would run; allowed: at least "
+                                 "one value, e.g. range(0,5) counts up (range(START,STOP[,STEP]) stops before STOP)")
+        raise UsageError(f"the sweep {' '.join(lines)} has no job")
+    if max_jobs is not None and n_jobs > max_jobs:
+        raise UsageError(f"the sweep has {n_jobs} jobs, more than {max_jobs} (each writes a run directory); "
+                         "allowed: pass --yes to run them all, or sweep fewer values")
+
+
+def check_run(overrides: list[str], multirun: bool, *, progress: bool = True,
+              max_jobs: int | None = MAX_JOBS) -> tuple[list[str], int]:
     """Compose and validate every job of ``fsmc-lab run [-m] OVERRIDES``.
 
     Returns the overrides to hand to Hydra (per-axis scalars broadcast) and the number of jobs (0 when the
@@ -415,6 +470,9 @@ def check_run(overrides: list[str], multirun: bool, *, progress: bool = True) ->
             else:
                 jobs = basic_sweep_jobs(sweep_params, overrides) if multirun else [overrides]
                 n_jobs = len(jobs)
+                if multirun:
+                    check_sweep_size(n_jobs, [*(f"{k}={v}" for k, v in sweep_params.items()), *overrides],
+                                     parser, max_jobs)
             bar = _Progress(len(jobs)) if progress else None
             built: set[str] = set()
             built_combinations: set[tuple] = set()
