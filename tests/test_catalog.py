@@ -108,7 +108,10 @@ def test_run_without_run_json_or_metrics_is_incomplete_with_hydra_overrides(tmp_
     (["status=diverged"], ["5"]),
     (["controller.lam=[40,40,40]"], ["0", "1", "2", "3", "4", "5"]),
     (["task.ke=1e4"], ["0", "1", "2", "3", "4", "5"]),        # numbers compare as numbers
-    (["controller.missing_key=1"], []),
+    (["tangential_error_rms<0.034mm"], ["0", "1", "2", "3", "4", "5"]),  # a unit suffix: 3.3e-5 m = 0.033 mm
+    (["tangential_error_rms>0.034mm"], []),
+    (["tangential_error_rms<3.4e-5"], ["0", "1", "2", "3", "4", "5"]),   # a plain number is SI
+    (["tangential_error_rms=0.033mm"], ["0", "1", "2", "3", "4", "5"]),
 ])
 def test_where_filters(sweep, where, expected):
     selected = catalog.select(catalog.load_catalog([sweep]), [catalog.parse_filter(w) for w in where])
@@ -136,6 +139,30 @@ def test_sort_by_metric_puts_missing_values_last(sweep, tmp_path):
 def test_bad_filter_is_refused(text):
     with pytest.raises(catalog.CatalogError, match="--where"):
         catalog.parse_filter(text)
+
+
+@pytest.mark.parametrize(("where", "named"), [
+    ("nosuchkey=1", ["nosuchkey", "unknown key", "force_sse"]),
+    ("force_ss<70", ["force_ss", "did you mean force_sse?"]),
+    ("status=divergd", ["divergd", "ok, diverged, failed, incomplete, interrupted", "did you mean diverged?"]),
+    ("controller.lam=[50,50", ["[50,50", "malformed"]),
+    ("controller.missing_key=1", ["controller.missing_key", "unknown key"]),
+    ("tangential_error_rms<0.035mN", ["tangential_error_rms is in m, not N"]),
+    ("tangential_error_rms<0.035parsec", ["unknown unit 'parsec'", "mm"]),
+    ("force_sse<lots", ["needs a number", "lots"]),
+])
+def test_where_that_cannot_match_is_refused_naming_what_is_known(sweep, where, named):
+    with pytest.raises(catalog.CatalogError) as err:
+        catalog.select(catalog.load_catalog([sweep]), [catalog.parse_filter(where)])
+    message = str(err.value)
+    assert "\n" not in message and message.startswith(f"--where {where}")
+    for text in named:
+        assert text in message
+
+
+def test_sort_by_unknown_metric_is_refused_with_the_closest(sweep):
+    with pytest.raises(catalog.CatalogError, match=r"--sort force_ss: unknown key .*did you mean force_sse\?"):
+        catalog.sort_runs(catalog.load_catalog([sweep]), "force_ss")
 
 
 # ------------------------------------------------------------------------------------------ diff

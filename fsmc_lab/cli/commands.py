@@ -81,6 +81,15 @@ def fail(message: str, code: int = 2) -> None:
     raise typer.Exit(code)
 
 
+def write_failure(err: OSError, path: Path | str) -> str:
+    """``cannot write PATH: [Errno 28] No space left on device`` for a failed write (exit 1)."""
+    import errno as errno_names
+
+    where = err.filename or path
+    code = f"[Errno {err.errno} {errno_names.errorcode.get(err.errno, '?')}] " if err.errno else ""
+    return f"cannot write {where}: {code}{err.strerror or err}"
+
+
 # --------------------------------------------------------------------------- validation
 def split_arguments(args: list[str]) -> tuple[list[str], list[str]]:
     """(overrides, hydra flags) from the raw arguments after ``run``."""
@@ -245,6 +254,19 @@ def report(paths: list[Path] = typer.Argument(..., metavar="PATHS...", help="Run
             notes_text = notes.read_text(encoding="utf-8")
         except (OSError, UnicodeDecodeError) as err:
             fail(f"--notes {notes}: cannot be read as text ({getattr(err, 'strerror', None) or err})")
+    if experiment is not None:
+        from fsmc_lab.report.registry import REGISTRY_DIR, load_registry
+
+        try:
+            papers = load_registry(REGISTRY_DIR)
+        except (FileNotFoundError, ValueError):
+            papers = {}
+        known = [*papers, *(p.stem for p in sorted(EXPERIMENTS_DIR.glob("*.yaml")) if p.stem not in papers)]
+        if experiment not in known:
+            from fsmc_lab.store.catalog import closest
+
+            fail(f"--experiment {experiment}: unknown; allowed: a paper ({', '.join(papers) or 'none registered'}) "
+                 f"or an experiment of `fsmc-lab list`{closest(experiment, known)}")
     target = out or (paths[0] / "report.md")
     if target.is_dir():
         fail(f"--out {target}: is a directory; give the Markdown file to write, e.g. {target / 'report.md'} "
@@ -271,12 +293,15 @@ def view(paths: list[Path] = typer.Argument(..., metavar="PATHS...", help="Run o
     With a display, the native viewer; without one (or with --web), the web viewer served on 127.0.0.1,
     its URL printed. Ctrl-C stops it.
     """
-    from fsmc_lab.cli.viewer import PortError, choose_ports
+    from fsmc_lab.cli.viewer import PortError, choose_ports, has_display
     from fsmc_lab.cli.viewer import view as open_viewer
 
     for path in paths:
         if not path.exists():
             fail(f"path {path} does not exist")
+    if web is False and not has_display():
+        fail("--native: no display here (DISPLAY and WAYLAND_DISPLAY are unset), so no window can open; allowed: "
+             "--web (the web viewer, its URL printed), or run where a display is")
     try:
         if web is not False:
             choose_ports(web_port, grpc_port)  # bad ports are refused before anything starts
@@ -301,6 +326,14 @@ def resume(sweep_dir: Path = typer.Argument(..., metavar="SWEEP_DIR", help="A sw
         fail(f"path {sweep_dir} does not exist")
     if not sweep_dir.is_dir():
         fail(f"{sweep_dir}: not a directory (give a sweep directory, the one holding multirun.yaml)")
+    if launcher is not None:
+        from fsmc_lab.experiment.launch import check_launcher_name
+        from fsmc_lab.experiment.validation import UsageError
+
+        try:
+            check_launcher_name(launcher)
+        except UsageError as err:
+            fail(str(err))
     try:
         state = sweep_state(sweep_dir)
     except FileNotFoundError as err:
@@ -563,14 +596,24 @@ def tag_command(path: Path = typer.Argument(..., metavar="PATH", help="A run dir
         run_dirs = catalog.find_run_dirs([path])
     except (FileNotFoundError, catalog.CatalogError) as err:
         fail(str(err))
+    if not run_dirs:
+        fail(f"{path}: no run directory here or below")
+    try:
+        for run_dir in run_dirs:  # every tags.json read before any is written
+            catalog.read_tags(run_dir, strict=True)
+        if remove:
+            catalog.check_removable(run_dirs, remove)
+    except catalog.CatalogError as err:
+        fail(str(err))
     if not parsed and not remove:
         for run_dir in run_dirs:
             typer.echo(f"{run_dir}: {catalog.describe_tags(catalog.read_run(run_dir).tags) or '(no tags)'}")
         return
-    if not run_dirs:
-        fail(f"{path}: no run directory here or below")
     for run_dir in run_dirs:
-        catalog.set_tags(run_dir, parsed, remove or [])
+        try:
+            catalog.set_tags(run_dir, parsed, remove or [])
+        except OSError as err:
+            fail(write_failure(err, run_dir / catalog.TAGS_FILE), 1)
         typer.echo(f"{run_dir}: {catalog.describe_tags(catalog.read_run(run_dir).tags) or '(no tags)'}")
 
 

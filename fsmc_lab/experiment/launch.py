@@ -39,6 +39,33 @@ def check_flags(flags: list[str], multirun: bool) -> None:
                          f"allowed: drop -m to see the first job's ({shown[0]} job with the same overrides)")
 
 
+def launcher_options() -> list[str]:
+    """The Hydra launchers installed (``hydra/launcher=NAME``: basic, joblib, submitit_local, …)."""
+    from hydra import initialize_config_dir
+    from hydra.core.global_hydra import GlobalHydra
+
+    from fsmc_lab.config.build import register_schemas
+
+    register_schemas()
+    GlobalHydra.instance().clear()
+    try:
+        with initialize_config_dir(str(CONF_DIR), version_base="1.3"):
+            return sorted(GlobalHydra.instance().config_loader().get_group_options("hydra/launcher"))
+    finally:
+        GlobalHydra.instance().clear()
+
+
+def check_launcher_name(name: str) -> None:
+    """Refuse a launcher that is not installed (Hydra would say so in eleven lines, after writing nothing)."""
+    from fsmc_lab.experiment.validation import UsageError
+    from fsmc_lab.store.catalog import closest
+
+    options = launcher_options()
+    if name not in options:
+        raise UsageError(f"--launcher {name}: unknown launcher; allowed: {', '.join(options)}"
+                         + closest(name, options))
+
+
 def set_directory_policy(*, move_existing: bool, resume_jobs: str | None) -> None:
     """Tell :class:`fsmc_lab.experiment.directories.DirectoryGuard` (same process) what to do with an existing
     run or sweep directory, and the launcher's workers which process is the main one."""

@@ -48,12 +48,7 @@ def group_options(group: str) -> list[str]:
         if folder.is_dir() else []
 
 
-def _closest(word: str, choices) -> str:
-    """``; did you mean X?`` for the closest of ``choices`` (difflib), or ""."""
-    import difflib
-
-    found = difflib.get_close_matches(word, list(choices), n=1, cutoff=0.6)
-    return f"; did you mean {found[0]}?" if found else ""
+from fsmc_lab.store.catalog import closest as _closest  # noqa: E402
 
 
 def explain(err: Exception) -> str:

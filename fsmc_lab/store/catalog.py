@@ -152,9 +152,23 @@ def config_tags(config: Mapping | None) -> dict[str, str]:
     return {str(label): "" for label in labels} if isinstance(labels, (list, tuple)) else {}
 
 
-def read_tags(run_dir: Path) -> dict[str, str]:
-    """The tags added to a run after it ran (``tags.json``), ``{}`` when there are none."""
-    tags = _read_json(Path(run_dir) / TAGS_FILE)
+def read_tags(run_dir: Path, *, strict: bool = False) -> dict[str, str]:
+    """The tags added to a run after it ran (``tags.json``), ``{}`` when there are none.
+
+    ``strict``: a ``tags.json`` that is there but does not parse (or is not an object) raises CatalogError,
+    so that it is never overwritten (a hand edit with a trailing comma would otherwise lose every tag)."""
+    path = Path(run_dir) / TAGS_FILE
+    if strict and path.exists():
+        try:
+            tags = json.loads(path.read_text(encoding="utf-8"))
+        except (OSError, UnicodeDecodeError, ValueError) as err:
+            raise CatalogError(f"{path}: cannot be read as JSON ({getattr(err, 'strerror', None) or err}); "
+                               "left as it is: fix it by hand (or remove it) and tag again") from None
+        if not isinstance(tags, dict):
+            raise CatalogError(f"{path}: not a JSON object of key: value tags; left as it is: fix it by hand "
+                               "(or remove it) and tag again")
+    else:
+        tags = _read_json(path)
     return {str(k): "" if v is None else str(v) for k, v in tags.items()} if isinstance(tags, dict) else {}
 
 
@@ -231,12 +245,26 @@ def set_tags(run_dir: str | os.PathLike, tags: Mapping[str, str], remove: Iterab
     from fsmc_lab.store.runs import write_json_atomic
 
     run_dir = Path(run_dir)
-    stored = read_tags(run_dir)
+    stored = read_tags(run_dir, strict=True)
     for key in remove:
         stored.pop(key, None)
     stored.update({str(k): str(v) for k, v in tags.items()})
     write_json_atomic(run_dir / TAGS_FILE, stored)
     return stored
+
+
+def check_removable(run_dirs: Sequence[Path], remove: Iterable[str]) -> None:
+    """Refuse ``tag --remove KEY`` when no run in ``run_dirs`` has ``KEY`` in its ``tags.json`` (a typo would
+    otherwise do nothing, silently); a damaged ``tags.json`` is refused too (:func:`read_tags`)."""
+    stored: set[str] = set()
+    for run_dir in run_dirs:
+        stored.update(read_tags(run_dir, strict=True))
+    for key in remove:
+        if key not in stored:
+            raise CatalogError(f"--remove {key}: no run here has the tag {key!r} in tags.json; allowed: "
+                               f"{', '.join(sorted(stored)) or '(no tags to remove)'}" + closest(key, stored)
+                               + (" (labels given with tags=[...] at run time are part of the config)"
+                                  if not stored else ""))
 
 
 # ------------------------------------------------------------------------------------------ filtering
@@ -347,8 +375,12 @@ def matches(run: Run, flt: Filter) -> bool:
     if actual is MISSING:
         return flt.op == "!="
     if flt.op in ("=", "!="):
+        if number(actual) is not None and _WITH_UNIT.fullmatch(flt.value.strip()):
+            wanted = filter_number(flt)
+            equal = wanted is not None and math.isclose(number(actual), wanted, rel_tol=1e-12, abs_tol=0.0)
+            return equal == (flt.op == "=")
         return _equal(actual, flt.value) == (flt.op == "=")
-    a, b = number(actual), number(_parse_value(flt.value))
+    a, b = number(actual), filter_number(flt)
     if b is None:
         raise CatalogError(f"--where {flt}: {flt.op} needs a number, got {flt.value!r}")
     if a is None:
@@ -356,14 +388,115 @@ def matches(run: Run, flt: Filter) -> bool:
     return {"<": a < b, "<=": a <= b, ">": a > b, ">=": a >= b}[flt.op]
 
 
+#: The statuses a run can have (``metrics.json``'s, or ``incomplete``/``interrupted`` without one).
+STATUSES = ("ok", "diverged", "failed", "incomplete", "interrupted")
+#: The SI unit of the metrics whose filter value may carry a unit suffix of another scale.
+METRIC_UNITS = {"force_sse": "N²", "force_error_rms": "N", "tangential_error_rms": "m", "chattering_index": "N·m/s",
+                "wall_time_s": "s", "time_out_of_contact": "s"}
+#: Unit suffixes a filter's number may carry: suffix → (SI unit, factor to it).
+UNIT_SUFFIXES = {"m": ("m", 1.0), "cm": ("m", 1e-2), "mm": ("m", 1e-3), "um": ("m", 1e-6), "µm": ("m", 1e-6),
+                 "s": ("s", 1.0), "ms": ("s", 1e-3), "N": ("N", 1.0), "mN": ("N", 1e-3), "kN": ("N", 1e3)}
+_WITH_UNIT = re.compile(r"([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)\s*([A-Za-zµ]+)")
+
+
+def closest(word: str, choices: Iterable[str]) -> str:
+    """``; did you mean X?`` for the closest of ``choices`` (difflib), or ""."""
+    import difflib
+
+    found = difflib.get_close_matches(word, sorted(set(choices)), n=1, cutoff=0.6)
+    return f"; did you mean {found[0]}?" if found else ""
+
+
+def config_keys(config: Mapping | None) -> set[str]:
+    """Every key of a composed config a filter can name: leaves and their parents (``controller``)."""
+    keys: set[str] = set()
+    for leaf in flatten(config or {}):
+        parts = leaf.split(".")
+        keys.update(".".join(parts[:i]) for i in range(1, len(parts) + 1))
+    return keys
+
+
+def known_keys(runs: Sequence[Run]) -> dict[str, set[str]]:
+    """What ``runs`` know by name: metrics, tags and config keys (the run fields are :data:`RUN_FIELDS`)."""
+    known: dict[str, set[str]] = {"metric": set(), "tag": set(), "config": set()}
+    for run in runs:
+        known["metric"].update(run.metrics)
+        known["tag"].update(run.tags)
+        known["config"].update(config_keys(run.load_config()))
+    return known
+
+
+def check_key(runs: Sequence[Run], key: str, text: str) -> str | None:
+    """What ``key`` names for ``runs`` ("field", "tag", "metric", "config"); raises CatalogError for a key that
+    no run has (the closest suggested). ``text`` is the option as typed, for the message."""
+    if key in RUN_FIELDS or key in ("tags", "tag"):
+        return "field"
+    known = known_keys(runs)
+    for kind in ("tag", "metric", "config"):
+        if key in known[kind] or any(k.startswith(f"{key}.") for k in known[kind]):
+            return kind
+    if key.rsplit(".", 1)[-1].isdigit() and key.rsplit(".", 1)[0] in known["config"]:
+        return "config"  # an index into a list (controller.lam.0)
+    metrics = sorted(k for k in known["metric"] if isinstance(k, str))
+    raise CatalogError(f"{text}: unknown key {key!r} (no run here has it); allowed: a run field "
+                       f"({', '.join(RUN_FIELDS)}), a tag, a config key (e.g. controller, controller.lam) or a "
+                       f"metric ({', '.join(metrics) or 'none'})"
+                       + closest(key, [*RUN_FIELDS, *metrics, *known["tag"], *known["config"]]))
+
+
+def filter_number(flt: Filter) -> float | None:
+    """The number of ``flt``'s value in SI (``0.035mm`` → 3.5e-5), None when it is not a number.
+
+    Raises CatalogError for a unit that is unknown or not the metric's."""
+    match = _WITH_UNIT.fullmatch(flt.value.strip())
+    if not match:
+        return number(_parse_value(flt.value))
+    value, suffix = match.groups()
+    if suffix in ("e", "E", "nan", "inf"):
+        return number(_parse_value(flt.value))
+    if suffix not in UNIT_SUFFIXES:
+        raise CatalogError(f"--where {flt}: unknown unit {suffix!r}; allowed: {', '.join(UNIT_SUFFIXES)} "
+                           "(or a plain number in SI units)")
+    unit, factor = UNIT_SUFFIXES[suffix]
+    wanted = METRIC_UNITS.get(flt.key)
+    if wanted is not None and wanted != unit:
+        raise CatalogError(f"--where {flt}: {flt.key} is in {wanted}, not {unit}; allowed: a plain number in {wanted}"
+                           + (f" or a suffix of {wanted}" if any(u == wanted for u, _ in UNIT_SUFFIXES.values()) else ""))
+    return float(value) * factor
+
+
+def check_filters(runs: Sequence[Run], filters: Iterable[Filter]) -> None:
+    """Refuse a filter that cannot mean anything for ``runs``: an unknown key, status or unit, a malformed value."""
+    if not runs:
+        return
+    for flt in filters:
+        kind = check_key(runs, flt.key, f"--where {flt}")
+        value = flt.value.strip()
+        if flt.key == "status" and flt.op in ("=", "!=") and value not in STATUSES:
+            raise CatalogError(f"--where {flt}: unknown status {value!r}; allowed: {', '.join(STATUSES)}"
+                               + closest(value, STATUSES))
+        if value[:1] in "[{" and not isinstance(_parse_value(value), (list, dict)):
+            raise CatalogError(f"--where {flt}: malformed value {value!r} (an unclosed list or mapping); allowed: "
+                               "a scalar, or a whole list such as [50,50,50]")
+        if flt.op in ("<", "<=", ">", ">=") and kind in ("metric", "config"):
+            if filter_number(flt) is None:
+                raise CatalogError(f"--where {flt}: {flt.op} needs a number, got {flt.value!r}")
+        elif kind in ("metric", "config") and _WITH_UNIT.fullmatch(value):
+            filter_number(flt)  # a unit suffix is checked against the metric's unit
+
+
 def select(runs: Iterable[Run], filters: Iterable[Filter]) -> list[Run]:
-    """The runs that pass every filter."""
-    filters = list(filters)
+    """The runs that pass every filter (:func:`check_filters` first)."""
+    filters, runs = list(filters), list(runs)
+    check_filters(runs, filters)
     return [run for run in runs if all(matches(run, f) for f in filters)]
 
 
 def sort_runs(runs: list[Run], key: str, *, descending: bool = False) -> list[Run]:
-    """Sorted by ``key`` (a metric, a run field or a config key); runs without a value go last."""
+    """Sorted by ``key`` (a metric, a run field or a config key); runs without a value go last. A key that no
+    run has is refused (CatalogError, the closest suggested)."""
+    if runs:
+        check_key(runs, key, f"--sort {key}")
     numbers, texts, missing = [], [], []
     for run in runs:
         value = run_value(run, key)
