@@ -161,7 +161,9 @@ def run(ctx: typer.Context,
                                        shell_completion=bool(SHELL_COMPLETION_FLAGS & set(flags)), yes=yes)
     except UsageError as err:
         fail(str(err))
-    if message:
+    if code == 130 and message:  # Ctrl-C
+        typer.echo(message, err=True)
+    elif message:
         fail(message, code)
     raise typer.Exit(code)
 

@@ -28,6 +28,7 @@ def run_job(cfg: DictConfig) -> dict:
 
     hc = HydraConfig.get()
     run_dir = Path(hc.runtime.output_dir)
+    LAST_RUN["run_dir"] = str(run_dir)
     overrides = list(hc.overrides.task)
     multirun = hc.mode.name == "MULTIRUN"
     experiment = build(cfg)
@@ -83,7 +84,6 @@ def hydra_job(cfg: DictConfig) -> float | None:
     """
     from hydra.core.hydra_config import HydraConfig
 
-    from fsmc_lab.config.build import ConfigError
     from fsmc_lab.experiment.workers import exit_with_parent
     from fsmc_lab.store import runs
 
@@ -96,14 +96,59 @@ def hydra_job(cfg: DictConfig) -> float | None:
 
             return run_objective(plain(cfg), Path(HydraConfig.get().runtime.output_dir))
         run_job(cfg)
-    except Exception as err:  # noqa: BLE001 — a failed job is recorded, never a crash of the sweep
+    except KeyboardInterrupt:  # Ctrl-C: say so in the directory (`runs` lists it as interrupted), then stop
         run_dir = Path(HydraConfig.get().runtime.output_dir)
-        message = str(err).splitlines()[0] if str(err) else type(err).__name__
-        if not isinstance(err, ConfigError):
-            message = f"{type(err).__name__}: {message}"
-        runs.write_json_atomic(run_dir / runs.METRICS_FILE, {"status": "failed", "reason": message})
-        LAST_RUN.update({"run_dir": str(run_dir), "failed": message})
-        print(f"error: {message} (run directory {run_dir})", file=sys.stderr, flush=True)
-        if tuning:  # the sweeper needs a value: a trial that cannot run scores as a failed draw
+        LAST_RUN.update({"run_dir": str(run_dir), "interrupted": True})
+        try:
+            runs.mark_interrupted(run_dir)
+        except OSError:
+            pass  # the directory stays incomplete all the same
+        raise
+    except OSError as err:
+        if err.errno not in WRITE_ERRNOS:
+            return _failed(cfg, err, tuning)
+        # A write that failed (disk full, read-only, no permission): no metrics.json is written (it would fail
+        # too, and its absence marks the directory incomplete; resume finishes it). One line, no traceback.
+        run_dir = Path(HydraConfig.get().runtime.output_dir)
+        message = write_failure(err, run_dir)
+        LAST_RUN.update({"run_dir": str(run_dir), "failed": message, "write_failed": True})
+        print(f"error: {message}; the run directory {run_dir} is left incomplete", file=sys.stderr, flush=True)
+        if tuning:
             return float(cfg.objective.failed)
+    except Exception as err:  # noqa: BLE001 — a failed job is recorded, never a crash of the sweep
+        return _failed(cfg, err, tuning)
+    return None
+
+
+#: The errno values of a write that failed for want of room or rights (not a bug of the job).
+WRITE_ERRNOS = {28, 30, 13, 1, 122, 5, 27}  # ENOSPC, EROFS, EACCES, EPERM, EDQUOT, EIO, EFBIG
+
+
+def write_failure(err: OSError, path: Path) -> str:
+    """``cannot write PATH: [Errno 28 ENOSPC] No space left on device``."""
+    import errno
+
+    where = err.filename or path
+    return f"cannot write {where}: [Errno {err.errno} {errno.errorcode.get(err.errno, '?')}] {err.strerror or err}"
+
+
+def _failed(cfg, err: Exception, tuning: bool) -> float | None:
+    """Record a job that raised as ``status: failed`` (its reason in metrics.json) so that a sweep goes on."""
+    from hydra.core.hydra_config import HydraConfig
+
+    from fsmc_lab.config.build import ConfigError
+    from fsmc_lab.store import runs
+
+    run_dir = Path(HydraConfig.get().runtime.output_dir)
+    message = str(err).splitlines()[0] if str(err) else type(err).__name__
+    if not isinstance(err, ConfigError):
+        message = f"{type(err).__name__}: {message}"
+    LAST_RUN.update({"run_dir": str(run_dir), "failed": message})
+    try:
+        runs.write_json_atomic(run_dir / runs.METRICS_FILE, {"status": "failed", "reason": message})
+    except OSError as write_err:  # the failure cannot be recorded: the directory stays incomplete
+        message = f"{message}; and {write_failure(write_err, run_dir / runs.METRICS_FILE)}"
+    print(f"error: {message} (run directory {run_dir})", file=sys.stderr, flush=True)
+    if tuning:  # the sweeper needs a value: a trial that cannot run scores as a failed draw
+        return float(cfg.objective.failed)
     return None

@@ -9,7 +9,7 @@ import os
 import sys
 from typing import TYPE_CHECKING
 
-from fsmc_lab.experiment.job import hydra_job
+from fsmc_lab.experiment.job import LAST_RUN, hydra_job
 from fsmc_lab.locations import CONF_DIR, EXPERIMENTS_DIR
 
 if TYPE_CHECKING:
@@ -229,6 +229,21 @@ def sweeper_override(overrides: list[str]) -> list[str]:
     return ["hydra/sweeper=fsmc_validated"]
 
 
+def interrupted_message(multirun: bool) -> str:
+    """The one line after Ctrl-C: which directory is left incomplete and how to reuse it."""
+    from fsmc_lab.experiment.directories import held_directories
+
+    held = held_directories()
+    if multirun and held:
+        return (f"interrupted: the sweep {held[0]} is incomplete; `fsmc-lab resume {held[0]}` runs the jobs "
+                "left, or run the sweep again with --move-existing to move it aside")
+    directory = held[0] if held else LAST_RUN.get("run_dir")
+    if directory is None:
+        return "interrupted before the run started; nothing written"
+    return (f"interrupted: the run directory {directory} is incomplete (`fsmc-lab runs` lists it as interrupted); "
+            "to run into it again, pass --move-existing (the partial run is moved aside)")
+
+
 def run_experiment(overrides: list[str], flags: list[str], *, multirun: bool, move_existing: bool,
                    shell_completion: bool = False, yes: bool = False) -> tuple[int, str | None]:
     """``fsmc-lab run``: validate every job, then launch the run (composed once, :class:`SingleRun`) or the sweep
@@ -273,6 +288,8 @@ def run_experiment(overrides: list[str], flags: list[str], *, multirun: bool, mo
         from fsmc_lab.experiment.validation import UsageError
 
         raise UsageError(str(err).splitlines()[0]) from None
+    except KeyboardInterrupt:
+        return 130, interrupted_message(multirun)
     finally:
         stop_workers()
         release_directories()

@@ -32,6 +32,8 @@ from pathlib import Path
 METRICS_FILE = "metrics.json"
 RUN_FILE = "run.json"
 TAGS_FILE = "tags.json"
+#: Written by an interrupted run (:data:`fsmc_lab.store.runs.INTERRUPTED_FILE`; the catalog imports no numpy).
+INTERRUPTED_FILE = "interrupted.json"
 HYDRA_DIR = ".hydra"
 #: Where ``fsmc-lab runs`` looks when given no path (Hydra's defaults for runs and sweeps).
 DEFAULT_ROOTS = ("outputs", "multirun")
@@ -187,6 +189,10 @@ def read_run(run_dir: str | os.PathLike) -> Run:
     if isinstance(metrics, dict):
         status, reason = str(metrics.get("status") or "ok"), metrics.get("reason")
         values = {k: v for k, v in metrics.items() if k not in STATUS_FIELDS}
+    elif (run_dir / INTERRUPTED_FILE).is_file() and not (run_dir / METRICS_FILE).exists():
+        stamp = _read_json(run_dir / INTERRUPTED_FILE)
+        when = stamp.get("interrupted") if isinstance(stamp, dict) else None
+        status, reason, values = "interrupted", f"Ctrl-C{f' at {when}' if when else ''}", {}
     else:
         status, reason, values = "incomplete", ("unreadable metrics.json" if (run_dir / METRICS_FILE).exists()
                                                 else "no metrics.json"), {}

@@ -46,6 +46,8 @@ Examples
 
 from __future__ import annotations
 
+import errno
+import os
 import re
 import uuid
 import warnings
@@ -55,7 +57,15 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 import pinocchio as pin
-import rerun as rr
+
+# rerun's Rust logger (set up at import from RUST_LOG) prints its own ERROR lines when a write fails; the failure
+# reaches Python as an exception, which the run reports in one line. An explicit RUST_LOG is kept.
+_RUST_LOG = os.environ.get("RUST_LOG")
+os.environ.setdefault("RUST_LOG", "off")
+import rerun as rr  # noqa: E402
+
+if _RUST_LOG is None:
+    del os.environ["RUST_LOG"]  # not inherited by the viewer or other programs started later
 import rerun.blueprint as rrb
 from rerun.chunk import RrdReader
 
@@ -141,9 +151,26 @@ def write_recording(
             rec.send_columns(entity, indexes=index, columns=rr.Scalars.columns(scalars=values), strict=True)
         _log_scene(rec, time_ns, columns, robot, surface, extra_paths or {}, max_scene_frames)
         rec.flush()
+    except RuntimeError as err:  # rerun's file writer failed: say why as the OSError it was
+        raise _write_error(Path(path), err) from err
     finally:
         # Closing the file sink writes the footer (chunk manifest); without it readers fall back to a scan.
         rec.disconnect()
+
+
+def _write_error(path: Path, err: RuntimeError) -> Exception:
+    """The OSError behind a failed rerun write (a full disk, a directory that cannot be written), else ``err``."""
+    found = re.search(r"os error (\d+)", str(err))
+    code = int(found.group(1)) if found else None
+    if code is None:
+        try:
+            stats = os.statvfs(path.parent)
+            code = errno.ENOSPC if stats.f_bavail == 0 else None
+        except OSError:
+            pass
+    if code is None and not os.access(path.parent, os.W_OK):
+        code = errno.EACCES
+    return OSError(code, os.strerror(code), str(path)) if code else err
 
 
 def _series_style(name: str, colour, *, step: bool = False) -> rr.SeriesLines:

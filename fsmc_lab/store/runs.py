@@ -10,6 +10,7 @@ gives back the code that ran), then ``timeseries.parquet``, ``recording.rrd`` an
 
 from __future__ import annotations
 
+import contextlib
 import hashlib
 import json
 import math
@@ -191,6 +192,20 @@ def write_json_atomic(path: Path, data: dict) -> None:
         raise
 
 
+#: Written when a run is interrupted (Ctrl-C): the directory stays incomplete (no metrics.json, so resume reruns
+#: it), and ``fsmc-lab runs`` lists it as ``interrupted``.
+INTERRUPTED_FILE = "interrupted.json"
+
+
+def mark_interrupted(run_dir: Path) -> None:
+    """Record that the run in ``run_dir`` was interrupted, and when."""
+    from datetime import datetime, timezone
+
+    if Path(run_dir).is_dir():
+        write_json_atomic(Path(run_dir) / INTERRUPTED_FILE,
+                          {"interrupted": datetime.now(timezone.utc).isoformat(timespec="seconds")})
+
+
 _TAKE = object()  # "take it here" (a diff of None means a clean checkout)
 
 
@@ -225,6 +240,25 @@ def start_run(run_dir: Path, seed: int, overrides: list[str], extra: dict | None
     return info
 
 
+@contextlib.contextmanager
+def naming_the_file(path: Path):
+    """An OSError without a file name (pyarrow's, rerun's) raised again naming ``path``, its errno kept; the partial
+    file is removed (a directory without metrics.json is incomplete anyway, and the space is freed)."""
+    try:
+        yield
+    except OSError as err:
+        Path(path).unlink(missing_ok=True)
+        if err.filename:
+            raise
+        code = err.errno or _errno_in(str(err))
+        raise OSError(code, os.strerror(code) if code else str(err), str(path)) from err
+
+
+def _errno_in(text: str) -> int | None:
+    found = re.search(r"errno (\d+)", text, re.I)
+    return int(found.group(1)) if found else None
+
+
 def write_results(run_dir: Path, result, *, recording=None) -> dict:
     """Time series, recording (``recording(path)`` callback, optional), then metrics.json last.
 
@@ -233,12 +267,14 @@ def write_results(run_dir: Path, result, *, recording=None) -> dict:
     """
     run_dir = Path(run_dir)
     columns = getattr(result, "timeseries_columns", None)
-    if columns is not None:
-        write_timeseries(run_dir / TIMESERIES_FILE, columns)
-    else:
-        result.timeseries.to_parquet(run_dir / TIMESERIES_FILE, index=False)
+    with naming_the_file(run_dir / TIMESERIES_FILE):
+        if columns is not None:
+            write_timeseries(run_dir / TIMESERIES_FILE, columns)
+        else:
+            result.timeseries.to_parquet(run_dir / TIMESERIES_FILE, index=False)
     if recording is not None:
-        recording(run_dir / RECORDING_FILE)
+        with naming_the_file(run_dir / RECORDING_FILE):
+            recording(run_dir / RECORDING_FILE)
     backends = {key: result.info[key] for key in ("law_backend", "reference_backend") if key in result.info}
     if backends and (run_dir / RUN_FILE).is_file():  # which code ran the law and the reference, known now
         started = json.loads((run_dir / RUN_FILE).read_text(encoding="utf-8"))
