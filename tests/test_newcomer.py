@@ -1,0 +1,275 @@
+"""What a newcomer meets in the first hour: bad input refused in one line, help that names the choices, write
+failures and Ctrl-C handled.
+
+The bad inputs form one table; each is tried through the real CLI (a subprocess: exit code 2, one ``error:``
+line naming the key, the value and what is allowed, nothing written) and, where the check lives below the CLI,
+in-process too (fast).
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+from fsmc_lab.experiment.validation import UsageError, check_run, group_options, is_hidden_option
+from fsmc_lab.store import catalog
+
+BIN = Path(sys.executable).parent
+
+
+def fsmc_lab(*args: str, cwd: Path, env: dict | None = None, timeout: float = 300) -> subprocess.CompletedProcess:
+    script = BIN / "fsmc-lab"
+    command = [str(script)] if script.is_file() else [sys.executable, "-m", "fsmc_lab.cli"]
+    return subprocess.run([*command, *args], cwd=cwd, capture_output=True, text=True, timeout=timeout,
+                          env={**os.environ, "PYTHONIOENCODING": "utf-8", "COLUMNS": "200", **(env or {})},
+                          stdin=subprocess.DEVNULL)
+
+
+def tree(root: Path) -> dict[str, tuple[int, int]]:
+    """Every file under ``root`` with its size and modification time (to show that nothing was written)."""
+    return {str(p.relative_to(root)): (p.stat().st_size, p.stat().st_mtime_ns)
+            for p in sorted(root.rglob("*")) if p.is_file()}
+
+
+# ------------------------------------------------------------------------------------------ the table
+#: (arguments, texts the one error line must hold, texts it must not hold). ``SWEEP`` stands for a finished sweep.
+RUN_CASES = [
+    (["controller=foo"], ["controller=foo", "unknown option", "allowed: afcf, afhc, fsmc1"], ["_schema"]),
+    (["controller=fsmc"], ["controller=fsmc", "did you mean fsmc2?"], ["_schema"]),
+    (["robot=foo"], ["robot=foo", "allowed: arm5dof, puma560, puma560_3link"], ["task_default", "robot_schema"]),
+    (["sim.dt=-1"], ["sim.dt=-1", "> 0"], []),
+    (["sim.dt=5", "sim.duration=3"], ["sim.dt=5", "longer than the run", "sim.duration=3"], ["control_period"]),
+    (["sim.dt=5", "sim.control_period=5", "sim.duration=3"], ["sim.dt=5", "sim.duration=3"], []),
+    (["robot=arm5dof", "task=plane"], ["robot=arm5dof", "task.robot=puma560_3link", "drop robot="], []),
+    (["sim.sse_sample_period=0.00033"], ["sim.sse_sample_period=0.00033", "multiple of sim.control_period"], []),
+    (["experiment=marques1999"], ["experiment", "+experiment="], []),
+    (["hydra.run.dir=/tmp/my", "runs"], ["'runs'", "quoted"], []),
+    (["controller.lam=[50,50"], ["bad override syntax", "[50,50"], []),
+    (["sim.nosuchkey=1"], ["sim.nosuchkey", "unknown key", "allowed:", "duration"], []),
+    (["controller=smc,fsmc1"], ["controller=smc,fsmc1", "add -m"], []),
+    (["-m", "uncertainty.seed=range(5,0)"], ["uncertainty.seed=range(5,0)", "empty sweep", "range(0,5)"], []),
+    (["-m", "uncertainty.seed=range(0,100000)"], ["100000 jobs", "--yes"], []),
+    (["-m", "uncertainty.seed=range(0,100000)", "--cfg", "job"], ["--cfg", "-m"], []),
+]
+OTHER_CASES = [
+    (["runs", "SWEEP", "--where", "nosuchkey=1"], ["nosuchkey", "unknown key", "force_sse"], []),
+    (["runs", "SWEEP", "--where", "force_ss<70"], ["force_ss<70", "did you mean force_sse?"], []),
+    (["runs", "SWEEP", "--where", "status=divergd"], ["divergd", "ok, diverged, failed", "did you mean diverged?"], []),
+    (["runs", "SWEEP", "--where", "controller.lam=[50,50"], ["[50,50", "malformed"], []),
+    (["runs", "SWEEP", "--where", "tangential_error_rms<1parsec"], ["unknown unit 'parsec'", "mm"], []),
+    (["runs", "SWEEP", "--sort", "nosuchmetric"], ["--sort nosuchmetric", "unknown key"], []),
+    (["runs", "SWEEP", "--format", "xml"], ["--format xml", "table, json, csv"], []),
+    (["tag", "SWEEP", "--remove", "nosuchkey"], ["--remove nosuchkey", "nosuchkey"], []),
+    (["report", "SWEEP", "--experiment", "nosuch"], ["--experiment nosuch", "marques1999"], []),
+    (["view", "--native", "SWEEP"], ["--native", "no display", "--web"], []),
+    (["resume", "SWEEP", "--launcher", "nosuch"], ["--launcher nosuch", "allowed: basic, joblib"], []),
+    (["report", "nosuchdir"], ["nosuchdir", "does not exist"], []),
+    (["diff", "SWEEP", "nosuchdir"], ["nosuchdir", "does not exist"], []),
+]
+
+
+@pytest.mark.parametrize(("overrides", "named", "hidden"),
+                         [(args, named, hidden) for args, named, hidden in RUN_CASES if "--cfg" not in args],
+                         ids=[" ".join(args) for args, _, _ in RUN_CASES if "--cfg" not in args])
+def test_bad_run_input_is_one_line_naming_key_value_and_allowed(overrides, named, hidden):
+    """In process: the check the CLI runs before anything is written."""
+    multirun = overrides[0] == "-m"
+    with pytest.raises(UsageError) as err:
+        check_run([o for o in overrides if o != "-m"], multirun, progress=False)
+    message = str(err.value)
+    assert "\n" not in message
+    for text in named:
+        assert text in message
+    for text in hidden:
+        assert text not in message
+
+
+@pytest.fixture(scope="module")
+def sweep(tmp_path_factory) -> Path:
+    """A finished two-job sweep (a real one: run.json, metrics.json, .hydra)."""
+    root = tmp_path_factory.mktemp("newcomer")
+    done = fsmc_lab("run", "-m", "uncertainty.seed=0,1", "sim.duration=0.05", "record=false",
+                    f"hydra.sweep.dir={root / 'sweep'}", cwd=root)
+    assert done.returncode == 0, done.stderr
+    return root / "sweep"
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize(("args", "named", "hidden"), [(["run", *a], n, h) for a, n, h in RUN_CASES] + OTHER_CASES,
+                         ids=[" ".join(["run", *a]) for a, _, _ in RUN_CASES] + [" ".join(a) for a, _, _ in OTHER_CASES])
+def test_bad_input_through_the_cli_exits_2_with_one_line_and_writes_nothing(sweep, tmp_path, args, named, hidden):
+    args = [str(sweep) if a == "SWEEP" else a for a in args]
+    before, before_sweep = tree(tmp_path), tree(sweep)
+    start = time.perf_counter()
+    done = fsmc_lab(*args, cwd=tmp_path, env={"DISPLAY": "", "WAYLAND_DISPLAY": ""})
+    elapsed = time.perf_counter() - start
+    assert done.returncode == 2, (done.stdout, done.stderr)
+    lines = done.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("error: "), done.stderr
+    for text in named:
+        assert text in lines[0]
+    for text in hidden:
+        assert text not in lines[0]
+    assert tree(tmp_path) == before and tree(sweep) == before_sweep  # nothing written
+    if "--cfg" in args:  # refused before the 100 000 jobs are validated
+        assert elapsed < 30
+
+
+def test_hidden_options_are_the_schemas_and_task_default():
+    assert is_hidden_option("controller", "fsmhic_schema") and is_hidden_option("robot", "task_default")
+    assert not is_hidden_option("controller", "fsmhic")
+    assert group_options("robot") == ["arm5dof", "puma560", "puma560_3link"]
+    assert "sim_schema" not in group_options("sim")
+
+
+# ------------------------------------------------------------------------------------------ help and flags
+@pytest.mark.slow
+def test_run_help_lists_overrides_groups_and_hydras_flags_and_h_is_help(tmp_path):
+    long, short = fsmc_lab("run", "--help", cwd=tmp_path), fsmc_lab("run", "-h", cwd=tmp_path)
+    assert long.returncode == short.returncode == 0
+    assert long.stdout == short.stdout
+    text = long.stdout
+    assert "Usage: fsmc-lab run [OPTIONS] [OVERRIDES]..." in text
+    for flag in ("--cfg", "--info", "--hydra-help", "--yes", "-sc install=bash"):
+        assert flag in text
+    assert "controller: afcf, afhc, fsmc1" in text and "_schema" not in text and "task_default" not in text
+
+
+@pytest.mark.slow
+def test_version_runs_h_usage_lines_and_mlflow_extra(tmp_path):
+    from importlib.metadata import version
+
+    assert fsmc_lab("--version", cwd=tmp_path).stdout.strip() == f"fsmc-lab {version('fsmc-lab')}"
+    runs = fsmc_lab("runs", "-h", cwd=tmp_path)
+    assert runs.returncode == 0 and "Usage: fsmc-lab runs [OPTIONS] [PATHS]..." in runs.stdout
+    report = fsmc_lab("report", "--help", cwd=tmp_path).stdout
+    assert "Usage: fsmc-lab report [OPTIONS] PATHS..." in report and "{" not in report.splitlines()[1]
+    assert 'pip install -e ".[mlflow]"' in fsmc_lab("export", "mlflow", "--help", cwd=tmp_path).stdout
+
+
+@pytest.mark.slow
+def test_run_info_and_completion_as_hydra_help_advises(tmp_path):
+    info = fsmc_lab("run", "--info", "defaults", cwd=tmp_path)
+    assert info.returncode == 0, info.stderr
+    assert "controller/smc" in info.stdout
+    script = fsmc_lab("-sc", "install=bash", cwd=tmp_path)  # what `run --hydra-help` tells one to eval
+    assert script.returncode == 0 and "hydra_bash_completion" in script.stdout
+    offered = fsmc_lab("-sc", "query=bash", cwd=tmp_path, env={"COMP_LINE": "fsmc-lab run controller=fsm"})
+    assert offered.stdout.split() == ["controller=fsmc1", "controller=fsmc2", "controller=fsmc2_literal",
+                                      "controller=fsmhic"]
+
+
+def test_list_keeps_sentences_with_abbreviations_whole():
+    from fsmc_lab.cli.commands import _describe
+    from fsmc_lab.locations import EXPERIMENTS_DIR
+
+    assert _describe(EXPERIMENTS_DIR / "jafari.yaml").startswith("Jafari et al. (VSMRC fuzzy sliding mode")
+    assert _describe(EXPERIMENTS_DIR / "jafari.yaml").endswith(".")
+
+
+# ------------------------------------------------------------------------------------------ damaged and failing files
+def test_tags_json_that_does_not_parse_is_refused_and_kept(tmp_path):
+    run_dir = tmp_path / "r"
+    run_dir.mkdir()
+    (run_dir / "metrics.json").write_text('{"status": "ok"}')
+    damaged = '{"reviewed": "yes",}\n'  # a hand edit with a trailing comma
+    (run_dir / "tags.json").write_text(damaged)
+    with pytest.raises(catalog.CatalogError, match=r"tags.json: cannot be read as JSON .*left as it is"):
+        catalog.set_tags(run_dir, {"note": "x"})
+    assert (run_dir / "tags.json").read_text() == damaged
+
+
+def test_remove_of_a_tag_no_run_has_is_refused(tmp_path):
+    run_dir = tmp_path / "r"
+    run_dir.mkdir()
+    catalog.set_tags(run_dir, {"reviewed": "yes"})
+    with pytest.raises(catalog.CatalogError, match=r"--remove reviwed: .*allowed: reviewed; did you mean reviewed\?"):
+        catalog.check_removable([run_dir], ["reviwed"])
+    catalog.check_removable([run_dir], ["reviewed"])
+
+
+def test_a_write_without_a_file_name_is_raised_naming_the_file(tmp_path):
+    from fsmc_lab.store.runs import naming_the_file
+
+    target = tmp_path / "timeseries.parquet"
+    target.write_bytes(b"partial")
+    with pytest.raises(OSError) as err, naming_the_file(target):
+        raise OSError("Error writing bytes to file. Detail: [errno 28] No space left on device")
+    assert err.value.errno == 28 and err.value.filename == str(target)
+    assert not target.exists()  # the partial file is removed
+
+
+@pytest.fixture
+def tiny_disk(tmp_path):
+    """A 2 MB tmpfs (root only), unmounted afterwards."""
+    mount = tmp_path / "tiny"
+    mount.mkdir()
+    if os.geteuid() != 0 or subprocess.run(["mount", "-t", "tmpfs", "-o", "size=2m", "tmpfs", str(mount)],
+                                           capture_output=True).returncode != 0:
+        pytest.skip("cannot mount a small tmpfs here (needs root)")
+    yield mount
+    subprocess.run(["umount", str(mount)], check=False)
+
+
+@pytest.mark.slow
+def test_disk_full_is_one_line_naming_the_file_and_errno_and_leaves_the_run_incomplete(tiny_disk, tmp_path):
+    run_dir = tiny_disk / "r"
+    done = fsmc_lab("run", "sim.duration=3", f"hydra.run.dir={run_dir}", cwd=tmp_path)
+    assert done.returncode == 1
+    errors = [line for line in done.stderr.splitlines() if line.strip()]
+    assert len(errors) == 1, done.stderr  # no traceback, no rerun log lines
+    assert errors[0].startswith(f"error: cannot write {run_dir}/") and "[Errno 28 ENOSPC]" in errors[0]
+    assert "left incomplete" in errors[0]
+    assert not (run_dir / "metrics.json").exists()
+    assert catalog.read_run(run_dir).status == "incomplete"
+
+
+@pytest.mark.slow
+def test_tag_on_a_read_only_directory_is_one_line(sweep, tmp_path):
+    if os.geteuid() == 0:
+        ro = tmp_path / "ro"
+        ro.mkdir()
+        subprocess.run(["cp", "-r", str(sweep / "0"), str(ro / "0")], check=True)
+        if subprocess.run(["mount", "--bind", "-o", "ro", str(ro), str(ro)], capture_output=True).returncode:
+            pytest.skip("cannot bind-mount read-only here")
+        try:
+            done = fsmc_lab("tag", str(ro / "0"), "reviewed", cwd=tmp_path)
+        finally:
+            subprocess.run(["umount", str(ro)], check=False)
+        assert done.returncode == 1
+        lines = done.stderr.strip().splitlines()
+        assert len(lines) == 1 and lines[0].startswith(f"error: cannot write {ro / '0'}") and "EROFS" in lines[0]
+    else:
+        pytest.skip("needs root for a read-only mount")
+
+
+# ------------------------------------------------------------------------------------------ Ctrl-C
+@pytest.mark.slow
+def test_ctrl_c_names_the_incomplete_directory_and_runs_says_interrupted(tmp_path):
+    run_dir = tmp_path / "long"
+    script = BIN / "fsmc-lab"
+    command = [str(script)] if script.is_file() else [sys.executable, "-m", "fsmc_lab.cli"]
+    proc = subprocess.Popen([*command, "run", "sim.duration=400", "record=false", f"hydra.run.dir={run_dir}"],
+                            cwd=tmp_path, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            stdin=subprocess.DEVNULL,
+                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
+    deadline = time.monotonic() + 120
+    while not (run_dir / "run.json").is_file() and time.monotonic() < deadline:  # the simulation has started
+        time.sleep(0.2)
+    time.sleep(1.0)
+    proc.send_signal(signal.SIGINT)
+    _, err = proc.communicate(timeout=120)
+    assert proc.returncode == 130
+    lines = err.strip().splitlines()
+    assert len(lines) == 1, err
+    assert f"interrupted: the run directory {run_dir} is incomplete" in lines[0] and "--move-existing" in lines[0]
+    assert not (run_dir / "metrics.json").exists()
+    listed = json.loads(fsmc_lab("runs", str(run_dir), "--format", "json", cwd=tmp_path).stdout)
+    assert listed[0]["status"] == "interrupted"
