@@ -241,6 +241,10 @@ NON_POSITIVE = st.floats(max_value=0.0, allow_nan=False)  # includes -0.0 and -i
 @example(dt=1e300, duration=1e300, ke=1e300).via("huge floats")
 @example(dt=1e-9, duration=1.0, ke=1.0).via("1e9 steps: too long")
 def test_any_positive_dt_duration_ke_builds_unless_the_run_is_too_long(dt, duration, ke):
+    if dt > duration:  # not one step in the run: refused, naming dt and the duration
+        with pytest.raises(ConfigError, match=r"sim.dt=.*longer than the run \(sim.duration="):
+            built(f"sim.dt={dt!r}", f"sim.control_period={dt!r}", f"sim.duration={duration!r}", f"task.ke={ke!r}")
+        return
     if duration / dt > MAX_STEPS:  # refused, naming the keys, rather than run for years
         with pytest.raises(ConfigError, match="sim.duration / sim.dt"):
             built(f"sim.dt={dt!r}", f"sim.control_period={dt!r}", f"sim.duration={duration!r}", f"task.ke={ke!r}")

@@ -48,7 +48,6 @@ RUN_CASES = [
     (["sim.dt=5", "sim.duration=3"], ["sim.dt=5", "longer than the run", "sim.duration=3"], ["control_period"]),
     (["sim.dt=5", "sim.control_period=5", "sim.duration=3"], ["sim.dt=5", "sim.duration=3"], []),
     (["robot=arm5dof", "task=plane"], ["robot=arm5dof", "task.robot=puma560_3link", "drop robot="], []),
-    (["sim.sse_sample_period=0.00033"], ["sim.sse_sample_period=0.00033", "multiple of sim.control_period"], []),
     (["experiment=marques1999"], ["experiment", "+experiment="], []),
     (["hydra.run.dir=/tmp/my", "runs"], ["'runs'", "quoted"], []),
     (["controller.lam=[50,50"], ["bad override syntax", "[50,50"], []),
@@ -172,6 +171,21 @@ def test_list_keeps_sentences_with_abbreviations_whole():
 
     assert _describe(EXPERIMENTS_DIR / "jafari.yaml").startswith("Jafari et al. (VSMRC fuzzy sliding mode")
     assert _describe(EXPERIMENTS_DIR / "jafari.yaml").endswith(".")
+
+
+def test_a_sse_period_finer_than_the_series_is_recorded_as_the_grid_used():
+    """sse_sample_period=0.33 ms on the 0.5 ms control grid: the SSE is taken on every sample, and metrics.json
+    says 0.5 ms (not the 0.33 ms asked for); a period that is a whole number of samples is recorded as given."""
+    import numpy as np
+
+    from fsmc_lab.core.metrics import force_sse, sse_period_used
+
+    t = np.arange(0, 3.0 + 1e-12, 0.0005)
+    f = np.sin(t)
+    assert sse_period_used(t, 0.00033) == pytest.approx(0.0005, rel=1e-9)
+    assert force_sse(t, f, np.zeros_like(t), 0.00033)[1] == len(t)
+    assert sse_period_used(t, 0.001) == 0.001 and force_sse(t, f, np.zeros_like(t), 0.001)[1] == 3001
+    assert sse_period_used(t, 0.0012) == pytest.approx(0.001, rel=1e-9)  # 2.4 samples: every 2nd
 
 
 # ------------------------------------------------------------------------------------------ damaged and failing files

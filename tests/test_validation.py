@@ -414,8 +414,9 @@ def test_a_bad_combination_in_a_big_sweep_is_refused():
     """160 jobs (above the old 64-job limit, where values were checked one at a time): the combination
     dt = 0.5 ms with a 0.75 ms control period is not a multiple and must be found."""
     with pytest.raises(UsageError, match="sim.control_period=0.00075: must be a multiple of sim.dt"):
-        check_run(["uncertainty.seed=range(0,40)", "sim.dt=0.00025,0.0005", "sim.control_period=0.0005,0.00075"],
-                  True, progress=False)
+        # sse_sample_period 1.5 ms: a multiple of both control periods (else that is refused first)
+        check_run(["uncertainty.seed=range(0,40)", "sim.dt=0.00025,0.0005", "sim.control_period=0.0005,0.00075",
+                   "sim.sse_sample_period=0.0015"], True, progress=False)
 
 
 def test_a_bad_value_deep_in_a_big_sweep_is_refused():

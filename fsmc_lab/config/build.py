@@ -277,12 +277,6 @@ def validate(cfg: DictConfig | dict, groups: tuple[str, ...] = ("robot", "task",
     if abs(ratio - round(ratio)) > 1e-9 * ratio or round(ratio) < 1:
         raise ConfigError(f"sim.control_period={format_value(sim['control_period'])}: must be a multiple of "
                           f"sim.dt ({format_value(sim['dt'])})")
-    # The time series (and so the SSE's grid) holds one row per control sample.
-    sse_ratio = sim["sse_sample_period"] / sim["control_period"]
-    if abs(sse_ratio - round(sse_ratio)) > 1e-9 * sse_ratio or round(sse_ratio) < 1:
-        raise ConfigError(f"sim.sse_sample_period={format_value(sim['sse_sample_period'])}: must be a multiple of "
-                          f"sim.control_period ({format_value(sim['control_period'])} s, the grid the SSE is "
-                          "sampled on)")
     if robot["name"] != task.get("robot", robot["name"]):
         raise ConfigError(f"robot={robot['name']}: task={task['name']} is written for task.robot={task['robot']}; "
                           f"allowed: drop robot= (the task's robot), or set task.robot={robot['name']} as well")

@@ -32,6 +32,16 @@ def force_sse(t: np.ndarray, f_n: np.ndarray, f_d: np.ndarray, sample_period: fl
     return float(np.sum(err**2)), int(len(err))
 
 
+def sse_period_used(t: np.ndarray, sample_period: float) -> float:
+    """The period :func:`force_sse` samples on: ``sample_period`` rounded to a whole number of the series' samples
+    (at least one: a finer period is taken on the series' own grid)."""
+    if len(t) < 2:
+        return float(sample_period)
+    log_period = float(t[1] - t[0])
+    used = max(1, int(round(sample_period / log_period))) * log_period
+    return float(sample_period) if abs(used - sample_period) <= 1e-6 * sample_period else used
+
+
 def chattering_index(t: np.ndarray, tau: np.ndarray) -> float:
     """Total variation of the joint torques per second, N m/s (summed over joints)."""
     if len(t) < 2:
@@ -143,7 +153,7 @@ def compute_metrics(series: dict, sse_sample_period: float = 1e-3, demanded_forc
     out = {
         "force_sse": sse,
         "force_sse_samples": n_sse,
-        "force_sse_sample_period": sse_sample_period,
+        "force_sse_sample_period": sse_period_used(t, sse_sample_period),
         "force_error_rms": _rms(force_error),
         "force_error_max": _max_abs(force_error),
         "tangential_error_rms": _rms(tangential),
