@@ -8,6 +8,7 @@ run or sweep is composed and validated: bad input is a one-line error with exit 
 
 from __future__ import annotations
 
+import contextlib
 import json
 import os
 import re
@@ -197,6 +198,28 @@ def _describe(path: Path) -> str:
     return text
 
 
+@contextlib.contextmanager
+def step_progress(what: str):
+    """A rich progress bar on stderr for a command of a few long steps: yields ``update(n, total, label)``.
+    On a pipe or a file (no terminal) one line per step instead."""
+    if not sys.stderr.isatty():
+        def line(n: int, total: int, label: str) -> None:
+            if n < total:
+                typer.echo(f"{what} {n + 1}/{total}: {label}", err=True)
+        yield line
+        return
+    from rich.console import Console
+    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
+
+    with Progress(TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn(),
+                  console=Console(stderr=True), transient=True) as bar:
+        task = bar.add_task(what, total=None)
+
+        def update(n: int, total: int, label: str) -> None:
+            bar.update(task, completed=n, total=total, description=f"{what}: {label}")
+        yield update
+
+
 @app.command()
 def warmup() -> None:
     """Compile the fast backend's kernels once (or load them): they are cached per CPU in a user cache directory.
@@ -215,7 +238,8 @@ def warmup() -> None:
     from fsmc_lab.experiment.warmup import write_bytecode
 
     written = write_bytecode()
-    compiled = run_all()
+    with step_progress("compiling kernels") as on_case:
+        compiled = run_all(on_case)
     typer.echo(f"kernels ready in {time.perf_counter() - start:.1f} s ({'; '.join(compiled)}); "
                f"cache: {kernels.cache_dir()}; bytecode {'written' if written else 'present or not writable'}")
 

@@ -7,12 +7,16 @@ that has one. A kernel added to a controller or a task is warmed here without li
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 #: (controller, task): every controller once, every task at least once.
 CASES = (("fsmc2", "plane"), ("smc", "circle"), ("afhc", "circle"), ("afcf", "ellipse"), ("fsmc2", "ellipse"),
          ("fsmhic", "tilted_plane"), ("hybrid_pi", "plane"), ("impedance", "plane"))
 
 
-def run_all() -> list[str]:
+def run_all(on_case: Callable[[int, int, str], None] | None = None) -> list[str]:
+    """Run every case of :data:`CASES`; ``on_case(n, total, "controller on task")`` is called before the n-th
+    (from 0), and with n = total at the end, for a progress display. Returns one line per case."""
     from fsmc_lab.core.controllers import make_controller
     from fsmc_lab.core.robots import load_robot
     from fsmc_lab.core.sim import SimConfig, simulate
@@ -20,7 +24,9 @@ def run_all() -> list[str]:
     from fsmc_lab.core.uncertainty import make_uncertainty
 
     done = []
-    for controller, task_name in CASES:
+    for n, (controller, task_name) in enumerate(CASES):
+        if on_case is not None:
+            on_case(n, len(CASES), f"{controller} on {task_name}")
         task, uncertainty = make_task(task_name, duration=0.005), make_uncertainty("mass30")
         robot = load_robot(task.default_robot)
         result = simulate(robot, task, make_controller(controller, robot, uncertainty, task=task), uncertainty,
@@ -29,4 +35,6 @@ def run_all() -> list[str]:
             raise RuntimeError("warmup: the fast backend did not run")
         done.append(f"{controller} on {task_name}: law {result.info['law_backend']}, "
                     f"reference {result.info['reference_backend']}")
+    if on_case is not None:
+        on_case(len(CASES), len(CASES), "done")
     return done

@@ -40,6 +40,12 @@ def run_job(cfg: DictConfig) -> dict:
          "config": OmegaConf.to_container(cfg, resolve=True)})
     # The bar is transient: on a pipe or a file rich draws nothing, so it is not built there (rich.progress's
     # import is ≈ 0.03 s of a short run).
+    if not multirun and cfg.sim.backend == "fast":
+        from fsmc_lab.experiment.warmup import kernels_cached
+
+        if not kernels_cached():  # a wheel's (or an updated checkout's) first run: say why it is slow
+            print("note: compiling the fast kernels for this run (the first since an install or an update, ≈ 1 min; "
+                  "`fsmc-lab warmup` compiles them all at once, with progress)", file=sys.stderr, flush=True)
     progress = ProgressBar(cfg.sim.duration) if not multirun and sys.stdout.isatty() else None
     try:
         result = simulate(experiment.robot, experiment.task, experiment.controller, experiment.uncertainty,

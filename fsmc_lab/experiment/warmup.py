@@ -18,3 +18,15 @@ def write_bytecode() -> bool:
         return all(compileall.compile_dir(str(folder), quiet=2) for folder in folders)
     except OSError:  # pragma: no cover - a read-only installation
         return False
+
+
+def kernels_cached() -> bool:
+    """Whether compiled kernels of these sources are cached (else the first run compiles them, ≈ 1 min): numba's
+    directory of :func:`fsmc_lab.kernels.sources_hash` (the locator's name for it) holds an index."""
+    import os
+    from pathlib import Path
+
+    from fsmc_lab import kernels
+
+    folder = Path(os.environ.get("NUMBA_CACHE_DIR") or kernels.cache_dir()) / f"kernels-{kernels.sources_hash()[:20]}"
+    return folder.is_dir() and any(folder.glob("*.nbi"))

@@ -11,6 +11,7 @@ gives back the code that ran), then ``timeseries.parquet``, ``recording.rrd`` an
 from __future__ import annotations
 
 import contextlib
+import functools
 import hashlib
 import json
 import math
@@ -133,6 +134,35 @@ def blas_kernel() -> dict:
             "architecture": blas.get("openblas configuration"), "num_threads": None}
 
 
+def _source_files(root: Path, suffixes: tuple[str, ...]):
+    for folder, dirs, files in os.walk(root):  # symbolic links not followed (conf/experiment → experiments/)
+        dirs[:] = sorted(d for d in dirs if d != "__pycache__")
+        for name in sorted(files):
+            if name.endswith(suffixes):
+                yield Path(folder) / name
+
+
+@functools.lru_cache(maxsize=1)  # once per process: a sweep's jobs (and its forked workers) share it
+def package_source() -> dict:
+    """fsmc-lab's version and a sha256 of its source (its ``.py`` files, the config tree and the experiments, names
+    and contents): what ran, also from a wheel, where there is no git commit."""
+    from fsmc_lab.locations import CONF_DIR, EXPERIMENTS_DIR
+
+    package_dir = Path(__file__).resolve().parents[1]
+    digest = hashlib.sha256()
+    for root in (package_dir, CONF_DIR, EXPERIMENTS_DIR):
+        if root != package_dir and root.resolve().is_relative_to(package_dir) or not root.is_dir():
+            continue  # inside the package already (a wheel), or absent
+        for path in _source_files(root, (".py", ".yaml")):
+            digest.update(str(path.relative_to(root)).encode())
+            digest.update(path.read_bytes())
+    try:
+        version = metadata.version("fsmc-lab")
+    except metadata.PackageNotFoundError:
+        version = None
+    return {"version": version, "source_sha256": digest.hexdigest()}
+
+
 def provenance(seed: int, overrides: list[str], extra: dict | None = None, *, git: dict | None = None,
                packages: dict[str, str] | None = None) -> dict:
     """Everything needed to say where a result came from.
@@ -144,6 +174,7 @@ def provenance(seed: int, overrides: list[str], extra: dict | None = None, *, gi
     packages = environment_packages() if packages is None else packages
     return {
         "git": git_state() if git is None else git,
+        "fsmc_lab": dict(package_source()),  # a wheel has no commit: its version and source hash say what ran
         "python": sys.version,
         "packages": package_versions(packages),
         "packages_file": PACKAGES_FILE,
