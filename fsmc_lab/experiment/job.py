@@ -73,12 +73,14 @@ def _recording_writer(experiment, result, overrides):
     from fsmc_lab.experiment.progress import describe_overrides
     from fsmc_lab.store.recording import new_recording_id, write_recording
 
-    recording_id = new_recording_id(describe_overrides(overrides))
+    label = describe_overrides(overrides)
+    recording_id = new_recording_id(label)
 
     def write(path: Path) -> None:
         write_recording(path, result.timeseries, recording_id=recording_id, robot=experiment.robot,
                         surface=getattr(experiment.task, "surface", None),
-                        extra_paths=getattr(experiment.task, "recording_paths", lambda: None)())
+                        extra_paths=getattr(experiment.task, "recording_paths", lambda: None)(),
+                        recording_name=label)  # a sweep's recordings read by their overrides in the viewer
     return write
 
 

@@ -396,9 +396,14 @@ def matches(run: Run, flt: Filter) -> bool:
 
 #: The statuses a run can have (``metrics.json``'s, or ``incomplete``/``interrupted`` without one).
 STATUSES = ("ok", "diverged", "failed", "incomplete", "interrupted")
-#: The SI unit of the metrics whose filter value may carry a unit suffix of another scale.
-METRIC_UNITS = {"force_sse": "N²", "force_error_rms": "N", "tangential_error_rms": "m", "chattering_index": "N·m/s",
-                "wall_time_s": "s", "time_out_of_contact": "s"}
+#: The SI unit of each metric metrics.json holds (what ``diff`` prints, and what a ``--where`` suffix must match);
+#: a metric not listed is a count or a ratio, or its unit is not known here.
+METRIC_UNITS = {"force_sse": "N²", "force_error_rms": "N", "force_error_max": "N", "force_sse_sample_period": "s",
+                "tangential_error_rms": "m", "tangential_error_max": "m", "max_penetration": "m",
+                "contour_rms_per_lap": "m", "chattering_index": "N·m/s", "peak_torque": "N·m",
+                "peak_torque_per_joint": "N·m", "peak_torque_demanded": "N·m", "peak_torque_demanded_per_joint": "N·m",
+                "torque_hf_rms": "N·m", "torque_hf_rms_per_joint": "N·m", "torque_hf_window": "s",
+                "simulated_time": "s", "wall_time_s": "s", "time_out_of_contact": "s", "steps_per_second": "1/s"}
 #: Unit suffixes a filter's number may carry: suffix → (SI unit, factor to it).
 UNIT_SUFFIXES = {"m": ("m", 1.0), "cm": ("m", 1e-2), "mm": ("m", 1e-3), "um": ("m", 1e-6), "µm": ("m", 1e-6),
                  "s": ("s", 1.0), "ms": ("s", 1e-3), "N": ("N", 1.0), "mN": ("N", 1e-3), "kN": ("N", 1e3)}

@@ -108,6 +108,7 @@ def write_recording(
     surface=None,
     extra_paths: Mapping[str, np.ndarray | Sequence[np.ndarray]] | None = None,
     max_scene_frames: int = MAX_SCENE_FRAMES,
+    recording_name: str | None = None,
 ) -> None:
     """Write a run's time series (and optionally its 3D scene) to the rerun file ``path``.
 
@@ -131,6 +132,8 @@ def write_recording(
         Further static line strips, logged under ``/world/<name>`` (e.g. per-lap contours), m.
     max_scene_frames : int
         Most robot poses drawn in the 3D scene (evenly spaced samples, first and last included).
+    recording_name : str, optional
+        The name the viewer lists the recording by (e.g. the run's overrides; default: its start time).
     """
     if "t" not in timeseries:
         raise ValueError("timeseries needs a time column 't' (s)")
@@ -145,6 +148,8 @@ def write_recording(
     rec = rr.RecordingStream(application_id, recording_id=recording_id)
     rec.save(Path(path))
     try:
+        if recording_name:
+            rec.send_recording_name(recording_name)
         rec.send_blueprint(default_blueprint(columns), make_active=True, make_default=True)
         for entity, (values, style) in _scalar_series(columns).items():
             rec.log(entity, style, static=True)

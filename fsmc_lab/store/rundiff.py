@@ -14,7 +14,16 @@ import os
 from collections.abc import Iterable, Mapping, Sequence
 from pathlib import Path
 
-from fsmc_lab.store.catalog import CatalogError, Run, flatten, is_run_dir, load_catalog, number, user_overrides
+from fsmc_lab.store.catalog import (
+    METRIC_UNITS,
+    CatalogError,
+    Run,
+    flatten,
+    is_run_dir,
+    load_catalog,
+    number,
+    user_overrides,
+)
 
 
 def _groups(config: Mapping) -> dict[str, object]:
@@ -154,6 +163,8 @@ def _cell(value) -> str:
         return f"{value:.6g}"
     if value is None:
         return "—"
+    if isinstance(value, list) and all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in value):
+        return "[" + ", ".join(f"{v:.4g}" for v in value) + "]"  # not json's 17 digits
     text = json.dumps(value) if isinstance(value, (list, dict, bool)) else str(value)
     return text.replace("|", "\\|")
 
@@ -169,10 +180,11 @@ def diff_markdown(diff: Mapping) -> str:
                   + " |" for row in diff["config"]]
     else:
         lines.append("(identical)")
-    lines += ["", "## metrics", "", "| " + " | ".join([*lead, "metric", "a", "b", "delta (b − a)"]) + " |",
-              "|" + "---|" * len(lead) + "---|---:|---:|---:|"]
-    lines += ["| " + " | ".join([*([row["job"]] if job else []), row["metric"], _cell(row["a"]), _cell(row["b"]),
-                                 _cell(row["delta"])]) + " |" for row in diff["metrics"]]
+    lines += ["", "## metrics (SI units)", "", "| " + " | ".join([*lead, "metric", "unit", "a", "b", "delta (b − a)"])
+              + " |", "|" + "---|" * len(lead) + "---|---|---:|---:|---:|"]
+    lines += ["| " + " | ".join([*([row["job"]] if job else []), row["metric"], METRIC_UNITS.get(row["metric"], ""),
+                                 _cell(row["a"]), _cell(row["b"]), _cell(row["delta"])]) + " |"
+              for row in diff["metrics"]]
     for side in ("only_a", "only_b"):
         if diff.get(side):
             lines += ["", f"jobs only in {side[-1]}: " + ", ".join(f"`{p}`" for p in diff[side])]
