@@ -90,6 +90,9 @@ def test_bad_run_input_is_one_line_naming_key_value_and_allowed(overrides, named
         assert text not in message
 
 
+ALL_CASES = [(["run", *a], n, h) for a, n, h in RUN_CASES] + OTHER_CASES
+
+
 @pytest.fixture(scope="module")
 def sweep(tmp_path_factory) -> Path:
     """A finished two-job sweep (a real one: run.json, metrics.json, .hydra)."""
@@ -101,8 +104,7 @@ def sweep(tmp_path_factory) -> Path:
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize(("args", "named", "hidden"), [(["run", *a], n, h) for a, n, h in RUN_CASES] + OTHER_CASES,
-                         ids=[" ".join(["run", *a]) for a, _, _ in RUN_CASES] + [" ".join(a) for a, _, _ in OTHER_CASES])
+@pytest.mark.parametrize(("args", "named", "hidden"), ALL_CASES, ids=[" ".join(a) for a, _, _ in ALL_CASES])
 def test_bad_input_through_the_cli_exits_2_with_one_line_and_writes_nothing(sweep, tmp_path, args, named, hidden):
     args = [str(sweep) if a == "SWEEP" else a for a in args]
     before, before_sweep = tree(tmp_path), tree(sweep)
@@ -287,3 +289,66 @@ def test_ctrl_c_names_the_incomplete_directory_and_runs_says_interrupted(tmp_pat
     assert not (run_dir / "metrics.json").exists()
     listed = json.loads(fsmc_lab("runs", str(run_dir), "--format", "json", cwd=tmp_path).stdout)
     assert listed[0]["status"] == "interrupted"
+
+
+# ------------------------------------------------------------------------------------------ progress, units, provenance
+def test_warmup_reports_each_case_n_of_m_before_it_runs(monkeypatch):
+    from fsmc_lab.core import warmup
+
+    monkeypatch.setattr(warmup, "CASES", (("smc", "plane"), ("fsmc1", "plane")))
+    seen = []
+    lines = warmup.run_all(lambda n, total, label: seen.append((n, total, label)))
+    assert seen == [(0, 2, "smc on plane"), (1, 2, "fsmc1 on plane"), (2, 2, "done")]
+    assert len(lines) == 2
+
+
+def test_recording_is_named_by_its_overrides(tmp_path):
+    import numpy as np
+    import pandas as pd
+
+    from fsmc_lab.store.recording import RrdReader, write_recording
+
+    path = tmp_path / "r.rrd"
+    frame = pd.DataFrame({"t": np.arange(20) * 0.001, "f_n": np.ones(20)})
+    write_recording(path, frame, recording_id="x", recording_name="controller=fsmc2 uncertainty.seed=1")
+    names = [row.get("RecordingInfo:name") for chunk in RrdReader(path).stream().to_chunks()
+             if str(chunk.entity_path) == "/__properties" for row in chunk.to_record_batch().to_pylist()]
+    assert ["controller=fsmc2 uncertainty.seed=1"] in names
+
+
+def test_provenance_names_the_package_version_and_a_source_hash_that_follows_the_source(monkeypatch, tmp_path):
+    import hashlib
+    from importlib.metadata import version
+
+    from fsmc_lab.store import runs
+
+    info = runs.provenance(0, [])
+    assert info["fsmc_lab"]["version"] == version("fsmc-lab")
+    assert len(info["fsmc_lab"]["source_sha256"]) == 64
+    # The hash is over the names and contents of the files: one byte more changes it.
+    package = tmp_path / "fsmc_lab" / "store"
+    package.mkdir(parents=True)
+    (package / "runs.py").write_text("x = 1\n")
+    monkeypatch.setattr(runs, "__file__", str(package / "runs.py"))
+    monkeypatch.setattr("fsmc_lab.locations.CONF_DIR", tmp_path / "none")
+    monkeypatch.setattr("fsmc_lab.locations.EXPERIMENTS_DIR", tmp_path / "none")
+    runs.package_source.cache_clear()
+    try:
+        first = runs.package_source()["source_sha256"]
+        expected = hashlib.sha256(b"store/runs.py" + b"x = 1\n").hexdigest()
+        assert first == expected
+        (package / "runs.py").write_text("x = 2\n")
+        runs.package_source.cache_clear()
+        assert runs.package_source()["source_sha256"] != first
+    finally:
+        runs.package_source.cache_clear()
+
+
+def test_diff_prints_si_units_and_four_digits_for_lists():
+    from fsmc_lab.store.rundiff import diff_markdown
+
+    text = diff_markdown({"a": "a", "b": "b", "config": [], "metrics": [
+        {"metric": "tangential_error_rms", "a": 3.3e-5, "b": 3.4e-5, "delta": 1e-6},
+        {"metric": "peak_torque_per_joint", "a": [13.712345678901234], "b": [13.6], "delta": [-0.112345678901234]}]})
+    assert "| tangential_error_rms | m | 3.3e-05 | 3.4e-05 | 1e-06 |" in text
+    assert "| peak_torque_per_joint | N·m | [13.71] | [13.6] | [-0.1123] |" in text

@@ -269,7 +269,8 @@ def report(paths: list[Path] = typer.Argument(..., metavar="PATHS...", help="Run
     from fsmc_lab.report import find_run_dirs, write_report
     from fsmc_lab.store.runs import DamagedRunError, check_run_files
 
-    for run_dir in _find_runs(paths, find_run_dirs):
+    run_dirs = _find_runs(paths, find_run_dirs)
+    for run_dir in run_dirs:
         try:
             check_run_files(run_dir)
         except DamagedRunError as err:
@@ -298,7 +299,11 @@ def report(paths: list[Path] = typer.Argument(..., metavar="PATHS...", help="Run
         fail(f"--out {target}: is a directory; give the Markdown file to write, e.g. {target / 'report.md'} "
              "(an existing file is overwritten)")
     try:
-        written = write_report(paths, target, title=title, experiment=experiment, notes=notes_text)
+        with step_progress("report") as step:
+            step(0, 1, f"reading {len(run_dirs)} run{'s' if len(run_dirs) != 1 else ''}, writing tables, plots "
+                       f"and {target}")
+            written = write_report(paths, target, title=title, experiment=experiment, notes=notes_text)
+            step(1, 1, "done")
     except (FileNotFoundError, ValueError) as err:
         fail(str(err).splitlines()[0])
     except OSError as err:
@@ -439,9 +444,6 @@ def reproduce(paths: list[Path] = typer.Argument(..., metavar="PATHS...", help="
 
     Exit 0 when every run is identical, 1 with a readable diff otherwise.
     """
-    from omegaconf.errors import OmegaConfBaseException
-
-    from fsmc_lab.config.build import ConfigError
     from fsmc_lab.report import find_run_dirs
     from fsmc_lab.store.runs import REPRODUCE_FILES, DamagedRunError, check_run_files, reproduce_run
 
@@ -452,26 +454,39 @@ def reproduce(paths: list[Path] = typer.Argument(..., metavar="PATHS...", help="
         except DamagedRunError as err:
             fail(str(err))
     all_identical = True
-    for run_dir in run_dirs:
-        try:
-            outcome = reproduce_run(run_dir)
-        except (FileNotFoundError, DamagedRunError) as err:
-            fail(str(err).splitlines()[0])
-        except (ConfigError, OmegaConfBaseException, AttributeError, KeyError, TypeError, ValueError) as err:
-            detail = str(err).splitlines()[0] if str(err) else type(err).__name__
-            fail(f"{run_dir / '.hydra' / 'config.yaml'}: cannot rebuild the run from it ({detail})")
-        for note in outcome["provenance_notes"]:
-            typer.echo(f"  warning: {note}")
-        if outcome["identical"]:
-            typer.echo(f"identical: {run_dir}")
-            continue
-        all_identical = False
-        typer.echo(f"DIFFERENT: {run_dir}")
-        for key, stored, now in outcome["metric_diffs"]:
-            typer.echo(f"  metric {key}: stored {stored!r}, now {now!r}")
-        if outcome["timeseries_diff"]:
-            typer.echo(f"  timeseries: {outcome['timeseries_diff']}")
+    with step_progress("reproducing") as step:
+        for n, run_dir in enumerate(run_dirs):
+            step(n, len(run_dirs), str(run_dir))
+            all_identical = _reproduce_one(run_dir, reproduce_run) and all_identical
+        step(len(run_dirs), len(run_dirs), "done")
     raise typer.Exit(0 if all_identical else 1)
+
+
+def _reproduce_one(run_dir: Path, reproduce_run) -> bool:
+    """Rerun one run and print whether it is identical (True) or how it differs (False)."""
+    from omegaconf.errors import OmegaConfBaseException
+
+    from fsmc_lab.config.build import ConfigError
+    from fsmc_lab.store.runs import DamagedRunError
+
+    try:
+        outcome = reproduce_run(run_dir)
+    except (FileNotFoundError, DamagedRunError) as err:
+        fail(str(err).splitlines()[0])
+    except (ConfigError, OmegaConfBaseException, AttributeError, KeyError, TypeError, ValueError) as err:
+        detail = str(err).splitlines()[0] if str(err) else type(err).__name__
+        fail(f"{run_dir / '.hydra' / 'config.yaml'}: cannot rebuild the run from it ({detail})")
+    for note in outcome["provenance_notes"]:
+        typer.echo(f"  warning: {note}")
+    if outcome["identical"]:
+        typer.echo(f"identical: {run_dir}")
+        return True
+    typer.echo(f"DIFFERENT: {run_dir}")
+    for key, stored, now in outcome["metric_diffs"]:
+        typer.echo(f"  metric {key}: stored {stored!r}, now {now!r}")
+    if outcome["timeseries_diff"]:
+        typer.echo(f"  timeseries: {outcome['timeseries_diff']}")
+    return False
 
 
 @app.command("reproduce-papers")
@@ -542,7 +557,8 @@ def _check_format(command: str, value: str) -> None:
 
 @app.command("runs")
 def runs_command(
-        paths: list[Path] | None = typer.Argument(None, metavar="[PATHS]...", help="Run or sweep directories, or any parent of them "
+        paths: list[Path] | None = typer.Argument(None, metavar="[PATHS]...",
+                                                 help="Run or sweep directories, or any parent of them "
                                                  "(default: outputs/ and multirun/ here)."),
         where: list[str] | None = typer.Option(None, "--where", "-w", help="KEY=VALUE (or !=, <, <=, >, >=) on "
                                                "a config key (controller=fsmc1 is the controller's name), a tag "
@@ -608,7 +624,8 @@ def diff_command(run_a: Path = typer.Argument(..., metavar="RUN_A", help="A run 
 
 
 @app.command("tag")
-def tag_command(path: Path = typer.Argument(..., metavar="PATH", help="A run directory, or a sweep (tags every run in it)."),
+def tag_command(path: Path = typer.Argument(..., metavar="PATH",
+                                            help="A run directory, or a sweep (tags every run in it)."),
                 tags: list[str] | None = typer.Argument(None, metavar="[TAGS]...", help="key=value, or a bare label; "
                                                         "a note is note=\"text\"."),
                 remove: list[str] | None = typer.Option(None, "--remove", "-r", help="Tag key to remove.")) -> None:
@@ -649,7 +666,8 @@ app.add_typer(export_app, name="export")
 
 @export_app.command("mlflow")
 def export_mlflow_command(
-        paths: list[Path] = typer.Argument(..., metavar="PATHS...", help="Run or sweep directories, or any parent of them."),
+        paths: list[Path] = typer.Argument(..., metavar="PATHS...",
+                                           help="Run or sweep directories, or any parent of them."),
         tracking_uri: str | None = typer.Option(None, "--tracking-uri", help="MLflow tracking URI (default: "
                                                 "$MLFLOW_TRACKING_URI, else sqlite:///mlflow.db here)."),
         experiment: str | None = typer.Option(None, "--experiment", help="MLflow experiment (default: the runs' "

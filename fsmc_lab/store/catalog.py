@@ -472,7 +472,8 @@ def filter_number(flt: Filter) -> float | None:
     wanted = METRIC_UNITS.get(flt.key)
     if wanted is not None and wanted != unit:
         raise CatalogError(f"--where {flt}: {flt.key} is in {wanted}, not {unit}; allowed: a plain number in {wanted}"
-                           + (f" or a suffix of {wanted}" if any(u == wanted for u, _ in UNIT_SUFFIXES.values()) else ""))
+                           + (f" or a suffix of {wanted}" if any(u == wanted for u, _ in UNIT_SUFFIXES.values())
+                              else ""))
     return float(value) * factor
 
 

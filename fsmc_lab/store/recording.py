@@ -66,8 +66,8 @@ import rerun as rr  # noqa: E402
 
 if _RUST_LOG is None:
     del os.environ["RUST_LOG"]  # not inherited by the viewer or other programs started later
-import rerun.blueprint as rrb
-from rerun.chunk import RrdReader
+import rerun.blueprint as rrb  # noqa: E402
+from rerun.chunk import RrdReader  # noqa: E402
 
 #: The one timeline of a recording: simulated time since the start of the run.
 TIMELINE = "sim_time"
