@@ -352,3 +352,17 @@ def test_diff_prints_si_units_and_four_digits_for_lists():
         {"metric": "peak_torque_per_joint", "a": [13.712345678901234], "b": [13.6], "delta": [-0.112345678901234]}]})
     assert "| tangential_error_rms | m | 3.3e-05 | 3.4e-05 | 1e-06 |" in text
     assert "| peak_torque_per_joint | N·m | [13.71] | [13.6] | [-0.1123] |" in text
+
+
+def test_prose_counts_come_from_the_data():
+    """A one-draw sweep's report says "median of 1 draws", not the canned 5."""
+    import pandas as pd
+
+    from fsmc_lab.report.checks import fill_template
+
+    text = "{{ force_sse @ controller=smc }} N², median of {{ count force_sse @ controller=smc }} draws"
+    one = pd.DataFrame({"status": ["ok"], "controller": ["smc"], "force_sse": [94.0]})
+    assert fill_template(text, one)[0] == "94 N², median of 1 draws"
+    five = pd.DataFrame({"status": ["ok"] * 5 + ["diverged"], "controller": ["smc"] * 6,
+                         "force_sse": [90.0, 92.0, 94.0, 96.0, 98.0, 1e9]})
+    assert fill_template(text, five)[0] == "94 N², median of 5 draws"  # the diverged run counts in neither

@@ -16,7 +16,8 @@ matches 2.0), lists element by element (written as a list or as its text ``"[-2.
 booleans, the rest as strings; a key the runs lack selects nothing. Only ok runs count.
 
 A note placeholder ``{{ force_sse @ controller=fsmc2, experiment=marques1999 }}`` is the median of the metric
-over the ok runs it selects; ``{{ max chattering_index @ ... }}`` another statistic, ``{{ A / B }}`` a ratio,
+over the ok runs it selects; ``{{ max chattering_index @ ... }}`` another statistic (``count``: how many runs,
+for prose such as "median of N draws"), ``{{ A / B }}`` a ratio,
 ``| sig=3`` the significant figures and ``| scale=1000`` a unit factor.
 """
 
@@ -36,7 +37,7 @@ from fsmc_lab.report.common import DASH, format_number, md_table
 from fsmc_lab.report.registry import BY_CONSTRUCTION, DEVIATION, NOT_REPRODUCED, NOT_STUDIED, REPRODUCED, VERDICTS
 
 OPS = {"<": operator.lt, "<=": operator.le, ">": operator.gt, ">=": operator.ge}
-STATS = {"median": np.median, "min": np.min, "max": np.max, "mean": np.mean}
+STATS = {"median": np.median, "min": np.min, "max": np.max, "mean": np.mean, "count": len}
 #: Verdicts that count as evidence about the controller.
 EVIDENCE = (REPRODUCED, DEVIATION, NOT_REPRODUCED)
 _METRIC = re.compile(r"(\w+)(?:\[(\d+)\])?")
@@ -252,7 +253,7 @@ def claims_table(results: list[dict]) -> str:
 
 
 _PLACEHOLDER = re.compile(r"\{\{(.*?)\}\}", re.S)
-_TERM = re.compile(r"\s*(?:(median|min|max|mean)\s+)?(\w+(?:\[\d+\])?)\s*(?:@\s*(.*?))?\s*")
+_TERM = re.compile(r"\s*(?:(median|min|max|mean|count)\s+)?(\w+(?:\[\d+\])?)\s*(?:@\s*(.*?))?\s*")
 
 
 def _split_top_level(text: str) -> list[str]:

@@ -195,7 +195,7 @@ rows:
     - 143.8
     - 14.38
   fail: reproduced with a deviation
-  deviation: 'the level ({{ force_sse @ controller=smc, experiment=marques1999 | sig=4 }} N², median of 5 draws) is set by
+  deviation: 'the level ({{ force_sse @ controller=smc, experiment=marques1999 | sig=4 }} N², median of {{ count force_sse @ controller=smc, experiment=marques1999 }} draws) is set by
     the plant''s joint Coulomb friction through the width ω_ε of its smooth sign: at ω_ε = 0.001 rad/s it is {{ force_sse
     @ experiment=marques1999_friction, controller=smc, robot.coulomb_smoothing=0.001 | sig=4 }} N²; the path (M99 Fig. 3 is
     unreadable) and the perturbation pattern are reconstructions too; the ratios above do not depend on it'
