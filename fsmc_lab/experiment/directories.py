@@ -4,7 +4,7 @@ Before Hydra writes anything into a run or sweep directory, :class:`DirectoryGua
 named in ``conf/config.yaml``, main process only) claims it:
 
 1. **Lock.** ``DIR/.fsmc-lab.lock`` holds the owner's pid, host and start time under an exclusive
-   ``flock``; a second run or sweep into ``DIR`` is refused while the owner lives. The kernel drops the
+   ``flock`` (filelock's); a second run or sweep into ``DIR`` is refused while the owner lives. The kernel drops the
    ``flock`` when the owner dies, even by SIGKILL, so a lock file left behind is recognised as stale (its
    pid is named) and taken over. The lock file is removed when the owner ends.
 2. **No mixing.** A directory that already holds a run or a sweep (``.hydra/``, ``run.json``,
@@ -90,66 +90,63 @@ class DirectoryLock:
     def __init__(self, directory: Path) -> None:
         self.directory = Path(directory)
         self.path = self.directory / LOCK_FILE
-        self._fd: int | None = None
+        self._lock = None
 
     def acquire(self) -> dict | None:
         """Take the lock; return the owner of a stale lock file taken over (None if there was none).
 
         Raises :class:`DirectoryError` if another live process holds it or the directory is not writable.
         """
-        import fcntl
+        from filelock import FileLock, Timeout
 
         try:
             self.directory.mkdir(parents=True, exist_ok=True)
         except OSError as err:
             raise DirectoryError(f"{self.directory}: cannot create the directory ({err.strerror or err})") from None
-        for _ in range(10):
-            try:
-                fd = os.open(self.path, os.O_RDWR | os.O_CREAT, 0o644)
-            except OSError as err:
-                raise DirectoryError(f"{self.directory}: not writable ({err.strerror or err})") from None
-            try:
-                fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
-            except BlockingIOError:
-                os.close(fd)
-                raise DirectoryError(f"{self.directory} is in use by {describe_owner(read_lock(self.path))} "
-                                     f"(lock file {self.path}): wait for it to end, or pick another "
-                                     "directory") from None
-            try:
-                same_file = os.fstat(fd).st_ino == os.stat(self.path).st_ino
-            except FileNotFoundError:
-                same_file = False
-            if not same_file:  # the previous owner removed the file between our open and our flock
-                os.close(fd)
-                continue
+        # filelock's flock, no soft fallback: a lock file left by a SIGKILLed owner must not block (the kernel
+        # drops a flock with its owner; a soft lock would hold until the file is removed by hand).
+        lock = FileLock(self.path, timeout=0, thread_local=False, fallback_to_soft=False)
+        try:
+            lock.acquire()
+        except Timeout:
+            raise DirectoryError(f"{self.directory} is in use by {describe_owner(read_lock(self.path))} "
+                                 f"(lock file {self.path}): wait for it to end, or pick another "
+                                 "directory") from None
+        except OSError as err:
+            raise DirectoryError(f"{self.directory}: not writable ({err.strerror or err})") from None
+        try:
+            left = self.path.read_bytes()  # held now: an owner note here is one whose process died
             stale = None
-            if os.fstat(fd).st_size:  # a lock file nobody holds: its owner died without removing it
+            if left.strip():
                 try:
-                    stale = json.loads(os.read(fd, 4096))
+                    stale = json.loads(left)
                 except ValueError:
                     stale = {}
                 stale = stale if isinstance(stale, dict) else {}
             owner = {"pid": os.getpid(), "host": socket.gethostname(),
                      "started": datetime.now(timezone.utc).isoformat(timespec="seconds"),
                      "command": json.loads(os.environ.get("FSMC_LAB_COMMAND", "null")) or sys.argv}
-            os.lseek(fd, 0, os.SEEK_SET)
-            os.ftruncate(fd, 0)
-            os.write(fd, (json.dumps(owner) + "\n").encode())
-            os.fsync(fd)
-            self._fd = fd
-            atexit.register(self.release)
-            return stale
-        raise DirectoryError(f"{self.directory}: could not take the lock {self.path} (it keeps changing owner)")
+            with open(self.path, "r+b") as note:  # another descriptor: closing it keeps the flock
+                note.truncate(0)
+                note.write((json.dumps(owner) + "\n").encode())
+                note.flush()
+                os.fsync(note.fileno())
+        except BaseException:
+            lock.release()
+            raise
+        self._lock = lock
+        atexit.register(self.release)
+        return stale
 
     def release(self) -> None:
         """Remove the lock file and drop the lock (idempotent)."""
-        if self._fd is None:
+        if self._lock is None:
             return
-        fd, self._fd = self._fd, None
+        lock, self._lock = self._lock, None
         try:
             self.path.unlink(missing_ok=True)  # while still holding it: no one can lock the old inode after us
         finally:
-            os.close(fd)
+            lock.release()
 
 
 def move_aside(directory: Path) -> Path:
