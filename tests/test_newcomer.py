@@ -366,3 +366,33 @@ def test_prose_counts_come_from_the_data():
     five = pd.DataFrame({"status": ["ok"] * 5 + ["diverged"], "controller": ["smc"] * 6,
                          "force_sse": [90.0, 92.0, 94.0, 96.0, 98.0, 1e9]})
     assert fill_template(text, five)[0] == "94 N², median of 5 draws"  # the diverged run counts in neither
+
+
+# ------------------------------------------------------------------------------------------ the README's examples
+def readme_error_examples() -> list[tuple[str, str]]:
+    """(command, the error line shown after it) of every ``$ fsmc-lab ...`` in a console block of the README."""
+    from fsmc_lab.locations import PROJECT_ROOT
+
+    readme = PROJECT_ROOT / "README.md"
+    if not readme.is_file():
+        return []
+    examples, command, in_console = [], None, False
+    for line in readme.read_text(encoding="utf-8").splitlines():
+        if line.startswith("```"):
+            in_console, command = line.strip() == "```console", None
+        elif in_console and line.startswith("$ fsmc-lab "):
+            command = line[2:]
+        elif in_console and command and line.startswith("error: "):
+            examples.append((command, line))
+            command = None
+    return examples
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize(("command", "shown"), readme_error_examples() or [pytest.param("", "", marks=pytest.mark.skip)])
+def test_readme_error_examples_are_what_the_cli_prints(tmp_path, command, shown):
+    import shlex
+
+    done = fsmc_lab(*shlex.split(command)[1:], cwd=tmp_path)
+    assert done.returncode == 2
+    assert done.stderr.strip().splitlines() == [shown]
