@@ -396,3 +396,25 @@ def test_readme_error_examples_are_what_the_cli_prints(tmp_path, command, shown)
     done = fsmc_lab(*shlex.split(command)[1:], cwd=tmp_path)
     assert done.returncode == 2
     assert done.stderr.strip().splitlines() == [shown]
+
+
+@pytest.mark.slow
+def test_ctrl_c_in_a_sweep_names_resume_and_marks_the_started_jobs(tmp_path):
+    sweep = tmp_path / "sweep"
+    script = BIN / "fsmc-lab"
+    command = [str(script)] if script.is_file() else [sys.executable, "-m", "fsmc_lab.cli"]
+    proc = subprocess.Popen([*command, "run", "-m", "uncertainty.seed=0,1", "sim.duration=400", "record=false",
+                             "hydra/launcher=joblib", "hydra.launcher.n_jobs=2", f"hydra.sweep.dir={sweep}"],
+                            cwd=tmp_path, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            stdin=subprocess.DEVNULL, preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
+    deadline = time.monotonic() + 120
+    while not (sweep / "0" / "run.json").is_file() and time.monotonic() < deadline:
+        time.sleep(0.2)
+    time.sleep(1.0)
+    proc.send_signal(signal.SIGINT)  # to the main process only (a terminal's Ctrl-C reaches the workers too)
+    _, err = proc.communicate(timeout=120)
+    assert proc.returncode == 130
+    assert err.strip().splitlines()[-1].startswith(f"interrupted: the sweep {sweep} is incomplete; "
+                                                   f"`fsmc-lab resume {sweep}`")
+    listed = json.loads(fsmc_lab("runs", str(sweep), "--format", "json", cwd=tmp_path).stdout)
+    assert listed and {row["status"] for row in listed} == {"interrupted"}

@@ -235,6 +235,14 @@ def interrupted_message(multirun: bool) -> str:
 
     held = held_directories()
     if multirun and held:
+        from fsmc_lab.store.runs import METRICS_FILE, RUN_FILE, mark_interrupted
+
+        for job_dir in held[0].iterdir():  # the jobs that had started (the workers may be gone without a word)
+            if (job_dir / RUN_FILE).is_file() and not (job_dir / METRICS_FILE).exists():
+                try:
+                    mark_interrupted(job_dir)
+                except OSError:
+                    pass
         return (f"interrupted: the sweep {held[0]} is incomplete; `fsmc-lab resume {held[0]}` runs the jobs "
                 "left, or run the sweep again with --move-existing to move it aside")
     directory = held[0] if held else LAST_RUN.get("run_dir")
