@@ -256,7 +256,7 @@ def test_diff_command_json_and_markdown(sweep, tmp_path):
     assert set(result) >= {"config", "metrics"}
     assert {"key": "controller", "a": "smc", "b": "fsmc2"} in result["config"]
     md = fsmc_lab("diff", str(sweep / "0"), str(sweep / "2"), cwd=tmp_path).stdout
-    assert "| controller | smc | fsmc2 |" in md and "| force_sse | 94 | 64.9 | -29.1 |" in md
+    assert "| controller | smc | fsmc2 |" in md and "| force_sse | N² | 94 | 64.9 | -29.1 |" in md
 
 
 def test_runs_lists_two_thousand_runs_quickly(tmp_path):
