@@ -471,9 +471,9 @@ def filter_number(flt: Filter) -> float | None:
     unit, factor = UNIT_SUFFIXES[suffix]
     wanted = METRIC_UNITS.get(flt.key)
     if wanted is not None and wanted != unit:
+        suffixes = [name for name, (si, _) in UNIT_SUFFIXES.items() if si == wanted]
         raise CatalogError(f"--where {flt}: {flt.key} is in {wanted}, not {unit}; allowed: a plain number in {wanted}"
-                           + (f" or a suffix of {wanted}" if any(u == wanted for u, _ in UNIT_SUFFIXES.values())
-                              else ""))
+                           + (f", or one with the suffix {', '.join(suffixes)}" if suffixes else ""))
     return float(value) * factor
 
 
