@@ -562,7 +562,9 @@ def runs_command(
                                                  "(default: outputs/ and multirun/ here)."),
         where: list[str] | None = typer.Option(None, "--where", "-w", help="KEY=VALUE (or !=, <, <=, >, >=) on "
                                                "a config key (controller=fsmc1 is the controller's name), a tag "
-                                               "(tags=baseline, note=...), a metric or status; repeat to AND."),
+                                               "(tags=baseline, note=...), a metric or status; repeat to AND. "
+                                               "Numbers are SI (m, s, N) unless they carry a unit: "
+                                               "tangential_error_rms<0.035mm."),
         sort: str | None = typer.Option(None, "--sort", "-s", help="Metric, config key or field to sort by "
                                         "(ascending; runs without it last)."),
         descending: bool = typer.Option(False, "--desc", help="Sort descending."),
