@@ -389,7 +389,8 @@ def readme_error_examples() -> list[tuple[str, str]]:
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize(("command", "shown"), readme_error_examples() or [pytest.param("", "", marks=pytest.mark.skip)])
+@pytest.mark.parametrize(("command", "shown"),
+                         readme_error_examples() or [pytest.param("", "", marks=pytest.mark.skip)])
 def test_readme_error_examples_are_what_the_cli_prints(tmp_path, command, shown):
     import shlex
 

@@ -48,7 +48,7 @@ app = typer.Typer(add_completion=True, no_args_is_help=True, pretty_exceptions_e
 
 
 def _usage_metavar(make_metavar):
-    """Typer writes a required argument as ``{NAME}`` in usage lines; the convention (and click's) is a bare ``NAME``."""
+    """Typer writes a required argument as ``{NAME}`` in usage lines; the convention (click's) is a bare ``NAME``."""
     def wrapped(self, ctx, *, usage: bool = False) -> str:
         if usage and self.required and self.metavar is not None:
             return self.metavar
@@ -439,7 +439,8 @@ def _find_runs(paths: list[Path], find_run_dirs) -> list[Path]:
 
 
 @app.command()
-def reproduce(paths: list[Path] = typer.Argument(..., metavar="PATHS...", help="Run directories (or sweeps) to rerun.")) -> None:
+def reproduce(paths: list[Path] = typer.Argument(..., metavar="PATHS...",
+                                                help="Run directories (or sweeps) to rerun.")) -> None:
     """Rerun runs from their saved config and seed; compare metrics.json and the time series bit for bit.
 
     Exit 0 when every run is identical, 1 with a readable diff otherwise.
