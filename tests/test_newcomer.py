@@ -18,7 +18,7 @@ from pathlib import Path
 
 import pytest
 
-from fsmc_lab.experiment.validation import UsageError, check_run, group_options, is_hidden_option
+from fsmc_lab.experiment.validation import MAX_JOBS, UsageError, check_run, group_options, is_hidden_option
 from fsmc_lab.store import catalog
 
 BIN = Path(sys.executable).parent
@@ -81,7 +81,7 @@ def test_bad_run_input_is_one_line_naming_key_value_and_allowed(overrides, named
     """In process: the check the CLI runs before anything is written."""
     multirun = overrides[0] == "-m"
     with pytest.raises(UsageError) as err:
-        check_run([o for o in overrides if o != "-m"], multirun, progress=False)
+        check_run([o for o in overrides if o != "-m"], multirun, progress=False, max_jobs=MAX_JOBS)
     message = str(err.value)
     assert "\n" not in message
     for text in named:

@@ -428,11 +428,12 @@ def check_sweep_size(n_jobs: int, lines: list[str], parser: _Parser, max_jobs: i
 
 
 def check_run(overrides: list[str], multirun: bool, *, progress: bool = True,
-              max_jobs: int | None = MAX_JOBS) -> tuple[list[str], int]:
+              max_jobs: int | None = None) -> tuple[list[str], int]:
     """Compose and validate every job of ``fsmc-lab run [-m] OVERRIDES``.
 
     Returns the overrides to hand to Hydra (per-axis scalars broadcast) and the number of jobs (0 when the
-    sweeper chooses them as it runs). Raises :class:`UsageError` with one line on bad input.
+    sweeper chooses them as it runs). Raises :class:`UsageError` with one line on bad input, on a sweep of no
+    job, and on one of more than ``max_jobs`` (``fsmc-lab run`` passes :data:`MAX_JOBS` unless ``--yes``).
     """
     from hydra import compose, initialize_config_dir
     from hydra.errors import HydraException
