@@ -419,3 +419,13 @@ def test_ctrl_c_in_a_sweep_names_resume_and_marks_the_started_jobs(tmp_path):
                                                    f"`fsmc-lab resume {sweep}`")
     listed = json.loads(fsmc_lab("runs", str(sweep), "--format", "json", cwd=tmp_path).stdout)
     assert listed and {row["status"] for row in listed} == {"interrupted"}
+
+
+def test_runs_json_is_si_with_each_metrics_unit(tmp_path):
+    run_dir = tmp_path / "r"
+    run_dir.mkdir()
+    (run_dir / "metrics.json").write_text(json.dumps({"status": "ok", "tangential_error_rms": 3.3e-5,
+                                                      "force_sse": 61.3, "force_sse_samples": 3001}))
+    (row,) = json.loads(catalog.as_json(catalog.load_catalog([run_dir])))
+    assert row["metrics"]["tangential_error_rms"] == 3.3e-5  # SI, as stored: not the table's mm
+    assert row["units"] == {"tangential_error_rms": "m", "force_sse": "N²"}  # a count has no unit

@@ -570,10 +570,13 @@ def json_safe(value):
 
 
 def as_json(runs: Sequence[Run]) -> str:
-    """A JSON array, one run object a line (json's C encoder: 2000 runs in a few tens of ms)."""
+    """A JSON array, one run object a line (json's C encoder: 2000 runs in a few tens of ms); metrics in SI,
+    each one's unit under ``units``."""
     if not runs:
         return "[]"
-    lines = (json.dumps(json_safe(run.as_dict()), allow_nan=False, default=str) for run in runs)
+    lines = (json.dumps(json_safe({**run.as_dict(), "units": {k: METRIC_UNITS[k] for k in run.metrics
+                                                              if k in METRIC_UNITS}}),
+                        allow_nan=False, default=str) for run in runs)
     return "[\n" + ",\n".join(lines) + "\n]"
 
 
