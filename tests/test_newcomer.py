@@ -429,3 +429,15 @@ def test_runs_json_is_si_with_each_metrics_unit(tmp_path):
     (row,) = json.loads(catalog.as_json(catalog.load_catalog([run_dir])))
     assert row["metrics"]["tangential_error_rms"] == 3.3e-5  # SI, as stored: not the table's mm
     assert row["units"] == {"tangential_error_rms": "m", "force_sse": "N²"}  # a count has no unit
+
+
+def test_claim_rows_show_a_metric_in_its_tables_unit():
+    """A claim on the path error reads in mm, as the report's tables do; the check itself compares in SI."""
+    import pandas as pd
+
+    from fsmc_lab.report.checks import evaluate_check
+
+    df = pd.DataFrame({"status": ["ok", "ok"], "controller": ["fsmhic"] * 2, "path_error_rms": [4.0e-4, 5.041e-4]})
+    result = evaluate_check(df, {"metric": "path_error_rms", "where": {"controller": "fsmhic"}, "stat": "max",
+                                 "op": "<", "value": 0.001})
+    assert result["text"] == "0.5041 mm (max)" and result["target"] == "< 1 mm" and result["holds"] is True

@@ -33,7 +33,7 @@ import numpy as np
 import pandas as pd
 import yaml
 
-from fsmc_lab.report.common import DASH, format_number, md_table
+from fsmc_lab.report.common import DASH, format_number, md_table, metric_display
 from fsmc_lab.report.registry import BY_CONSTRUCTION, DEVIATION, NOT_REPRODUCED, NOT_STUDIED, REPRODUCED, VERDICTS
 
 OPS = {"<": operator.lt, "<=": operator.le, ">": operator.gt, ">=": operator.ge}
@@ -172,11 +172,18 @@ def evaluate_check(df: pd.DataFrame, check: Mapping) -> dict:
             value = metric_value(df, check["metric"], check.get("where"), stat)
             if not math.isfinite(value):
                 missing = f"no ok run with {_describe(check['metric'], check.get('where'))}"
-        text = format_number(value) if math.isfinite(value) else DASH
+        # A metric's value and target in the unit the report's tables show it in (mm, not m); a ratio has none.
+        unit, factor = ("", 1.0) if "ratio" in check else metric_display(_METRIC.fullmatch(check["metric"]).group(1))
+        shown = (lambda x: f"{format_number(x * factor)} {unit}") if unit else format_number  # noqa: E731
+        text = shown(value) if math.isfinite(value) else DASH
         if stat != "median" and "ordering" not in check:
             text = f"{text} ({stat})"
         op, target_value = check["op"], check["value"]
-        target = f"{target_value[0]} ± {target_value[1]}" if op == "within" else f"{op} {target_value}"
+        if not unit:
+            target = f"{target_value[0]} ± {target_value[1]}" if op == "within" else f"{op} {target_value}"
+        else:
+            target = f"{shown(target_value[0])} ± {shown(target_value[1])}" if op == "within" \
+                else f"{op} {shown(target_value)}"
     if not math.isfinite(value):
         return {"value": value, "text": text, "target": target, "holds": None, "missing": missing or "no value"}
     if op == "within":
