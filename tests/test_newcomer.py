@@ -441,3 +441,17 @@ def test_claim_rows_show_a_metric_in_its_tables_unit():
     result = evaluate_check(df, {"metric": "path_error_rms", "where": {"controller": "fsmhic"}, "stat": "max",
                                  "op": "<", "value": 0.001})
     assert result["text"] == "0.5041 mm (max)" and result["target"] == "< 1 mm" and result["holds"] is True
+
+
+@pytest.mark.slow
+def test_report_on_a_full_disk_is_one_line_and_exit_1(sweep, tiny_disk, tmp_path):
+    filler = tiny_disk / "filler"
+    with open(filler, "wb") as handle:  # fill the 2 MB
+        try:
+            handle.write(b"\0" * (4 << 20))
+        except OSError:
+            pass
+    done = fsmc_lab("report", str(sweep), "-o", str(tiny_disk / "report.md"), cwd=tmp_path)
+    errors = [line for line in done.stderr.splitlines() if line.startswith("error:")]
+    assert done.returncode == 1 and len(errors) == 1, done.stderr
+    assert "ENOSPC" in errors[0] and "Traceback" not in done.stderr

@@ -83,12 +83,10 @@ def fail(message: str, code: int = 2) -> None:
 
 
 def write_failure(err: OSError, path: Path | str) -> str:
-    """``cannot write PATH: [Errno 28] No space left on device`` for a failed write (exit 1)."""
-    import errno as errno_names
+    """``cannot write PATH: [Errno 28 ENOSPC] No space left on device`` for a failed write (exit 1)."""
+    from fsmc_lab.experiment.job import write_failure as describe
 
-    where = err.filename or path
-    code = f"[Errno {err.errno} {errno_names.errorcode.get(err.errno, '?')}] " if err.errno else ""
-    return f"cannot write {where}: {code}{err.strerror or err}"
+    return describe(err, Path(path))
 
 
 # --------------------------------------------------------------------------- validation
@@ -307,6 +305,10 @@ def report(paths: list[Path] = typer.Argument(..., metavar="PATHS...", help="Run
     except (FileNotFoundError, ValueError) as err:
         fail(str(err).splitlines()[0])
     except OSError as err:
+        from fsmc_lab.experiment.job import WRITE_ERRNOS
+
+        if err.errno in WRITE_ERRNOS:  # no room or no rights: a write failure (exit 1), not a bad --out
+            fail(write_failure(err, target), 1)
         fail(f"cannot write the report {target}: {err.strerror or err}"
              + (f" ({err.filename})" if err.filename and str(err.filename) != str(target) else ""))
     typer.echo(f"report: {written}")
