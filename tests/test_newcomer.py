@@ -148,6 +148,7 @@ def test_version_runs_h_usage_lines_and_mlflow_extra(tmp_path):
     from importlib.metadata import version
 
     assert fsmc_lab("--version", cwd=tmp_path).stdout.strip() == f"fsmc-lab {version('fsmc-lab')}"
+    assert fsmc_lab("run", "--version", cwd=tmp_path).stdout.startswith(f"fsmc-lab {version('fsmc-lab')} (Hydra ")
     runs = fsmc_lab("runs", "-h", cwd=tmp_path)
     assert runs.returncode == 0 and "Usage: fsmc-lab runs [OPTIONS] [PATHS]..." in runs.stdout
     report = fsmc_lab("report", "--help", cwd=tmp_path).stdout

@@ -59,14 +59,18 @@ def _usage_metavar(make_metavar):
 typer.core.TyperArgument.make_metavar = _usage_metavar(typer.core.TyperArgument.make_metavar)
 
 
+def _package_version() -> str:
+    from importlib.metadata import PackageNotFoundError, version
+
+    try:
+        return f"fsmc-lab {version('fsmc-lab')}"
+    except PackageNotFoundError:
+        return "fsmc-lab (not installed: no version)"
+
+
 def _version(value: bool) -> None:
     if value:
-        from importlib.metadata import PackageNotFoundError, version
-
-        try:
-            typer.echo(f"fsmc-lab {version('fsmc-lab')}")
-        except PackageNotFoundError:
-            typer.echo("fsmc-lab (not installed: no version)")
+        typer.echo(_package_version())
         raise typer.Exit(0)
 
 
@@ -155,6 +159,11 @@ def run(ctx: typer.Context,
     from fsmc_lab.experiment.validation import UsageError
 
     overrides, flags = split_arguments(list(ctx.args))
+    if "--version" in flags:  # Hydra's would name Hydra's version only
+        import hydra
+
+        typer.echo(f"{_package_version()} (Hydra {hydra.__version__})")
+        raise typer.Exit(0)
     try:
         code, message = run_experiment(overrides, flags, multirun=multirun, move_existing=move_existing,
                                        shell_completion=bool(SHELL_COMPLETION_FLAGS & set(flags)), yes=yes)
