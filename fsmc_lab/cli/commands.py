@@ -8,6 +8,7 @@ run or sweep is composed and validated: bad input is a one-line error with exit 
 
 from __future__ import annotations
 
+import contextlib
 import json
 import os
 import re
@@ -33,18 +34,63 @@ from fsmc_lab.locations import CONF_DIR, EXPERIMENTS_DIR  # noqa: E402
 GROUPS = ("robot", "task", "controller", "uncertainty", "sim", "experiment")
 #: Hydra flags that take a value (not overrides).
 HYDRA_VALUE_FLAGS = {"--cfg", "-c", "--package", "-p", "--config-path", "-cp", "--config-name", "-cn",
-                     "--config-dir", "-cd", "--experimental-rerun", "--info", "-i"}
+                     "--config-dir", "-cd", "--experimental-rerun"}
+#: Hydra flags whose value is optional, and the values they take.
+HYDRA_OPTIONAL_VALUE_FLAGS = {"--info": {"all", "config", "defaults", "defaults-tree", "plugins", "searchpath"},
+                              "-i": {"all", "config", "defaults", "defaults-tree", "plugins", "searchpath"}}
 #: Hydra's shell-completion flag: `run --shell-completion install=bash` prints the completion script.
 SHELL_COMPLETION_FLAGS = {"--shell-completion", "-sc"}
 
 app = typer.Typer(add_completion=True, no_args_is_help=True, pretty_exceptions_enable=False,
+                  context_settings={"help_option_names": ["-h", "--help"]}, rich_markup_mode="rich",
                   help="fsmc-lab: force/position control of robot manipulators with fuzzy sliding mode "
                        "and adaptive fuzzy control — runs, sweeps, recordings and reports.")
+
+
+def _usage_metavar(make_metavar):
+    """Typer writes a required argument as ``{NAME}`` in usage lines; the convention (click's) is a bare ``NAME``."""
+    def wrapped(self, ctx, *, usage: bool = False) -> str:
+        if usage and self.required and self.metavar is not None:
+            return self.metavar
+        return make_metavar(self, ctx, usage=usage)
+    return wrapped
+
+
+typer.core.TyperArgument.make_metavar = _usage_metavar(typer.core.TyperArgument.make_metavar)
+
+
+def _package_version() -> str:
+    from importlib.metadata import PackageNotFoundError, version
+
+    try:
+        return f"fsmc-lab {version('fsmc-lab')}"
+    except PackageNotFoundError:
+        return "fsmc-lab (not installed: no version)"
+
+
+def _version(value: bool) -> None:
+    if value:
+        typer.echo(_package_version())
+        raise typer.Exit(0)
+
+
+@app.callback()
+def _main(version: bool = typer.Option(False, "--version", "-V", callback=_version, is_eager=True,
+                                       help="Print the package version and exit.")) -> None:
+    """fsmc-lab: force/position control of robot manipulators with fuzzy sliding mode and adaptive fuzzy control
+    — runs, sweeps, recordings and reports."""
 
 def fail(message: str, code: int = 2) -> None:
     """One-line error on stderr, no traceback."""
     typer.echo(f"error: {message}", err=True)
     raise typer.Exit(code)
+
+
+def write_failure(err: OSError, path: Path | str) -> str:
+    """``cannot write PATH: [Errno 28 ENOSPC] No space left on device`` for a failed write (exit 1)."""
+    from fsmc_lab.experiment.job import write_failure as describe
+
+    return describe(err, Path(path))
 
 
 # --------------------------------------------------------------------------- validation
@@ -59,37 +105,78 @@ def split_arguments(args: list[str]) -> tuple[list[str], list[str]]:
                 value = next(it, None)
                 if value is not None:
                     flags.append(value)
+        elif flags and flags[-1] in HYDRA_OPTIONAL_VALUE_FLAGS and arg in HYDRA_OPTIONAL_VALUE_FLAGS[flags[-1]]:
+            flags.append(arg)
         else:
             overrides.append(arg)
     return overrides, flags
 
 
+def _choices_text() -> str:
+    """The config groups and their options, as ``run --help`` lists them (internal options hidden)."""
+    from fsmc_lab.experiment.validation import group_options
+
+    lines = []
+    for group in GROUPS:
+        options = ([p.stem for p in sorted(EXPERIMENTS_DIR.glob("*.yaml"))] if group == "experiment"
+                   else group_options(group))
+        prefix = "+" if group == "experiment" else ""
+        lines.append(f"{prefix}{group}: {', '.join(options)}")
+    return "\n\n    ".join(lines)
+
+
 # --------------------------------------------------------------------------- commands
-@app.command(context_settings={"allow_extra_args": True, "ignore_unknown_options": True})
+RUN_EPILOG = "\n\n".join([
+    "[bold]Hydra's flags[/bold] (passed on to Hydra):",
+    "--cfg job|hydra|all: print the config, run nothing (--package/-p PKG: one package of it)",
+    "--info/-i \\[all|config|defaults|defaults-tree|plugins|searchpath]: Hydra's information",
+    "--hydra-help: Hydra's own help; --config-dir/-cd DIR, --config-name/-cn NAME: another config",
+    '--shell-completion/-sc install=bash: the bash completion script (eval "$(fsmc-lab -sc install=bash)")'])
+
+
+@app.command(context_settings={"allow_extra_args": True, "ignore_unknown_options": True},
+             options_metavar="[OPTIONS] [OVERRIDES]...", epilog=RUN_EPILOG)
 def run(ctx: typer.Context,
         multirun: bool = typer.Option(False, "--multirun", "-m", help="Sweep: run every combination "
                                       "of comma-separated override values through Hydra's launcher."),
         move_existing: bool = typer.Option(False, "--move-existing", help="If the run (sweep) directory "
                                            "already holds a run or sweep, move it aside to DIR.old-<time> "
-                                           "first (default: refuse, exit 2).")) -> None:
-    """Run one experiment (or a sweep with -m). OVERRIDES are Hydra overrides, e.g. controller=fsmc2.
+                                           "first (default: refuse, exit 2)."),
+        yes: bool = typer.Option(False, "--yes", "-y", help="Run a sweep of more than 5000 jobs (refused "
+                                 "without it).")) -> None:
+    """Run one experiment (or a sweep with -m). OVERRIDES are Hydra overrides: GROUP=OPTION (controller=fsmc2),
+    KEY=VALUE (sim.duration=1, controller.lam=[40,40,40]), +experiment=NAME; with -m, comma-separated values
+    or range(START,STOP) sweep.
 
     Examples: `fsmc-lab run controller=fsmc2`; `fsmc-lab run -m controller=smc,fsmc1,fsmc2
     hydra/launcher=joblib`; `fsmc-lab run -m +experiment=marques1999`; `fsmc-lab run --cfg job`.
+
+    [bold]Config groups[/bold] (`fsmc-lab list` describes each option):
+
+    {choices}
     """
     from fsmc_lab.experiment.launch import run_experiment
     from fsmc_lab.experiment.validation import UsageError
 
     overrides, flags = split_arguments(list(ctx.args))
+    if "--version" in flags:  # Hydra's would name Hydra's version only
+        import hydra
+
+        typer.echo(f"{_package_version()} (Hydra {hydra.__version__})")
+        raise typer.Exit(0)
     try:
         code, message = run_experiment(overrides, flags, multirun=multirun, move_existing=move_existing,
-                                       shell_completion=bool(SHELL_COMPLETION_FLAGS & set(flags)))
+                                       shell_completion=bool(SHELL_COMPLETION_FLAGS & set(flags)), yes=yes)
     except UsageError as err:
         fail(str(err))
-    if message:
+    if code == 130 and message:  # Ctrl-C
+        typer.echo(message, err=True)
+    elif message:
         fail(message, code)
     raise typer.Exit(code)
 
+
+run.__doc__ = run.__doc__.format(choices=_choices_text())  # typer reads it when the command is built
 
 #: Options of a group that are not choices of their own (``robot=task_default`` is the task's robot).
 ALIAS_OPTIONS = {"robot": {"task_default"}}
@@ -110,8 +197,34 @@ def _describe(path: Path) -> str:
             continue
         words += body.split()
     text = " ".join(words)
-    # A sentence ends at ". " before a capital letter or an opening parenthesis ("Fig. 3" does not end one).
-    return re.split(r"(?<=[.!?])\s+(?=[A-Z(])", text, maxsplit=1)[0]
+    # A sentence ends at ". " before a capital letter or an opening parenthesis ("Fig. 3" does not end one,
+    # nor "et al. (", "e.g. (", "vs. (").
+    for match in re.finditer(r"(?<=[.!?])\s+(?=[A-Z(])", text):
+        if not re.search(r"(\bal|\be\.g|\bi\.e|\bvs|\bcf|\bFig|\bEq|\beq|\bSec)\.$", text[:match.start()]):
+            return text[:match.start()]
+    return text
+
+
+@contextlib.contextmanager
+def step_progress(what: str):
+    """A rich progress bar on stderr for a command of a few long steps: yields ``update(n, total, label)``.
+    On a pipe or a file (no terminal) one line per step instead."""
+    if not sys.stderr.isatty():
+        def line(n: int, total: int, label: str) -> None:
+            if n < total:
+                typer.echo(f"{what} {n + 1}/{total}: {label}", err=True)
+        yield line
+        return
+    from rich.console import Console
+    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
+
+    with Progress(TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn(),
+                  console=Console(stderr=True), transient=True) as bar:
+        task = bar.add_task(what, total=None)
+
+        def update(n: int, total: int, label: str) -> None:
+            bar.update(task, completed=n, total=total, description=f"{what}: {label}")
+        yield update
 
 
 @app.command()
@@ -132,7 +245,8 @@ def warmup() -> None:
     from fsmc_lab.experiment.warmup import write_bytecode
 
     written = write_bytecode()
-    compiled = run_all()
+    with step_progress("compiling kernels") as on_case:
+        compiled = run_all(on_case)
     typer.echo(f"kernels ready in {time.perf_counter() - start:.1f} s ({'; '.join(compiled)}); "
                f"cache: {kernels.cache_dir()}; bytecode {'written' if written else 'present or not writable'}")
 
@@ -150,7 +264,7 @@ def list_options() -> None:
 
 
 @app.command()
-def report(paths: list[Path] = typer.Argument(..., help="Run or sweep directories."),
+def report(paths: list[Path] = typer.Argument(..., metavar="PATHS...", help="Run or sweep directories."),
            out: Path | None = typer.Option(None, "--out", "-o", help="Markdown file to write, overwritten "
                                            "if it exists; its plots go to <name>_plots/ beside it (default: "
                                            "report.md in the first directory). A directory is refused."),
@@ -162,7 +276,8 @@ def report(paths: list[Path] = typer.Argument(..., help="Run or sweep directorie
     from fsmc_lab.report import find_run_dirs, write_report
     from fsmc_lab.store.runs import DamagedRunError, check_run_files
 
-    for run_dir in _find_runs(paths, find_run_dirs):
+    run_dirs = _find_runs(paths, find_run_dirs)
+    for run_dir in run_dirs:
         try:
             check_run_files(run_dir)
         except DamagedRunError as err:
@@ -173,22 +288,43 @@ def report(paths: list[Path] = typer.Argument(..., help="Run or sweep directorie
             notes_text = notes.read_text(encoding="utf-8")
         except (OSError, UnicodeDecodeError) as err:
             fail(f"--notes {notes}: cannot be read as text ({getattr(err, 'strerror', None) or err})")
+    if experiment is not None:
+        from fsmc_lab.report.registry import REGISTRY_DIR, load_registry
+
+        try:
+            papers = load_registry(REGISTRY_DIR)
+        except (FileNotFoundError, ValueError):
+            papers = {}
+        known = [*papers, *(p.stem for p in sorted(EXPERIMENTS_DIR.glob("*.yaml")) if p.stem not in papers)]
+        if experiment not in known:
+            from fsmc_lab.store.catalog import closest
+
+            fail(f"--experiment {experiment}: unknown; allowed: a paper ({', '.join(papers) or 'none registered'}) "
+                 f"or an experiment of `fsmc-lab list`{closest(experiment, known)}")
     target = out or (paths[0] / "report.md")
     if target.is_dir():
         fail(f"--out {target}: is a directory; give the Markdown file to write, e.g. {target / 'report.md'} "
              "(an existing file is overwritten)")
     try:
-        written = write_report(paths, target, title=title, experiment=experiment, notes=notes_text)
+        with step_progress("report") as step:
+            step(0, 1, f"reading {len(run_dirs)} run{'s' if len(run_dirs) != 1 else ''}, writing tables, plots "
+                       f"and {target}")
+            written = write_report(paths, target, title=title, experiment=experiment, notes=notes_text)
+            step(1, 1, "done")
     except (FileNotFoundError, ValueError) as err:
         fail(str(err).splitlines()[0])
     except OSError as err:
+        from fsmc_lab.experiment.job import WRITE_ERRNOS
+
+        if err.errno in WRITE_ERRNOS:  # no room or no rights: a write failure (exit 1), not a bad --out
+            fail(write_failure(err, target), 1)
         fail(f"cannot write the report {target}: {err.strerror or err}"
              + (f" ({err.filename})" if err.filename and str(err.filename) != str(target) else ""))
     typer.echo(f"report: {written}")
 
 
 @app.command()
-def view(paths: list[Path] = typer.Argument(..., help="Run or sweep directories, or .rrd files."),
+def view(paths: list[Path] = typer.Argument(..., metavar="PATHS...", help="Run or sweep directories, or .rrd files."),
          web: bool = typer.Option(None, "--web/--native", help="Force the web or the native viewer."),
          web_port: int | None = typer.Option(None, "--web-port", help="HTTP port of the web viewer page on "
                                              "127.0.0.1 (default 9090, or a free port if taken)."),
@@ -199,12 +335,15 @@ def view(paths: list[Path] = typer.Argument(..., help="Run or sweep directories,
     With a display, the native viewer; without one (or with --web), the web viewer served on 127.0.0.1,
     its URL printed. Ctrl-C stops it.
     """
-    from fsmc_lab.cli.viewer import PortError, choose_ports
+    from fsmc_lab.cli.viewer import PortError, choose_ports, has_display
     from fsmc_lab.cli.viewer import view as open_viewer
 
     for path in paths:
         if not path.exists():
             fail(f"path {path} does not exist")
+    if web is False and not has_display():
+        fail("--native: no display here (DISPLAY and WAYLAND_DISPLAY are unset), so no window can open; allowed: "
+             "--web (the web viewer, its URL printed), or run where a display is")
     try:
         if web is not False:
             choose_ports(web_port, grpc_port)  # bad ports are refused before anything starts
@@ -215,7 +354,7 @@ def view(paths: list[Path] = typer.Argument(..., help="Run or sweep directories,
 
 
 @app.command()
-def resume(sweep_dir: Path = typer.Argument(..., help="A sweep directory (holds multirun.yaml)."),
+def resume(sweep_dir: Path = typer.Argument(..., metavar="SWEEP_DIR", help="A sweep directory (holds multirun.yaml)."),
            launcher: str | None = typer.Option(None, help="Hydra launcher (default: the sweep's own).")) -> None:
     """Re-launch only the jobs of a sweep without a complete metrics.json, with the sweep's overrides."""
     import yaml
@@ -229,6 +368,14 @@ def resume(sweep_dir: Path = typer.Argument(..., help="A sweep directory (holds 
         fail(f"path {sweep_dir} does not exist")
     if not sweep_dir.is_dir():
         fail(f"{sweep_dir}: not a directory (give a sweep directory, the one holding multirun.yaml)")
+    if launcher is not None:
+        from fsmc_lab.experiment.launch import check_launcher_name
+        from fsmc_lab.experiment.validation import UsageError
+
+        try:
+            check_launcher_name(launcher)
+        except UsageError as err:
+            fail(str(err))
     try:
         state = sweep_state(sweep_dir)
     except FileNotFoundError as err:
@@ -303,14 +450,12 @@ def _find_runs(paths: list[Path], find_run_dirs) -> list[Path]:
 
 
 @app.command()
-def reproduce(paths: list[Path] = typer.Argument(..., help="Run directories (or sweeps) to rerun.")) -> None:
+def reproduce(paths: list[Path] = typer.Argument(..., metavar="PATHS...",
+                                                help="Run directories (or sweeps) to rerun.")) -> None:
     """Rerun runs from their saved config and seed; compare metrics.json and the time series bit for bit.
 
     Exit 0 when every run is identical, 1 with a readable diff otherwise.
     """
-    from omegaconf.errors import OmegaConfBaseException
-
-    from fsmc_lab.config.build import ConfigError
     from fsmc_lab.report import find_run_dirs
     from fsmc_lab.store.runs import REPRODUCE_FILES, DamagedRunError, check_run_files, reproduce_run
 
@@ -321,26 +466,39 @@ def reproduce(paths: list[Path] = typer.Argument(..., help="Run directories (or 
         except DamagedRunError as err:
             fail(str(err))
     all_identical = True
-    for run_dir in run_dirs:
-        try:
-            outcome = reproduce_run(run_dir)
-        except (FileNotFoundError, DamagedRunError) as err:
-            fail(str(err).splitlines()[0])
-        except (ConfigError, OmegaConfBaseException, AttributeError, KeyError, TypeError, ValueError) as err:
-            detail = str(err).splitlines()[0] if str(err) else type(err).__name__
-            fail(f"{run_dir / '.hydra' / 'config.yaml'}: cannot rebuild the run from it ({detail})")
-        for note in outcome["provenance_notes"]:
-            typer.echo(f"  warning: {note}")
-        if outcome["identical"]:
-            typer.echo(f"identical: {run_dir}")
-            continue
-        all_identical = False
-        typer.echo(f"DIFFERENT: {run_dir}")
-        for key, stored, now in outcome["metric_diffs"]:
-            typer.echo(f"  metric {key}: stored {stored!r}, now {now!r}")
-        if outcome["timeseries_diff"]:
-            typer.echo(f"  timeseries: {outcome['timeseries_diff']}")
+    with step_progress("reproducing") as step:
+        for n, run_dir in enumerate(run_dirs):
+            step(n, len(run_dirs), str(run_dir))
+            all_identical = _reproduce_one(run_dir, reproduce_run) and all_identical
+        step(len(run_dirs), len(run_dirs), "done")
     raise typer.Exit(0 if all_identical else 1)
+
+
+def _reproduce_one(run_dir: Path, reproduce_run) -> bool:
+    """Rerun one run and print whether it is identical (True) or how it differs (False)."""
+    from omegaconf.errors import OmegaConfBaseException
+
+    from fsmc_lab.config.build import ConfigError
+    from fsmc_lab.store.runs import DamagedRunError
+
+    try:
+        outcome = reproduce_run(run_dir)
+    except (FileNotFoundError, DamagedRunError) as err:
+        fail(str(err).splitlines()[0])
+    except (ConfigError, OmegaConfBaseException, AttributeError, KeyError, TypeError, ValueError) as err:
+        detail = str(err).splitlines()[0] if str(err) else type(err).__name__
+        fail(f"{run_dir / '.hydra' / 'config.yaml'}: cannot rebuild the run from it ({detail})")
+    for note in outcome["provenance_notes"]:
+        typer.echo(f"  warning: {note}")
+    if outcome["identical"]:
+        typer.echo(f"identical: {run_dir}")
+        return True
+    typer.echo(f"DIFFERENT: {run_dir}")
+    for key, stored, now in outcome["metric_diffs"]:
+        typer.echo(f"  metric {key}: stored {stored!r}, now {now!r}")
+    if outcome["timeseries_diff"]:
+        typer.echo(f"  timeseries: {outcome['timeseries_diff']}")
+    return False
 
 
 @app.command("reproduce-papers")
@@ -411,11 +569,14 @@ def _check_format(command: str, value: str) -> None:
 
 @app.command("runs")
 def runs_command(
-        paths: list[Path] | None = typer.Argument(None, help="Run or sweep directories, or any parent of them "
+        paths: list[Path] | None = typer.Argument(None, metavar="[PATHS]...",
+                                                 help="Run or sweep directories, or any parent of them "
                                                  "(default: outputs/ and multirun/ here)."),
         where: list[str] | None = typer.Option(None, "--where", "-w", help="KEY=VALUE (or !=, <, <=, >, >=) on "
                                                "a config key (controller=fsmc1 is the controller's name), a tag "
-                                               "(tags=baseline, note=...), a metric or status; repeat to AND."),
+                                               "(tags=baseline, note=...), a metric or status; repeat to AND. "
+                                               "Numbers are SI (m, s, N) unless they carry a unit: "
+                                               "tangential_error_rms<0.035mm."),
         sort: str | None = typer.Option(None, "--sort", "-s", help="Metric, config key or field to sort by "
                                         "(ascending; runs without it last)."),
         descending: bool = typer.Option(False, "--desc", help="Sort descending."),
@@ -453,8 +614,8 @@ def runs_command(
 
 
 @app.command("diff")
-def diff_command(run_a: Path = typer.Argument(..., help="A run (or a sweep) directory."),
-                 run_b: Path = typer.Argument(..., help="Another run (or sweep) directory."),
+def diff_command(run_a: Path = typer.Argument(..., metavar="RUN_A", help="A run (or a sweep) directory."),
+                 run_b: Path = typer.Argument(..., metavar="RUN_B", help="Another run (or sweep) directory."),
                  output_format: str = typer.Option("md", "--format", "-f", help="md or json.")) -> None:
     """The config keys that differ between two runs, and every metric with delta = b − a.
 
@@ -477,8 +638,9 @@ def diff_command(run_a: Path = typer.Argument(..., help="A run (or a sweep) dire
 
 
 @app.command("tag")
-def tag_command(path: Path = typer.Argument(..., help="A run directory, or a sweep (tags every run in it)."),
-                tags: list[str] | None = typer.Argument(None, help="key=value, or a bare label; "
+def tag_command(path: Path = typer.Argument(..., metavar="PATH",
+                                            help="A run directory, or a sweep (tags every run in it)."),
+                tags: list[str] | None = typer.Argument(None, metavar="[TAGS]...", help="key=value, or a bare label; "
                                                         "a note is note=\"text\"."),
                 remove: list[str] | None = typer.Option(None, "--remove", "-r", help="Tag key to remove.")) -> None:
     """Tag runs after the fact (stored in tags.json in each run directory; `runs` shows and filters them)."""
@@ -491,14 +653,24 @@ def tag_command(path: Path = typer.Argument(..., help="A run directory, or a swe
         run_dirs = catalog.find_run_dirs([path])
     except (FileNotFoundError, catalog.CatalogError) as err:
         fail(str(err))
+    if not run_dirs:
+        fail(f"{path}: no run directory here or below")
+    try:
+        for run_dir in run_dirs:  # every tags.json read before any is written
+            catalog.read_tags(run_dir, strict=True)
+        if remove:
+            catalog.check_removable(run_dirs, remove)
+    except catalog.CatalogError as err:
+        fail(str(err))
     if not parsed and not remove:
         for run_dir in run_dirs:
             typer.echo(f"{run_dir}: {catalog.describe_tags(catalog.read_run(run_dir).tags) or '(no tags)'}")
         return
-    if not run_dirs:
-        fail(f"{path}: no run directory here or below")
     for run_dir in run_dirs:
-        catalog.set_tags(run_dir, parsed, remove or [])
+        try:
+            catalog.set_tags(run_dir, parsed, remove or [])
+        except OSError as err:
+            fail(write_failure(err, run_dir / catalog.TAGS_FILE), 1)
         typer.echo(f"{run_dir}: {catalog.describe_tags(catalog.read_run(run_dir).tags) or '(no tags)'}")
 
 
@@ -508,14 +680,15 @@ app.add_typer(export_app, name="export")
 
 @export_app.command("mlflow")
 def export_mlflow_command(
-        paths: list[Path] = typer.Argument(..., help="Run or sweep directories, or any parent of them."),
+        paths: list[Path] = typer.Argument(..., metavar="PATHS...",
+                                           help="Run or sweep directories, or any parent of them."),
         tracking_uri: str | None = typer.Option(None, "--tracking-uri", help="MLflow tracking URI (default: "
                                                 "$MLFLOW_TRACKING_URI, else sqlite:///mlflow.db here)."),
         experiment: str | None = typer.Option(None, "--experiment", help="MLflow experiment (default: the runs' "
                                               "+experiment, else fsmc-lab).")) -> None:
     """Log each run's config (params), metrics, tags and files, and each sweep's report plots, to MLflow.
 
-    Needs the optional extra: pip install -e ".[mlflow]". Browse with `mlflow ui --backend-store-uri URI`.
+    Needs the optional extra: pip install -e ".\\[mlflow]". Browse with `mlflow ui --backend-store-uri URI`.
     """
     from fsmc_lab.report.mlflow_export import ExportError, export
     from fsmc_lab.report.mlflow_export import tracking_uri as resolve_uri

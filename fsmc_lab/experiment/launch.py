@@ -9,19 +9,61 @@ import os
 import sys
 from typing import TYPE_CHECKING
 
-from fsmc_lab.experiment.job import hydra_job
+from fsmc_lab.experiment.job import LAST_RUN, hydra_job
 from fsmc_lab.locations import CONF_DIR, EXPERIMENTS_DIR
 
 if TYPE_CHECKING:
     from omegaconf import DictConfig
 
 
-def check_jobs(overrides: list[str], multirun: bool) -> tuple[list[str], int]:
+def check_jobs(overrides: list[str], multirun: bool, *, yes: bool = False) -> tuple[list[str], int]:
     """Compose and validate every job (:func:`fsmc_lab.experiment.validation.check_run`): the overrides for Hydra and
-    the number of jobs. Raises UsageError (one line) on bad input."""
-    from fsmc_lab.experiment.validation import check_run
+    the number of jobs (more than :data:`~fsmc_lab.experiment.validation.MAX_JOBS` only with ``yes``). Raises
+    UsageError (one line) on bad input."""
+    from fsmc_lab.experiment.validation import MAX_JOBS, check_run
 
-    return check_run(overrides, multirun)
+    return check_run(overrides, multirun, max_jobs=None if yes else MAX_JOBS)
+
+
+#: Hydra's flags that do something other than run (Hydra refuses them with -m, after composing every job).
+INFO_FLAGS = {"--cfg", "-c", "--info", "-i", "--hydra-help", "--help", "-h", "--shell-completion", "-sc"}
+
+
+def check_flags(flags: list[str], multirun: bool) -> None:
+    """Refuse, before any job is validated, the flag combinations Hydra refuses only after composing them."""
+    from fsmc_lab.experiment.validation import UsageError
+
+    shown = [f.split("=")[0] for f in flags if f.split("=")[0] in INFO_FLAGS]
+    if multirun and shown:
+        raise UsageError(f"{shown[0]}: cannot be combined with -m (Hydra prints one config, not a sweep's); "
+                         f"allowed: drop -m to see the first job's ({shown[0]} job with the same overrides)")
+
+
+def launcher_options() -> list[str]:
+    """The Hydra launchers installed (``hydra/launcher=NAME``: basic, joblib, submitit_local, …)."""
+    from hydra import initialize_config_dir
+    from hydra.core.global_hydra import GlobalHydra
+
+    from fsmc_lab.config.build import register_schemas
+
+    register_schemas()
+    GlobalHydra.instance().clear()
+    try:
+        with initialize_config_dir(str(CONF_DIR), version_base="1.3"):
+            return sorted(GlobalHydra.instance().config_loader().get_group_options("hydra/launcher"))
+    finally:
+        GlobalHydra.instance().clear()
+
+
+def check_launcher_name(name: str) -> None:
+    """Refuse a launcher that is not installed (Hydra would say so in eleven lines, after writing nothing)."""
+    from fsmc_lab.experiment.validation import UsageError
+    from fsmc_lab.store.catalog import closest
+
+    options = launcher_options()
+    if name not in options:
+        raise UsageError(f"--launcher {name}: unknown launcher; allowed: {', '.join(options)}"
+                         + closest(name, options))
 
 
 def set_directory_policy(*, move_existing: bool, resume_jobs: str | None) -> None:
@@ -187,13 +229,37 @@ def sweeper_override(overrides: list[str]) -> list[str]:
     return ["hydra/sweeper=fsmc_validated"]
 
 
+def interrupted_message(multirun: bool) -> str:
+    """The one line after Ctrl-C: which directory is left incomplete and how to reuse it."""
+    from fsmc_lab.experiment.directories import held_directories
+
+    held = held_directories()
+    if multirun and held:
+        from fsmc_lab.store.runs import METRICS_FILE, RUN_FILE, mark_interrupted
+
+        for job_dir in held[0].iterdir():  # the jobs that had started (the workers may be gone without a word)
+            if (job_dir / RUN_FILE).is_file() and not (job_dir / METRICS_FILE).exists():
+                try:
+                    mark_interrupted(job_dir)
+                except OSError:
+                    pass
+        return (f"interrupted: the sweep {held[0]} is incomplete; `fsmc-lab resume {held[0]}` runs the jobs "
+                "left, or run the sweep again with --move-existing to move it aside")
+    directory = held[0] if held else LAST_RUN.get("run_dir")
+    if directory is None:
+        return "interrupted before the run started; nothing written"
+    return (f"interrupted: the run directory {directory} is incomplete (`fsmc-lab runs` lists it as interrupted); "
+            "to run into it again, pass --move-existing (the partial run is moved aside)")
+
+
 def run_experiment(overrides: list[str], flags: list[str], *, multirun: bool, move_existing: bool,
-                   shell_completion: bool = False) -> tuple[int, str | None]:
+                   shell_completion: bool = False, yes: bool = False) -> tuple[int, str | None]:
     """``fsmc-lab run``: validate every job, then launch the run (composed once, :class:`SingleRun`) or the sweep
     (:func:`launch_sweep`) with ``sys.argv`` set for Hydra. Returns (exit code, the sweep's failure line or None);
     raises UsageError (exit 2, nothing written) on bad input."""
     from fsmc_lab.experiment.job import LAST_RUN
 
+    check_flags(flags, multirun)
     overrides = [*overrides, *sweeper_override(overrides)]
     # One run, no Hydra flag: composed once, validated, and launched with that config (SingleRun).
     single = SingleRun() if not multirun and not flags and not any(
@@ -213,11 +279,12 @@ def run_experiment(overrides: list[str], flags: list[str], *, multirun: bool, mo
                 start_workers(overrides)  # loky's workers import while the jobs are validated
             compose_cache.install()  # the validation and Hydra compose each structure once
             share_job_arguments()
-        overrides, n_jobs = check_jobs(overrides, multirun)
+        overrides, n_jobs = check_jobs(overrides, multirun, yes=yes)
         os.environ["FSMC_LAB_SWEEP_JOBS"] = str(n_jobs)
     os.environ["FSMC_LAB_COMMAND"] = json.dumps(["fsmc-lab", *sys.argv[1:]])
     set_directory_policy(move_existing=move_existing, resume_jobs=None)
-    sys.argv = ["fsmc-lab", *(["--multirun"] if multirun else []), *flags, *overrides]
+    # The overrides before the flags: an optional flag value (``--info [WHAT]``) never takes an override.
+    sys.argv = ["fsmc-lab", *(["--multirun"] if multirun else []), *overrides, *flags]
     LAST_RUN.clear()
     try:
         if single is not None:
@@ -229,6 +296,8 @@ def run_experiment(overrides: list[str], flags: list[str], *, multirun: bool, mo
         from fsmc_lab.experiment.validation import UsageError
 
         raise UsageError(str(err).splitlines()[0]) from None
+    except KeyboardInterrupt:
+        return 130, interrupted_message(multirun)
     finally:
         stop_workers()
         release_directories()

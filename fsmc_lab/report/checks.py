@@ -19,7 +19,8 @@ matches 2.0), lists element by element (written as a list or as its text ``"[-2.
 booleans, the rest as strings; a key the runs lack selects nothing. Only ok runs count.
 
 A note placeholder ``{{ force_sse @ controller=fsmc2, experiment=marques1999 }}`` is the median of the metric
-over the ok runs it selects; ``{{ max chattering_index @ ... }}`` another statistic, ``{{ A / B }}`` a ratio,
+over the ok runs it selects; ``{{ max chattering_index @ ... }}`` another statistic (``count``: how many runs,
+for prose such as "median of N draws"), ``{{ A / B }}`` a ratio,
 ``| sig=3`` the significant figures and ``| scale=1000`` a unit factor.
 """
 
@@ -35,7 +36,7 @@ import numpy as np
 import pandas as pd
 import yaml
 
-from fsmc_lab.report.common import DASH, format_number, md_table
+from fsmc_lab.report.common import DASH, format_number, md_table, metric_display
 from fsmc_lab.report.registry import (
     BY_CONSTRUCTION,
     DEVIATION,
@@ -48,7 +49,7 @@ from fsmc_lab.report.registry import (
 )
 
 OPS = {"<": operator.lt, "<=": operator.le, ">": operator.gt, ">=": operator.ge}
-STATS = {"median": np.median, "min": np.min, "max": np.max, "mean": np.mean}
+STATS = {"median": np.median, "min": np.min, "max": np.max, "mean": np.mean, "count": len}
 #: Verdicts that count as evidence about the controller.
 EVIDENCE = (REPRODUCED, DEVIATION, NOT_REPRODUCED)
 #: A comparison whose both sides clip the actuators longer than this share of the time compares the limits,
@@ -187,11 +188,18 @@ def evaluate_check(df: pd.DataFrame, check: Mapping) -> dict:
             value = metric_value(df, check["metric"], check.get("where"), stat)
             if not math.isfinite(value):
                 missing = f"no ok run with {_describe(check['metric'], check.get('where'))}"
-        text = format_number(value) if math.isfinite(value) else DASH
+        # A metric's value and target in the unit the report's tables show it in (mm, not m); a ratio has none.
+        unit, factor = ("", 1.0) if "ratio" in check else metric_display(_METRIC.fullmatch(check["metric"]).group(1))
+        shown = (lambda x: f"{format_number(x * factor)} {unit}") if unit else format_number  # noqa: E731
+        text = shown(value) if math.isfinite(value) else DASH
         if stat != "median" and "ordering" not in check:
             text = f"{text} ({stat})"
         op, target_value = check["op"], check["value"]
-        target = f"{target_value[0]} ± {target_value[1]}" if op == "within" else f"{op} {target_value}"
+        if not unit:
+            target = f"{target_value[0]} ± {target_value[1]}" if op == "within" else f"{op} {target_value}"
+        else:
+            target = f"{shown(target_value[0])} ± {shown(target_value[1])}" if op == "within" \
+                else f"{op} {shown(target_value)}"
     if not math.isfinite(value):
         return {"value": value, "text": text, "target": target, "holds": None, "missing": missing or "no value"}
     if op == "within":
@@ -333,7 +341,7 @@ def claims_table(results: list[dict]) -> str:
 
 
 _PLACEHOLDER = re.compile(r"\{\{(.*?)\}\}", re.S)
-_TERM = re.compile(r"\s*(?:(median|min|max|mean)\s+)?(\w+(?:\[\d+\])?)\s*(?:@\s*(.*?))?\s*")
+_TERM = re.compile(r"\s*(?:(median|min|max|mean|count)\s+)?(\w+(?:\[\d+\])?)\s*(?:@\s*(.*?))?\s*")
 
 
 def _split_top_level(text: str) -> list[str]:

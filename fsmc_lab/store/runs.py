@@ -10,6 +10,8 @@ gives back the code that ran), then ``timeseries.parquet``, ``recording.rrd`` an
 
 from __future__ import annotations
 
+import contextlib
+import functools
 import hashlib
 import json
 import math
@@ -132,6 +134,35 @@ def blas_kernel() -> dict:
             "architecture": blas.get("openblas configuration"), "num_threads": None}
 
 
+def _source_files(root: Path, suffixes: tuple[str, ...]):
+    for folder, dirs, files in os.walk(root):  # symbolic links not followed (conf/experiment → experiments/)
+        dirs[:] = sorted(d for d in dirs if d != "__pycache__")
+        for name in sorted(files):
+            if name.endswith(suffixes):
+                yield Path(folder) / name
+
+
+@functools.lru_cache(maxsize=1)  # once per process: a sweep's jobs (and its forked workers) share it
+def package_source() -> dict:
+    """fsmc-lab's version and a sha256 of its source (its ``.py`` files, the config tree and the experiments, names
+    and contents): what ran, also from a wheel, where there is no git commit."""
+    from fsmc_lab.locations import CONF_DIR, EXPERIMENTS_DIR
+
+    package_dir = Path(__file__).resolve().parents[1]
+    digest = hashlib.sha256()
+    for root in (package_dir, CONF_DIR, EXPERIMENTS_DIR):
+        if root != package_dir and root.resolve().is_relative_to(package_dir) or not root.is_dir():
+            continue  # inside the package already (a wheel), or absent
+        for path in _source_files(root, (".py", ".yaml")):
+            digest.update(str(path.relative_to(root)).encode())
+            digest.update(path.read_bytes())
+    try:
+        version = metadata.version("fsmc-lab")
+    except metadata.PackageNotFoundError:
+        version = None
+    return {"version": version, "source_sha256": digest.hexdigest()}
+
+
 def provenance(seed: int, overrides: list[str], extra: dict | None = None, *, git: dict | None = None,
                packages: dict[str, str] | None = None) -> dict:
     """Everything needed to say where a result came from.
@@ -143,6 +174,7 @@ def provenance(seed: int, overrides: list[str], extra: dict | None = None, *, gi
     packages = environment_packages() if packages is None else packages
     return {
         "git": git_state() if git is None else git,
+        "fsmc_lab": dict(package_source()),  # a wheel has no commit: its version and source hash say what ran
         "python": sys.version,
         "packages": package_versions(packages),
         "packages_file": PACKAGES_FILE,
@@ -191,6 +223,20 @@ def write_json_atomic(path: Path, data: dict) -> None:
         raise
 
 
+#: Written when a run is interrupted (Ctrl-C): the directory stays incomplete (no metrics.json, so resume reruns
+#: it), and ``fsmc-lab runs`` lists it as ``interrupted``.
+INTERRUPTED_FILE = "interrupted.json"
+
+
+def mark_interrupted(run_dir: Path) -> None:
+    """Record that the run in ``run_dir`` was interrupted, and when."""
+    from datetime import datetime, timezone
+
+    if Path(run_dir).is_dir():
+        write_json_atomic(Path(run_dir) / INTERRUPTED_FILE,
+                          {"interrupted": datetime.now(timezone.utc).isoformat(timespec="seconds")})
+
+
 _TAKE = object()  # "take it here" (a diff of None means a clean checkout)
 
 
@@ -225,6 +271,25 @@ def start_run(run_dir: Path, seed: int, overrides: list[str], extra: dict | None
     return info
 
 
+@contextlib.contextmanager
+def naming_the_file(path: Path):
+    """An OSError without a file name (pyarrow's, rerun's) raised again naming ``path``, its errno kept; the partial
+    file is removed (a directory without metrics.json is incomplete anyway, and the space is freed)."""
+    try:
+        yield
+    except OSError as err:
+        Path(path).unlink(missing_ok=True)
+        if err.filename:
+            raise
+        code = err.errno or _errno_in(str(err))
+        raise OSError(code, os.strerror(code) if code else str(err), str(path)) from err
+
+
+def _errno_in(text: str) -> int | None:
+    found = re.search(r"errno (\d+)", text, re.I)
+    return int(found.group(1)) if found else None
+
+
 def write_results(run_dir: Path, result, *, recording=None) -> dict:
     """Time series, recording (``recording(path)`` callback, optional), then metrics.json last.
 
@@ -233,12 +298,14 @@ def write_results(run_dir: Path, result, *, recording=None) -> dict:
     """
     run_dir = Path(run_dir)
     columns = getattr(result, "timeseries_columns", None)
-    if columns is not None:
-        write_timeseries(run_dir / TIMESERIES_FILE, columns)
-    else:
-        result.timeseries.to_parquet(run_dir / TIMESERIES_FILE, index=False)
+    with naming_the_file(run_dir / TIMESERIES_FILE):
+        if columns is not None:
+            write_timeseries(run_dir / TIMESERIES_FILE, columns)
+        else:
+            result.timeseries.to_parquet(run_dir / TIMESERIES_FILE, index=False)
     if recording is not None:
-        recording(run_dir / RECORDING_FILE)
+        with naming_the_file(run_dir / RECORDING_FILE):
+            recording(run_dir / RECORDING_FILE)
     backends = {key: result.info[key] for key in ("law_backend", "reference_backend") if key in result.info}
     if backends and (run_dir / RUN_FILE).is_file():  # which code ran the law and the reference, known now
         started = json.loads((run_dir / RUN_FILE).read_text(encoding="utf-8"))

@@ -250,9 +250,9 @@ rows:
     - 143.8
     - 14.38
   no_control: an absolute level of the published set-up, no term to switch off
-  mechanism: 'the level ({{ force_sse @ controller=smc, experiment=marques1999 | sig=4 }} N², median of 5 draws) is set by
+  mechanism: 'the level ({{ force_sse @ controller=smc, experiment=marques1999 | sig=4 }} N², median of {{ count force_sse @ controller=smc, experiment=marques1999 }} draws) is set by
     the plant''s joint Coulomb friction through the width ω_ε of its smooth sign: at ω_ε = 0.001 rad/s it is {{ force_sse
-    @ experiment=marques1999_narrow_friction, controller=smc | sig=4 }} N² (median of the same 5 draws; rows below); the path (M99 Fig. 3 is
+    @ experiment=marques1999_narrow_friction, controller=smc | sig=4 }} N² (median of the same {{ count force_sse @ experiment=marques1999_narrow_friction, controller=smc }} draws; rows below); the path (M99 Fig. 3 is
     unreadable) and the perturbation pattern are reconstructions too; the ratios above do not depend on it'
 - claim: absolute force SSE of FSMC1 within 10 % of 116.5 N²
   short: FSMC1 SSE level 116.5 N²
