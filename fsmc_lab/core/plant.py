@@ -52,6 +52,7 @@ def pack_surface(contact) -> np.ndarray:
     return packed
 import pinocchio as pin
 
+from fsmc_lab.kernels import dynamics as kd
 from fsmc_lab.kernels.plant import (
     DEPTH,
     DISTURBANCE,
@@ -70,6 +71,51 @@ from fsmc_lab.kernels.plant import (
     rk4_stage,
     stage_contact,
 )
+
+
+#: Pinocchio's revolute joints and their axes (a revolute joint with any other axis: RevoluteUnaligned).
+_REVOLUTE_AXES = {"JointModelRX": (1.0, 0.0, 0.0), "JointModelRY": (0.0, 1.0, 0.0), "JointModelRZ": (0.0, 0.0, 1.0)}
+
+
+def pack_model(model, frame: int) -> np.ndarray:
+    """A Pinocchio model of a serial chain of revolute joints and its tool frame ``frame`` as the array the
+    dynamics kernels read (:mod:`fsmc_lab.kernels.dynamics`): per joint its placement, axis, spatial inertia
+    and armature, read from the model; a last row with the frame's placement and joint and the gravity.
+
+    Raises ValueError for a model these kernels do not cover (a joint that is not a 1-DOF revolute one, a
+    branch, a frame on the universe)."""
+    n = model.nv
+    if model.nq != n or model.njoints != n + 1:
+        raise ValueError(f"the dynamics kernels need one 1-DOF joint per velocity, got nq={model.nq}, nv={n}")
+    packed = np.zeros((n + 1, kd.MODEL_WIDTH))
+    for i in range(1, n + 1):
+        joint = model.joints[i]
+        name = joint.shortname()
+        if name in _REVOLUTE_AXES:
+            axis = np.array(_REVOLUTE_AXES[name])
+        elif name == "JointModelRevoluteUnaligned":
+            axis = np.asarray(joint.extract().axis, dtype=float)
+        else:
+            raise ValueError(f"the dynamics kernels cover revolute joints only, joint {i} is {name}")
+        if model.parents[i] != i - 1:
+            raise ValueError(f"the dynamics kernels cover serial chains only: joint {i}'s parent is "
+                             f"{model.parents[i]}")
+        row = packed[i - 1]
+        placement = model.jointPlacements[i]
+        row[kd.ROT:kd.ROT + 9] = placement.rotation.ravel()
+        row[kd.TRANS:kd.TRANS + 3] = placement.translation
+        row[kd.AXIS:kd.AXIS + 3] = axis
+        row[kd.INERTIA:kd.INERTIA + 36] = model.inertias[i].matrix().ravel()
+        row[kd.ARMATURE] = model.armature[i - 1]
+    tool = model.frames[frame]
+    if tool.parentJoint < 1:
+        raise ValueError("the dynamics kernels need a tool frame on a joint, not on the universe")
+    last = packed[n]
+    last[kd.FRAME_ROT:kd.FRAME_ROT + 9] = tool.placement.rotation.ravel()
+    last[kd.FRAME_TRANS:kd.FRAME_TRANS + 3] = tool.placement.translation
+    last[kd.FRAME_JOINT] = tool.parentJoint - 1
+    last[kd.GRAVITY:kd.GRAVITY + 3] = model.gravity.linear
+    return packed
 
 
 class FastPlant:
