@@ -1,8 +1,10 @@
 """The plant on the kernels (:mod:`fsmc_lab.kernels.plant`): the robot's friction and the contact surface packed into
-the arrays the kernels read, and :class:`FastPlant`, the RK4 step of :class:`fsmc_lab.core.sim.Plant` around
-``pinocchio.aba``."""
+the arrays the kernels read, the Pinocchio model packed for the dynamics kernels (:func:`pack_model`), and
+:class:`FastPlant`, the RK4 step of :class:`fsmc_lab.core.sim.Plant` in one compiled call."""
 
 from __future__ import annotations
+
+import math
 
 import numpy as np
 
@@ -50,26 +52,25 @@ def pack_surface(contact) -> np.ndarray:
     else:
         raise TypeError(f"no contact kernel for surface {type(surface).__name__}")
     return packed
-import pinocchio as pin
-
 from fsmc_lab.kernels import dynamics as kd
 from fsmc_lab.kernels.plant import (
+    AMPLITUDE,
     DEPTH,
-    DISTURBANCE,
+    DISTURBANCE_SHAPE,
     F_N,
     FORCE,
     HAS_DISTURBANCE,
+    OMEGA,
+    PHASES,
+    POSITION,
     Q_STAGE,
     QD,
     QD_STAGE,
     ROWS,
     SCALARS,
-    TOTAL,
     Q,
-    contact_torque_sum,
-    held_torque_sum,
-    rk4_stage,
-    stage_contact,
+    plant_contact,
+    rk4_advance,
 )
 
 
@@ -121,39 +122,43 @@ def pack_model(model, frame: int) -> np.ndarray:
 class FastPlant:
     """:class:`fsmc_lab.core.sim.Plant` on the kernels: the same interface for a control sample
     (:meth:`contact`, ``position``, ``force``, ``normal_force``, ``depth``) and one RK4 step per
-    :meth:`advance`. The state lives in the work array: ``q`` and ``qd`` are views, updated in place.
+    :meth:`advance`, a single compiled call (:func:`fsmc_lab.kernels.plant.rk4_advance`) that also leaves the
+    contact of the new state evaluated. The state lives in the work array: ``q`` and ``qd`` are views,
+    updated in place. The dynamics are :mod:`fsmc_lab.kernels.dynamics` on the robot's Pinocchio model
+    (:func:`pack_model`); Pinocchio itself is not called per step.
     """
 
     def __init__(self, robot, contact, uncertainty) -> None:
         self.robot, self.uncertainty = robot, uncertainty
-        self.model, self.data, self.frame = robot.model, robot.data, robot.tool_frame
         self.n = robot.n
         if self.n < 3:
             raise ValueError("the fast plant needs at least 3 joints")
+        self.model = pack_model(robot.model, robot.tool_frame)
+        self.scratch = np.zeros(kd.scratch_size(self.n))
         self.surface = pack_surface(contact)
         self.friction = pack_friction(robot)
-        self.work = np.zeros((ROWS, self.n))
+        self.work = w = np.zeros((ROWS, self.n))
         self.has_disturbance = uncertainty.disturbance_amplitude != 0.0
-        self.work[SCALARS, HAS_DISTURBANCE] = float(self.has_disturbance)
-        w = self.work
+        w[SCALARS, HAS_DISTURBANCE] = float(self.has_disturbance)
+        if self.has_disturbance:
+            w[DISTURBANCE_SHAPE, AMPLITUDE] = uncertainty.disturbance_amplitude
+            w[DISTURBANCE_SHAPE, OMEGA] = 2 * math.pi * uncertainty.disturbance_frequency
+            w[PHASES] = uncertainty.disturbance_phases[: self.n]
         self.q, self.qd = w[Q], w[QD]
-        self._q_stage, self._qd_stage, self._total = w[Q_STAGE], w[QD_STAGE], w[TOTAL]
-        # A view into data.oMf: Pinocchio writes the tool point there at every computeFrameJacobian.
-        pin.computeFrameJacobian(self.model, self.data, np.zeros(robot.model.nq), self.frame,
-                                 pin.LOCAL_WORLD_ALIGNED)
-        self._position = self.data.oMf[self.frame].translation
-        self._jac = None
+        self._position = w[POSITION, :3]
+        self.jacobian = kd.jacobian_of(self.scratch, self.n)  # 6×n, world-aligned, of the last contact
+        self.contact()
 
     def set_state(self, q: np.ndarray, qd: np.ndarray) -> None:
         self.work[Q], self.work[QD] = q, qd
         self.work[Q_STAGE], self.work[QD_STAGE] = q, qd
+        self.contact()
 
     def contact(self, q=None, qd=None) -> None:
         """Tool point, Jacobian and contact force at the current state (``q``/``qd`` are the plant's own views;
-        the arguments are accepted for :class:`~fsmc_lab.core.sim.Plant`'s interface)."""
-        self._jac = pin.computeFrameJacobian(self.model, self.data, self._q_stage, self.frame,
-                                             pin.LOCAL_WORLD_ALIGNED)
-        stage_contact(self.work, self._jac, self._position, self.surface)
+        the arguments are accepted for :class:`~fsmc_lab.core.sim.Plant`'s interface). :meth:`set_state` and
+        :meth:`advance` leave it evaluated already."""
+        plant_contact(self.work, self.scratch, self.model, self.surface)
 
     @property
     def position(self) -> np.ndarray:
@@ -172,26 +177,9 @@ class FastPlant:
         """F_env (None out of contact, as :meth:`fsmc_lab.core.contact.ContactModel.force`)."""
         return self.work[FORCE, :3].copy() if self.work[SCALARS, F_N] > 0.0 else None
 
-    def _disturbance(self, t: float) -> None:
-        self.work[DISTURBANCE] = self.uncertainty.torque_disturbance(t, self.n)
-
     def advance(self, t: float, tau: np.ndarray, dt: float) -> tuple[np.ndarray, np.ndarray, float]:
-        """One RK4 step under the held torque ``tau`` from the state of the last :meth:`contact` call.
+        """One RK4 step under the held torque ``tau`` from the current state (its contact evaluated).
 
         Returns (q, q̇, max |q̇|) — the state views and the speed (NaN when not finite)."""
-        model, data, frame, work, world = self.model, self.data, self.frame, self.work, pin.LOCAL_WORLD_ALIGNED
-        q_stage, qd_stage, total = self._q_stage, self._qd_stage, self._total
-        position, surface, friction = self._position, self.surface, self.friction
-        half = 0.5 * dt
-        if self.has_disturbance:
-            self._disturbance(t)
-        held_torque_sum(work, self._jac, tau, friction)
-        rk4_stage(work, pin.aba(model, data, q_stage, qd_stage, total), 0, dt)
-        speed = 0.0
-        for stage, t_stage in ((1, t + half), (2, t + half), (3, t + dt)):
-            jac = pin.computeFrameJacobian(model, data, q_stage, frame, world)
-            if self.has_disturbance:
-                self._disturbance(t_stage)
-            contact_torque_sum(work, jac, position, surface, friction)
-            speed = rk4_stage(work, pin.aba(model, data, q_stage, qd_stage, total), stage, dt)
+        speed = rk4_advance(self.work, self.scratch, self.model, self.surface, self.friction, tau, t, dt)
         return self.q, self.qd, speed

@@ -496,7 +496,8 @@ def simulate(robot, task, controller, uncertainty, sim: SimConfig | None = None,
         t = k * dt
         if k % progress_stride == 0 and progress is not None:
             progress(t, duration)
-        plant.contact(q, qd)
+        if not fast:  # the fast plant's advance (and set_state) leaves this state's contact evaluated
+            plant.contact(q, qd)
         if k % ratio == 0:
             tau, f_n, depth = sample(t, q, qd)
             if not (np.isfinite(tau).all() and math.isfinite(f_n)):

@@ -2,8 +2,9 @@
 
 The compiled twin of :class:`fsmc_lab.core.sim.Plant` and :func:`fsmc_lab.core.sim.rk4_step` (the reference): the
 plant M(q)q̈ + C q̇ + g = τ + τ_f(q̇) + J_pᵀF_env + τ_dist (``docs/architecture.md``) integrated by classical
-RK4 with the contact at every stage. Pinocchio stays the dynamics: :class:`FastPlant` calls
-``computeFrameJacobian`` and ``aba`` on preallocated rows of one work array, and the kernels do the rest.
+RK4 with the contact at every stage. :func:`rk4_advance` is one whole step in one call: at each of the four
+stages the tool's kinematics and Jacobian, the contact force, the joint friction, the torque sum and the
+articulated-body algorithm (:mod:`fsmc_lab.kernels.dynamics`, checked against Pinocchio's), no Python between.
 
 The run's state is one (ROWS, n) array (rows named below), so a kernel call passes few arguments (a numba
 call costs ≈ 700 instructions plus ≈ 900 per array argument). The RK4 arithmetic is the reference's,
@@ -18,6 +19,7 @@ import math
 from numba import njit
 
 from fsmc_lab.kernels.contact import contact_force
+from fsmc_lab.kernels.dynamics import aba, jacobian_view, kinematics
 from fsmc_lab.kernels.friction import joint_friction
 
 # Rows of the work array (width n ≥ 3; the 3-vectors use the first three columns).
@@ -29,7 +31,11 @@ TAU_HELD, TOTAL, FRICTION, DISTURBANCE = 11, 12, 13, 14
 FORCE, NORMAL, TOOL_VELOCITY = 15, 16, 17  # F_env, n1, J_p q̇ (3-vectors)
 SCALARS = 18  # f_n, δ, disturbance on (1.0) / off
 F_N, DEPTH, HAS_DISTURBANCE = 0, 1, 2
-ROWS = 19
+POSITION = 19  # the tool point (3-vector) at the stage state
+DISTURBANCE_SHAPE = 20  # amplitude, ω = 2π f of τ_dist = A sin(ω t + φ)
+AMPLITUDE, OMEGA = 0, 1
+PHASES = 21  # φ per joint
+ROWS = 22
 
 
 @njit(cache=True)
@@ -108,3 +114,46 @@ def rk4_stage(work, a, stage, dt):
         finite = finite and math.isfinite(q_new) and math.isfinite(qd_new)
         speed = max(speed, abs(qd_new))
     return speed if finite else math.nan
+
+
+@njit(cache=True)
+def _disturbance(work, t):
+    """τ_dist = A sin(ω t + φ) into row DISTURBANCE (:meth:`fsmc_lab.core.uncertainty.Uncertainty.torque_disturbance`)."""
+    amplitude, omega = work[DISTURBANCE_SHAPE, AMPLITUDE], work[DISTURBANCE_SHAPE, OMEGA]
+    for j in range(work.shape[1]):
+        work[DISTURBANCE, j] = amplitude * math.sin(omega * t + work[PHASES, j])
+
+
+@njit(cache=True)
+def plant_contact(work, scratch, model, surface):
+    """Tool point, Jacobian and contact force at the stage state (Q_STAGE, QD_STAGE)."""
+    kinematics(model, scratch, work[Q_STAGE], work[POSITION, :3])
+    stage_contact(work, jacobian_view(scratch, work.shape[1]), work[POSITION, :3], surface)
+
+
+@njit(cache=True)
+def rk4_advance(work, scratch, model, surface, friction, tau, t, dt):
+    """One RK4 step under the held torque ``tau`` from the state whose contact :func:`plant_contact` last
+    evaluated; ends with the contact of the new state evaluated (the next step's first stage, the next
+    control sample's force). Returns max |q̇| (NaN when the state is not finite)."""
+    n = work.shape[1]
+    jac = jacobian_view(scratch, n)
+    with_disturbance = work[SCALARS, HAS_DISTURBANCE] != 0.0
+    half = 0.5 * dt
+    speed = 0.0
+    for stage in range(4):
+        if stage == 0:
+            if with_disturbance:
+                _disturbance(work, t)
+            held_torque_sum(work, jac, tau, friction)
+        else:
+            if with_disturbance:
+                _disturbance(work, t + (dt if stage == 3 else half))
+            plant_contact(work, scratch, model, surface)
+            plant_torque(work, jac, friction)
+        accel = work[A1 + stage]
+        aba(model, scratch, work[Q_STAGE], work[QD_STAGE], work[TOTAL], accel)
+        speed = rk4_stage(work, accel, stage, dt)
+    if math.isfinite(speed):
+        plant_contact(work, scratch, model, surface)
+    return speed
