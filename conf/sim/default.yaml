@@ -10,3 +10,4 @@ max_joint_speed: 30.0        # rad/s, divergence threshold
 max_penetration: 0.05        # m, divergence threshold
 sse_sample_period: 0.001     # s, force SSE sampling (M99: 1 ms)
 backend: fast                # fast: compiled kernels (numba, fsmc_lab/kernels) | python: the readable reference
+dynamics: compiled          # fast backend's dynamics: compiled (numba ABA, one call per RK4 step) | pinocchio (pin.aba per stage)

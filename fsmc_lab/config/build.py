@@ -90,6 +90,7 @@ class SimConf:
     max_penetration: float = param(0.05, "m", "> 0")
     sse_sample_period: float = param(0.001, "s", "> 0")
     backend: str = param("fast", choices=("fast", "python"))
+    dynamics: str = param("compiled", choices=("compiled", "pinocchio"))
 
 
 @dataclass

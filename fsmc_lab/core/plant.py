@@ -52,10 +52,13 @@ def pack_surface(contact) -> np.ndarray:
     else:
         raise TypeError(f"no contact kernel for surface {type(surface).__name__}")
     return packed
+import pinocchio as pin
+
 from fsmc_lab.kernels import dynamics as kd
 from fsmc_lab.kernels.plant import (
     AMPLITUDE,
     DEPTH,
+    DISTURBANCE,
     DISTURBANCE_SHAPE,
     F_N,
     FORCE,
@@ -68,10 +71,20 @@ from fsmc_lab.kernels.plant import (
     QD_STAGE,
     ROWS,
     SCALARS,
+    TOTAL,
     Q,
+    contact_torque_sum,
+    held_torque_sum,
     plant_contact,
     rk4_advance,
+    rk4_stage,
+    stage_contact,
 )
+
+#: ``sim.dynamics`` values of the fast plant (:data:`fsmc_lab.core.sim.DYNAMICS`): the dynamics kernels in one
+#: compiled call per step, or Pinocchio's ``computeFrameJacobian`` and ``aba`` called from Python between the
+#: kernels (how runs made before ``sim.dynamics`` existed ran, bit for bit).
+DYNAMICS = ("compiled", "pinocchio")
 
 
 #: Pinocchio's revolute joints and their axes (a revolute joint with any other axis: RevoluteUnaligned).
@@ -128,8 +141,10 @@ class FastPlant:
     (:func:`pack_model`); Pinocchio itself is not called per step.
     """
 
-    def __init__(self, robot, contact, uncertainty) -> None:
-        self.robot, self.uncertainty = robot, uncertainty
+    def __init__(self, robot, contact, uncertainty, dynamics: str = "compiled") -> None:
+        if dynamics not in DYNAMICS:
+            raise ValueError(f"sim.dynamics must be one of {', '.join(DYNAMICS)}, got {dynamics!r}")
+        self.robot, self.uncertainty, self.dynamics = robot, uncertainty, dynamics
         self.n = robot.n
         if self.n < 3:
             raise ValueError("the fast plant needs at least 3 joints")
@@ -147,6 +162,12 @@ class FastPlant:
         self.q, self.qd = w[Q], w[QD]
         self._position = w[POSITION, :3]
         self.jacobian = kd.jacobian_of(self.scratch, self.n)  # 6×n, world-aligned, of the last contact
+        if dynamics == "pinocchio":
+            self._pin = (robot.model, robot.data, robot.tool_frame)
+            # A view into data.oMf: Pinocchio writes the tool point there at every computeFrameJacobian.
+            pin.computeFrameJacobian(robot.model, robot.data, np.zeros(self.n), robot.tool_frame,
+                                     pin.LOCAL_WORLD_ALIGNED)
+            self._position = robot.data.oMf[robot.tool_frame].translation
         self.contact()
 
     def set_state(self, q: np.ndarray, qd: np.ndarray) -> None:
@@ -158,7 +179,12 @@ class FastPlant:
         """Tool point, Jacobian and contact force at the current state (``q``/``qd`` are the plant's own views;
         the arguments are accepted for :class:`~fsmc_lab.core.sim.Plant`'s interface). :meth:`set_state` and
         :meth:`advance` leave it evaluated already."""
-        plant_contact(self.work, self.scratch, self.model, self.surface)
+        if self.dynamics == "compiled":
+            plant_contact(self.work, self.scratch, self.model, self.surface)
+            return
+        model, data, frame = self._pin
+        self.jacobian = pin.computeFrameJacobian(model, data, self.work[Q_STAGE], frame, pin.LOCAL_WORLD_ALIGNED)
+        stage_contact(self.work, self.jacobian, self._position, self.surface)
 
     @property
     def position(self) -> np.ndarray:
@@ -178,8 +204,33 @@ class FastPlant:
         return self.work[FORCE, :3].copy() if self.work[SCALARS, F_N] > 0.0 else None
 
     def advance(self, t: float, tau: np.ndarray, dt: float) -> tuple[np.ndarray, np.ndarray, float]:
-        """One RK4 step under the held torque ``tau`` from the current state (its contact evaluated).
+        """One RK4 step under the held torque ``tau`` from the current state (its contact evaluated); leaves the
+        new state's contact evaluated.
 
         Returns (q, q̇, max |q̇|) — the state views and the speed (NaN when not finite)."""
-        speed = rk4_advance(self.work, self.scratch, self.model, self.surface, self.friction, tau, t, dt)
+        if self.dynamics == "compiled":
+            speed = rk4_advance(self.work, self.scratch, self.model, self.surface, self.friction, tau, t, dt)
+            return self.q, self.qd, speed
+        speed = self._advance_pinocchio(t, tau, dt)
+        if math.isfinite(speed):
+            self.contact()
         return self.q, self.qd, speed
+
+    def _advance_pinocchio(self, t: float, tau: np.ndarray, dt: float) -> float:
+        """The step with Pinocchio's Jacobian and aba between the kernels (``sim.dynamics=pinocchio``)."""
+        (model, data, frame), work, world = self._pin, self.work, pin.LOCAL_WORLD_ALIGNED
+        q_stage, qd_stage, total = work[Q_STAGE], work[QD_STAGE], work[TOTAL]
+        position, surface, friction = self._position, self.surface, self.friction
+        half = 0.5 * dt
+        if self.has_disturbance:
+            work[DISTURBANCE] = self.uncertainty.torque_disturbance(t, self.n)
+        held_torque_sum(work, self.jacobian, tau, friction)
+        rk4_stage(work, pin.aba(model, data, q_stage, qd_stage, total), 0, dt)
+        speed = 0.0
+        for stage, t_stage in ((1, t + half), (2, t + half), (3, t + dt)):
+            jac = pin.computeFrameJacobian(model, data, q_stage, frame, world)
+            if self.has_disturbance:
+                work[DISTURBANCE] = self.uncertainty.torque_disturbance(t_stage, self.n)
+            contact_torque_sum(work, jac, position, surface, friction)
+            speed = rk4_stage(work, pin.aba(model, data, q_stage, qd_stage, total), stage, dt)
+        return speed

@@ -59,6 +59,12 @@ class SimConfig:
         the compiled kernels of :mod:`fsmc_lab.kernels` (numba), a law without a kernel runs in Python inside
         the fast plant; ``python``: the readable reference everywhere (``per_stage`` control always runs
         here). The two agree to rounding (``tests/test_kernels.py``).
+    dynamics : str
+        The fast plant's rigid-body dynamics: ``compiled`` (:mod:`fsmc_lab.kernels.dynamics` on the robot's
+        Pinocchio model, the whole RK4 step in one compiled call) or ``pinocchio`` (Pinocchio's
+        ``computeFrameJacobian`` and ``aba`` called between the kernels, as every fast run did before this
+        option existed: :func:`fsmc_lab.store.runs.reproduce_run` reruns those with it, bit for bit). The
+        python backend always calls Pinocchio.
     """
 
     dt: float | None = None
@@ -69,6 +75,7 @@ class SimConfig:
     max_penetration: float = 0.05
     sse_sample_period: float = 1e-3
     backend: str = "fast"
+    dynamics: str = "compiled"
 
 
 class Result:
@@ -181,6 +188,8 @@ def rk4_step(accel, t: float, q: np.ndarray, qd: np.ndarray, a1: np.ndarray, dt:
 
 #: ``sim.backend`` values: the compiled kernels, or the readable Python reference.
 BACKENDS = ("fast", "python")
+#: ``sim.dynamics`` values (the fast plant's dynamics: :class:`fsmc_lab.core.plant.FastPlant`).
+DYNAMICS = ("compiled", "pinocchio")
 
 #: Stability limit of the loop figure K_d T: zero-order hold, and the law evaluated per RK4 stage (dt = T).
 SAMPLING_LIMITS = {"zoh": 2.0, "per_stage": 2.785}
@@ -297,6 +306,8 @@ def _timing(task, sim: SimConfig) -> tuple[float, float, float, int]:
         raise ValueError(f"sim.control_mode must be 'zoh' or 'per_stage', got {sim.control_mode!r}")
     if sim.backend not in BACKENDS:
         raise ValueError(f"sim.backend must be 'fast' or 'python', got {sim.backend!r}")
+    if sim.dynamics not in DYNAMICS:
+        raise ValueError(f"sim.dynamics must be 'compiled' or 'pinocchio', got {sim.dynamics!r}")
     return dt, control_period, duration, ratio
 
 
@@ -432,7 +443,7 @@ def simulate(robot, task, controller, uncertainty, sim: SimConfig | None = None,
     fast = sim.backend == "fast" and not per_stage
     if fast:  # numba is imported only here
         from fsmc_lab.core.plant import FastPlant
-        plant = FastPlant(robot, task.contact_model(), uncertainty)
+        plant = FastPlant(robot, task.contact_model(), uncertainty, sim.dynamics)
     else:
         plant = Plant(robot, task.contact_model(), uncertainty)
     sensor = uncertainty.force_sensor()
@@ -452,6 +463,7 @@ def simulate(robot, task, controller, uncertainty, sim: SimConfig | None = None,
         law = compiled or (
             lambda t_now, q_now, qd_now, f, r: controller.step(t_now, q_now.copy(), qd_now.copy(), f, r))
     info["backend"] = "fast" if fast else "python"
+    info["dynamics"] = sim.dynamics if fast else "pinocchio"
     info["law_backend"] = "compiled" if compiled else "python"
     info["reference_backend"] = "python" if update_reference == task.update_reference else "compiled"
     controller.reset()

@@ -239,7 +239,8 @@ def write_results(run_dir: Path, result, *, recording=None) -> dict:
         result.timeseries.to_parquet(run_dir / TIMESERIES_FILE, index=False)
     if recording is not None:
         recording(run_dir / RECORDING_FILE)
-    backends = {key: result.info[key] for key in ("law_backend", "reference_backend") if key in result.info}
+    backends = {key: result.info[key] for key in ("law_backend", "reference_backend", "dynamics")
+                if key in result.info}
     if backends and (run_dir / RUN_FILE).is_file():  # which code ran the law and the reference, known now
         started = json.loads((run_dir / RUN_FILE).read_text(encoding="utf-8"))
         write_json_atomic(run_dir / RUN_FILE, {**started, **backends})
@@ -381,6 +382,9 @@ def reproduce_run(run_dir: Path) -> dict:
     cfg = OmegaConf.load(run_dir / ".hydra" / "config.yaml")
     if OmegaConf.select(cfg, "sim") is not None and OmegaConf.select(cfg, "sim.backend") is None:
         cfg.sim.backend = "python"  # a run from before sim.backend existed ran the Python reference
+    if OmegaConf.select(cfg, "sim") is not None and OmegaConf.select(cfg, "sim.dynamics") is None:
+        # A run from before sim.dynamics existed ran its fast plant on Pinocchio's aba (bit for bit so again).
+        cfg.sim.dynamics = "pinocchio"
     experiment = build(cfg)
     result = simulate(experiment.robot, experiment.task, experiment.controller, experiment.uncertainty,
                       experiment.sim)
