@@ -156,16 +156,18 @@ def test_rk4_stage_kernel_is_the_reference_rk4_step_bit_for_bit():
     assert math.isnan(kp.rk4_stage(work, np.zeros(n), 3, dt))
 
 
+@pytest.mark.parametrize("dynamics", ["compiled", "pinocchio"])
 @pytest.mark.parametrize(("robot_name", "task_name"), [("puma560_3link", "plane"), ("puma560", "tilted_plane")])
-def test_fast_plant_step_equals_plant_with_rk4_step(robot_name, task_name):
-    """One RK4 step in contact, with friction and a torque disturbance, from perturbed start states."""
+def test_fast_plant_step_equals_plant_with_rk4_step(robot_name, task_name, dynamics):
+    """One RK4 step in contact, with friction and a torque disturbance, from perturbed start states; the
+    compiled dynamics (kernels/dynamics.py) and Pinocchio's aba within the same tolerance."""
     rng = np.random.default_rng(6)
     robot = load_robot(robot_name)
     task = make_task(task_name)
     uncertainty = make_uncertainty("mass30", disturbance_amplitude=2.0)
     q0, _ = task.initial_state(robot)
     reference, fast = Plant(robot, task.contact_model(), uncertainty), \
-        core_plant.FastPlant(robot, task.contact_model(), uncertainty)
+        core_plant.FastPlant(robot, task.contact_model(), uncertainty, dynamics)
     dt = 0.5e-3
     for _ in range(20):
         q, qd = q0 + rng.normal(0.0, 2e-3, robot.n), rng.normal(0.0, 0.05, robot.n)
@@ -177,7 +179,6 @@ def test_fast_plant_step_equals_plant_with_rk4_step(robot_name, task_name):
         q_ref, qd_ref = rk4_step(reference.acceleration_held, t, q, qd,
                                  reference.acceleration_after_contact(t, q, qd, tau), dt)
         fast.set_state(q, qd)
-        fast.contact()
         assert fast.normal_force == pytest.approx(f_n, rel=1e-12, abs=1e-11)
         q_new, qd_new, speed = fast.advance(t, tau, dt)
         np.testing.assert_allclose(q_new, q_ref, rtol=1e-14, atol=1e-15)
@@ -294,6 +295,7 @@ def test_fast_backend_run_equals_python_backend_run(controller, task_name, durat
     python, fast = _run(controller, task_name, "python", duration), _run(controller, task_name, "fast", duration)
     assert python.status == fast.status == "ok"
     assert fast.info["backend"] == "fast" and fast.info["law_backend"] == law
+    assert fast.info["dynamics"] == "compiled"
     assert python.info["backend"] == "python"
     reference, got = _force_and_torque(python), _force_and_torque(fast)
     assert reference.keys() == got.keys() and len(reference["f_n"]) > 100

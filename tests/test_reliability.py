@@ -484,6 +484,24 @@ def test_reproduce_of_a_good_run_is_identical_and_a_real_mismatch_exits_1(good_r
     assert code == 1
 
 
+def test_a_run_saved_before_sim_dynamics_existed_reproduces_on_pinocchios_dynamics(tmp_path):
+    """Such a run's fast plant called Pinocchio's aba: reproduce reruns it so, bit for bit. A run of the
+    compiled dynamics with the key removed is then DIFFERENT (the two agree to rounding, not to the bit), so
+    the check is not vacuous."""
+    codes = {}
+    for dynamics in ("pinocchio", "compiled"):
+        run_dir = tmp_path / dynamics
+        code, stderr = invoke("run", "controller=fsmc2", "sim.duration=0.05", "record=false",
+                              f"sim.dynamics={dynamics}", f"hydra.run.dir={run_dir}")
+        assert code == 0, stderr
+        config = run_dir / ".hydra" / "config.yaml"
+        text = config.read_text()
+        assert f"  dynamics: {dynamics}\n" in text
+        config.write_text(text.replace(f"  dynamics: {dynamics}\n", ""))
+        codes[dynamics] = invoke("reproduce", str(run_dir))[0]
+    assert codes == {"pinocchio": 0, "compiled": 1}
+
+
 @pytest.mark.slow
 def test_reproduce_and_report_refuse_a_file_an_empty_directory_and_a_missing_path(good_run, tmp_path):
     empty = tmp_path / "empty"

@@ -7,23 +7,9 @@ from __future__ import annotations
 import math
 
 import numpy as np
+import pinocchio as pin
 
-from fsmc_lab.kernels.friction import (
-    COULOMB_EVEN,
-    COULOMB_ODD,
-    INV_WIDTH,
-    VISCOUS,
-)
-
-
-def pack_friction(robot) -> np.ndarray:
-    """The friction coefficients of a :class:`~fsmc_lab.core.robots.robot.Robot` (zeros when not modelled)."""
-    packed = np.zeros((4, robot.n))
-    if robot.friction_modelled:
-        packed[VISCOUS], packed[COULOMB_ODD], packed[COULOMB_EVEN] = (
-            robot.viscous_link, robot.coulomb_odd, robot.coulomb_even)
-        packed[INV_WIDTH] = 1.0 / robot.coulomb_smoothing if robot.coulomb_smoothing > 0.0 else 0.0
-    return packed
+from fsmc_lab.kernels import dynamics as kd
 from fsmc_lab.kernels.contact import (
     ELLIPTIC_CYLINDER,
     GEOMETRY,
@@ -32,29 +18,12 @@ from fsmc_lab.kernels.contact import (
     STIFFNESS,
     SURFACE_WIDTH,
 )
-
-
-def pack_surface(contact) -> np.ndarray:
-    """A :class:`fsmc_lab.core.contact.ContactModel` as the float array the kernels read."""
-    from fsmc_lab.core.contact import EllipticCylinder, Plane
-
-    packed = np.zeros(SURFACE_WIDTH)
-    packed[STIFFNESS:GEOMETRY] = (contact.stiffness, contact.damping, contact.friction_coefficient,
-                                  contact.friction_smoothing)
-    surface = contact.surface
-    if isinstance(surface, Plane):
-        packed[KIND] = PLANE
-        packed[GEOMETRY:GEOMETRY + 4] = (*surface.normal, surface.offset)
-    elif isinstance(surface, EllipticCylinder):
-        packed[KIND] = ELLIPTIC_CYLINDER
-        packed[GEOMETRY:] = (surface.center[0], surface.center[1], surface.a, surface.b, surface.cos_angle,
-                             surface.sin_angle, surface.z_range[0], surface.z_range[1])
-    else:
-        raise TypeError(f"no contact kernel for surface {type(surface).__name__}")
-    return packed
-import pinocchio as pin
-
-from fsmc_lab.kernels import dynamics as kd
+from fsmc_lab.kernels.friction import (
+    COULOMB_EVEN,
+    COULOMB_ODD,
+    INV_WIDTH,
+    VISCOUS,
+)
 from fsmc_lab.kernels.plant import (
     AMPLITUDE,
     DEPTH,
@@ -80,6 +49,37 @@ from fsmc_lab.kernels.plant import (
     rk4_stage,
     stage_contact,
 )
+
+
+def pack_friction(robot) -> np.ndarray:
+    """The friction coefficients of a :class:`~fsmc_lab.core.robots.robot.Robot` (zeros when not modelled)."""
+    packed = np.zeros((4, robot.n))
+    if robot.friction_modelled:
+        packed[VISCOUS], packed[COULOMB_ODD], packed[COULOMB_EVEN] = (
+            robot.viscous_link, robot.coulomb_odd, robot.coulomb_even)
+        packed[INV_WIDTH] = 1.0 / robot.coulomb_smoothing if robot.coulomb_smoothing > 0.0 else 0.0
+    return packed
+
+
+def pack_surface(contact) -> np.ndarray:
+    """A :class:`fsmc_lab.core.contact.ContactModel` as the float array the kernels read."""
+    from fsmc_lab.core.contact import EllipticCylinder, Plane
+
+    packed = np.zeros(SURFACE_WIDTH)
+    packed[STIFFNESS:GEOMETRY] = (contact.stiffness, contact.damping, contact.friction_coefficient,
+                                  contact.friction_smoothing)
+    surface = contact.surface
+    if isinstance(surface, Plane):
+        packed[KIND] = PLANE
+        packed[GEOMETRY:GEOMETRY + 4] = (*surface.normal, surface.offset)
+    elif isinstance(surface, EllipticCylinder):
+        packed[KIND] = ELLIPTIC_CYLINDER
+        packed[GEOMETRY:] = (surface.center[0], surface.center[1], surface.a, surface.b, surface.cos_angle,
+                             surface.sin_angle, surface.z_range[0], surface.z_range[1])
+    else:
+        raise TypeError(f"no contact kernel for surface {type(surface).__name__}")
+    return packed
+
 
 #: ``sim.dynamics`` values of the fast plant (:data:`fsmc_lab.core.sim.DYNAMICS`): the dynamics kernels in one
 #: compiled call per step, or Pinocchio's ``computeFrameJacobian`` and ``aba`` called from Python between the

@@ -2,7 +2,9 @@
 
 Numba compiles per argument-type signature, not per branch: a run's calls carry exactly the loop's types,
 so these runs compile every kernel of the plant (each surface), of every law and of every task reference
-that has one. A kernel added to a controller or a task is warmed here without listing it.
+that has one. A kernel added to a controller or a task is warmed here without listing it. One more run
+warms the fast plant on Pinocchio's dynamics (``sim.dynamics=pinocchio``, what ``reproduce`` of a run saved
+before that option existed uses).
 """
 
 from __future__ import annotations
@@ -10,6 +12,8 @@ from __future__ import annotations
 #: (controller, task): every controller once, every task at least once.
 CASES = (("fsmc2", "plane"), ("smc", "circle"), ("afhc", "circle"), ("afcf", "ellipse"), ("fsmc2", "ellipse"),
          ("fsmhic", "tilted_plane"), ("hybrid_pi", "plane"), ("impedance", "plane"))
+#: The same loop with the fast plant on Pinocchio's aba (its kernels take other arguments).
+PINOCCHIO_CASE = ("smc", "plane")
 
 
 def run_all() -> list[str]:
@@ -20,13 +24,14 @@ def run_all() -> list[str]:
     from fsmc_lab.core.uncertainty import make_uncertainty
 
     done = []
-    for controller, task_name in CASES:
+    runs = [(c, t, "compiled") for c, t in CASES] + [(*PINOCCHIO_CASE, "pinocchio")]
+    for controller, task_name, dynamics in runs:
         task, uncertainty = make_task(task_name, duration=0.005), make_uncertainty("mass30")
         robot = load_robot(task.default_robot)
         result = simulate(robot, task, make_controller(controller, robot, uncertainty, task=task), uncertainty,
-                          SimConfig(backend="fast"))
+                          SimConfig(backend="fast", dynamics=dynamics))
         if result.info["backend"] != "fast":  # pragma: no cover
             raise RuntimeError("warmup: the fast backend did not run")
         done.append(f"{controller} on {task_name}: law {result.info['law_backend']}, "
-                    f"reference {result.info['reference_backend']}")
+                    f"reference {result.info['reference_backend']}, dynamics {dynamics}")
     return done

@@ -7,8 +7,11 @@ topic, each kernel beside the name of the readable Python it reproduces (the ref
 - :mod:`~fsmc_lab.kernels.contact`: penetration and penalty force with Coulomb friction of every surface
   (plane, rotated plane, elliptic cylinder with its closest point) — :mod:`fsmc_lab.core.contact`;
 - :mod:`~fsmc_lab.kernels.friction`: joint friction — :meth:`fsmc_lab.core.robots.robot.Robot.friction_torque`;
-- :mod:`~fsmc_lab.kernels.plant`: torque sum, RK4 stage arithmetic and the plant that
-  drives them around ``pinocchio.aba`` — :class:`fsmc_lab.core.sim.Plant`, :func:`fsmc_lab.core.sim.rk4_step`;
+- :mod:`~fsmc_lab.kernels.dynamics`: ABA, RNEA, CRBA, the tool Jacobian and its classical acceleration of a
+  serial revolute chain — ``pinocchio.aba``, ``rnea``, ``crba``, ``computeFrameJacobian``,
+  ``getFrameClassicalAcceleration``;
+- :mod:`~fsmc_lab.kernels.plant`: torque sum, RK4 stage arithmetic and the whole RK4 step of the plant in one
+  call — :class:`fsmc_lab.core.sim.Plant`, :func:`fsmc_lab.core.sim.rk4_step`;
 - :mod:`~fsmc_lab.kernels.task_space`: the nominal model's task coordinates (position, tilt, rotation vector)
   and torque map every task-space law shares — :class:`fsmc_lab.core.controllers.base.TaskSpaceModel`;
 - :mod:`~fsmc_lab.kernels.laws`: the sliding-mode family's law per sample (smc, fsmc1, fsmc2) on every robot —

@@ -225,7 +225,8 @@ def aba(model, scratch, q, qd, tau, qdd):
     for i in range(n - 1, -1, -1):
         base = i * _PER_JOINT
         ia = scratch[base + _IA:base + _IA + 36].reshape((6, 6))
-        pa, u_vec, c = scratch[base + _PA:base + _PA + 6], scratch[base + _U:base + _U + 6], scratch[base + _C:base + _C + 6]
+        pa, u_vec = scratch[base + _PA:base + _PA + 6], scratch[base + _U:base + _U + 6]
+        c = scratch[base + _C:base + _C + 6]
         ax, ay, az = model[i, AXIS], model[i, AXIS + 1], model[i, AXIS + 2]
         for r in range(6):
             u_vec[r] = ia[r, 3] * ax + ia[r, 4] * ay + ia[r, 5] * az
@@ -253,7 +254,8 @@ def aba(model, scratch, q, qd, tau, qdd):
     _gravity_acceleration(model, n, base_acc)
     for i in range(n):
         base = i * _PER_JOINT
-        acc, c, u_vec = scratch[base + _ACC:base + _ACC + 6], scratch[base + _C:base + _C + 6], scratch[base + _U:base + _U + 6]
+        acc, c = scratch[base + _ACC:base + _ACC + 6], scratch[base + _C:base + _C + 6]
+        u_vec = scratch[base + _U:base + _U + 6]
         parent = base_acc if i == 0 else scratch[base - _PER_JOINT + _ACC:base - _PER_JOINT + _ACC + 6]
         _motion_to_child(scratch, i, parent, acc)
         for r in range(6):
@@ -279,7 +281,8 @@ def rnea(model, scratch, q, qd, qdd, tau):
     _gravity_acceleration(model, n, base_acc)
     for i in range(n):
         base = i * _PER_JOINT
-        acc, c, v = scratch[base + _ACC:base + _ACC + 6], scratch[base + _C:base + _C + 6], scratch[base + _V:base + _V + 6]
+        acc, c = scratch[base + _ACC:base + _ACC + 6], scratch[base + _C:base + _C + 6]
+        v = scratch[base + _V:base + _V + 6]
         parent = base_acc if i == 0 else scratch[base - _PER_JOINT + _ACC:base - _PER_JOINT + _ACC + 6]
         _motion_to_child(scratch, i, parent, acc)
         for r in range(6):

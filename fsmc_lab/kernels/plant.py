@@ -118,7 +118,8 @@ def rk4_stage(work, a, stage, dt):
 
 @njit(cache=True)
 def _disturbance(work, t):
-    """τ_dist = A sin(ω t + φ) into row DISTURBANCE (:meth:`fsmc_lab.core.uncertainty.Uncertainty.torque_disturbance`)."""
+    """τ_dist = A sin(ω t + φ) into row DISTURBANCE
+    (:meth:`fsmc_lab.core.uncertainty.Uncertainty.torque_disturbance`)."""
     amplitude, omega = work[DISTURBANCE_SHAPE, AMPLITUDE], work[DISTURBANCE_SHAPE, OMEGA]
     for j in range(work.shape[1]):
         work[DISTURBANCE, j] = amplitude * math.sin(omega * t + work[PHASES, j])
