@@ -1,16 +1,22 @@
-"""Closed-loop simulation cost, fast and python backends, against a bare plant RK4 loop (same process).
+"""Closed-loop simulation cost, every backend, against four bare ``aba`` calls and a bare plant RK4 loop.
 
-    python benchmarks/bench_sim.py [--repeat 3] [--duration 1.0] [--instructions] [--cases CTRL/TASK ...]
+    python benchmarks/bench_sim.py [--repeat 5] [--duration 2.0] [--instructions] [--cases CTRL/TASK ...]
                                    [--no-mujoco]
 
 For each controller on its task (smc/fsmc1/fsmc2 plane, afhc circle, afcf ellipse, fsmhic tilted_plane, the
-baselines hybrid_pi and impedance on plane; the task's default robot and dt) it prints microseconds per
-simulation step of
-- the bare plant loop: fixed-step RK4 with four ``pinocchio.aba`` calls per step and nothing else;
-- the closed loop, ``fsmc_lab.simulate`` with ``sim.backend=python`` (the readable reference) and
-  ``sim.backend=fast`` (compiled kernels; the law too where it has one — column ``law``);
-and each one's ratio to the bare loop (the target of issue 12 is ≤ 2). Wall times are the best of
-``--repeat`` runs (least disturbed by other load) and count the loop only (``metrics.wall_time_s``).
+baselines hybrid_pi and impedance on plane; the task's default robot and dt) it prints CPU microseconds per
+simulation step (``time.process_time``) of
+- ``aba4``: four ``pinocchio.aba`` calls per step in a tight Python loop and nothing else, the closest to four
+  bare C++ ``aba`` calls that Python can time (each call still pays the binding's argument conversion);
+- ``bare``: the bare plant loop, fixed-step RK4 with four ``pinocchio.aba`` calls per step and nothing else;
+- the whole ``fsmc_lab.simulate`` call (set-up, loop, logging, metrics) with ``sim.backend=python`` (the
+  readable reference), ``sim.backend=fast sim.dynamics=pinocchio`` (column ``before``: the plant's kernels
+  with Pinocchio's Jacobian and ``aba`` called from Python at every RK4 stage, as the fast backend ran before
+  ``kernels/dynamics.py``) and ``sim.backend=fast`` (column ``fast``: the whole RK4 step in one compiled call;
+  the law too where it has one — column ``law``).
+The modes run interleaved — every round runs every case in every mode, in one process — and the table gives
+the median over ``--repeat`` rounds of the CPU time per step and of each round's ratios to ``aba4`` and to
+``bare`` (ratios measured side by side, so slow drifts of the machine's load cancel).
 ``--cases`` takes any controller/task pair (``fsmc2/ellipse``, ``smc/circle``, …) that the controller's
 builder accepts on the task's default robot.
 
@@ -30,7 +36,8 @@ one ``aba`` without contact or friction. The XML header lists every difference. 
 ``--instructions`` also counts CPU instructions per step with valgrind's callgrind, which machine load does
 not move: one valgrind process per case runs each loop at two lengths inside ``exec`` (collection is on only
 there: ``--toggle-collect=builtin_exec``, one dump after each), and the difference divided by the extra steps
-cancels the set-up (for the MuJoCo row: the model's load and its 0.1 s of settling into contact).
+cancels the set-up (for the MuJoCo row: the model's load and its 0.1 s of settling into contact): the cost
+of one more step, where the CPU times above include the set-up and the metrics of a run.
 """
 
 from __future__ import annotations
@@ -38,6 +45,7 @@ from __future__ import annotations
 import argparse
 import re
 import shutil
+import statistics
 import subprocess
 import sys
 import tempfile
@@ -55,7 +63,10 @@ from fsmc_lab.core.uncertainty import make_uncertainty
 
 CASES = (("smc", "plane"), ("fsmc1", "plane"), ("fsmc2", "plane"), ("afhc", "circle"), ("afcf", "ellipse"),
          ("fsmhic", "tilted_plane"), ("hybrid_pi", "plane"), ("impedance", "plane"))
-MODES = ("bare", "python", "fast")
+MODES = ("aba4", "bare", "python", "before", "fast")
+#: simulate()'s settings per closed-loop mode.
+SIM_MODES = {"python": {"backend": "python"}, "before": {"backend": "fast", "dynamics": "pinocchio"},
+             "fast": {"backend": "fast", "dynamics": "compiled"}}
 
 #: The MuJoCo row: the plane task's arm pressing a tool sphere on a plane (see the file's header).
 MUJOCO_MODEL = Path(__file__).resolve().parent / "models" / "puma3_contact.xml"
@@ -76,17 +87,32 @@ def task_dt(task_name: str) -> float:
 
 
 def bare_plant_us_per_step(robot, q0: np.ndarray, n_steps: int, dt: float) -> float:
-    """RK4 with four ``pinocchio.aba`` calls per step and nothing else (same ``rk4_step`` as the sim)."""
+    """CPU µs per step of RK4 with four ``pinocchio.aba`` calls per step and nothing else (same ``rk4_step``
+    as the sim)."""
     model, data = robot.model, robot.data
     q, qd, tau = q0.copy(), np.zeros(robot.n), np.zeros(robot.n)
 
     def accel(t, q_now, qd_now):
         return pin.aba(model, data, q_now, qd_now, tau)
 
-    start = time.perf_counter()
+    start = time.process_time()
     for k in range(n_steps):
         q, qd = rk4_step(accel, k * dt, q, qd, accel(k * dt, q, qd), dt)
-    return (time.perf_counter() - start) / n_steps * 1e6
+    return (time.process_time() - start) / n_steps * 1e6
+
+
+def four_aba_us_per_step(robot, q0: np.ndarray, n_steps: int) -> float:
+    """CPU µs per step of four ``pinocchio.aba`` calls on one state, in a tight loop: no integration, no
+    allocation besides the result Pinocchio returns."""
+    model, data, aba = robot.model, robot.data, pin.aba
+    q, qd, tau = q0.copy(), np.full(robot.n, 0.1), np.zeros(robot.n)
+    start = time.process_time()
+    for _ in range(n_steps):
+        aba(model, data, q, qd, tau)
+        aba(model, data, q, qd, tau)
+        aba(model, data, q, qd, tau)
+        aba(model, data, q, qd, tau)
+    return (time.process_time() - start) / n_steps * 1e6
 
 
 def mujoco_pressing_arm(q0: np.ndarray, dt: float = 0.5e-3, settle_steps: int = SETTLE_STEPS,
@@ -134,20 +160,25 @@ def mujoco_version() -> str | None:
 
 
 def run_mode(mode: str, controller: str, task_name: str, duration: float) -> tuple[float, str]:
-    """µs per step of one loop, and which law ran (``compiled`` / ``python``; ``-`` for the bare loop and
-    MuJoCo). ``bare`` and ``mujoco`` use the task's robot and start pose only (``controller`` is not built)."""
+    """CPU µs per step of one loop, and which law ran (``compiled`` / ``python``; ``-`` for the bare loops and
+    MuJoCo). ``aba4``, ``bare`` and ``mujoco`` use the task's robot and start pose only (``controller`` is not
+    built); the closed-loop modes time the whole ``simulate`` call."""
     dt = task_dt(task_name)
-    if mode in ("bare", "mujoco"):
+    if mode in ("aba4", "bare", "mujoco"):
         task = make_task(task_name, duration=duration)
         robot = load_robot(task.default_robot)
         q0, n_steps = task.initial_state(robot)[0], int(round(duration / dt))
         if mode == "mujoco":
             return mujoco_us_per_step(q0, n_steps, dt), "-"
+        if mode == "aba4":
+            return four_aba_us_per_step(robot, q0, n_steps), "-"
         return bare_plant_us_per_step(robot, q0, n_steps, dt), "-"
     robot, task, ctrl, uncertainty = _setup(controller, task_name, duration)
-    result = simulate(robot, task, ctrl, uncertainty, SimConfig(backend=mode))
+    start = time.process_time()
+    result = simulate(robot, task, ctrl, uncertainty, SimConfig(**SIM_MODES[mode]))
+    elapsed = time.process_time() - start
     steps = result.metrics["simulated_time"] / result.info["dt"]
-    return result.metrics["wall_time_s"] / steps * 1e6, result.info["law_backend"]
+    return elapsed / steps * 1e6, result.info["law_backend"]
 
 
 def _measure_in_valgrind(controller: str, task_name: str, short: int, long: int, modes=MODES) -> None:
@@ -205,8 +236,8 @@ def main() -> None:
         _measure_in_valgrind(sys.argv[2], sys.argv[3], int(sys.argv[4]), int(sys.argv[5]), sys.argv[6].split(","))
         return
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--repeat", type=int, default=3)
-    parser.add_argument("--duration", type=float, default=1.0, help="simulated time per run, s")
+    parser.add_argument("--repeat", type=int, default=5, help="interleaved rounds")
+    parser.add_argument("--duration", type=float, default=2.0, help="simulated time per run, s")
     parser.add_argument("--instructions", action="store_true", help="also count instructions (valgrind)")
     parser.add_argument("--cases", nargs="*", help="controller/task pairs, e.g. smc/plane (default: all)")
     parser.add_argument("--no-mujoco", action="store_true", help="skip the MuJoCo row")
@@ -219,36 +250,51 @@ def main() -> None:
     except ValueError as exc:
         _exit_2(f"error: {exc}")
     mujoco = None if args.no_mujoco else mujoco_version()
-    run_mode("fast", "fsmc2", "plane", 0.005)  # load the kernel cache outside the timings
-    print(f"{args.duration} s per run, best of {args.repeat}; µs per step (ratio to the bare plant RK4 loop)")
-    header = f"{'controller / task':<22} {'law':<9} {'bare':>7} {'python':>15} {'fast':>15}"
-    print(header)
-    for controller, task_name in cases:
-        best = {}
+    for controller, task_name in cases:  # load the kernel caches (and every lazy import) outside the timings
         for mode in MODES:
-            runs = [run_mode(mode, controller, task_name, args.duration) for _ in range(args.repeat)]
-            best[mode] = min(runs)
-        bare = best["bare"][0]
-        cells = "".join(f" {best[m][0]:>7.1f} ({best[m][0] / bare:4.2f})" for m in ("python", "fast"))
-        print(f"{controller + ' / ' + task_name:<22} {best['fast'][1]:<9} {bare:>7.1f}{cells}", flush=True)
+            run_mode(mode, controller, task_name, 0.005)
+    per_step = {case: {mode: [] for mode in MODES} for case in cases}
+    law = {}
+    for _ in range(args.repeat):
+        for case in cases:
+            for mode in MODES:
+                value, law_backend = run_mode(mode, *case, args.duration)
+                per_step[case][mode].append(value)
+                if mode == "fast":
+                    law[case] = law_backend
+    print(f"{args.duration} s per run, {args.repeat} interleaved rounds; CPU µs per step, median over rounds "
+          "(median of the per-round ratios to aba4 | to bare)")
+    print(f"{'controller / task':<22} {'law':<9} {'aba4':>6} {'bare':>6} {'python':>20} {'before':>20} {'fast':>20}")
+    for case in cases:
+        runs = per_step[case]
+
+        def cell(mode, runs=runs):
+            ratio_aba = statistics.median(m / a for m, a in zip(runs[mode], runs["aba4"], strict=True))
+            ratio_bare = statistics.median(m / b for m, b in zip(runs[mode], runs["bare"], strict=True))
+            return f" {statistics.median(runs[mode]):>6.1f} ({ratio_aba:4.2f} | {ratio_bare:4.2f})"
+
+        print(f"{case[0] + ' / ' + case[1]:<22} {law[case]:<9} {statistics.median(runs['aba4']):>6.1f} "
+              f"{statistics.median(runs['bare']):>6.1f}" + "".join(cell(m) for m in ("python", "before", "fast")),
+              flush=True)
     if mujoco:
         print(f"\nMuJoCo {mujoco}, {MUJOCO_MODEL.name} (RK4, one sphere-plane contact; µs per mj_step, ratio to the "
               "bare loop):")
         print(f"{'':<22} {'':<9} {'bare':>7} {'mujoco':>15}")
-        best = {mode: min(run_mode(mode, *MUJOCO_CASE, args.duration)[0] for _ in range(args.repeat))
+        best = {mode: statistics.median(run_mode(mode, *MUJOCO_CASE, args.duration)[0] for _ in range(args.repeat))
                 for mode in MUJOCO_MODES}
         print(f"{'mujoco / ' + MUJOCO_CASE[1]:<22} {'-':<9} {best['bare']:>7.1f} {best['mujoco']:>7.1f} "
               f"({best['mujoco'] / best['bare']:4.2f})", flush=True)
     elif not args.no_mujoco:
         print("\nMuJoCo row skipped: mujoco is not importable (pip install -e \".[bench]\")")
     if args.instructions and shutil.which("valgrind"):
-        print("\nthousand instructions per step (callgrind; ratio to the bare loop):")
-        print(f"{'controller / task':<22} {'bare':>7} {'python':>15} {'fast':>15}")
+        print("\nthousand instructions per step (callgrind; ratio to aba4 | to bare):")
+        print(f"{'controller / task':<22} {'aba4':>7} {'bare':>7} {'python':>21} {'before':>21} {'fast':>21}")
         for controller, task_name in cases:
             counts = instructions_per_step(controller, task_name)
-            bare = counts["bare"]
-            cells = "".join(f" {counts[m] / 1e3:>7.1f} ({counts[m] / bare:4.2f})" for m in ("python", "fast"))
-            print(f"{controller + ' / ' + task_name:<22} {bare / 1e3:>7.1f}{cells}", flush=True)
+            aba4, bare = counts["aba4"], counts["bare"]
+            cells = "".join(f" {counts[m] / 1e3:>7.1f} ({counts[m] / aba4:4.2f} | {counts[m] / bare:4.2f})"
+                            for m in ("python", "before", "fast"))
+            print(f"{controller + ' / ' + task_name:<22} {aba4 / 1e3:>7.1f} {bare / 1e3:>7.1f}{cells}", flush=True)
         if mujoco:
             counts = instructions_per_step(*MUJOCO_CASE, modes=MUJOCO_MODES)
             print(f"{'':<22} {'bare':>7} {'mujoco':>15}")

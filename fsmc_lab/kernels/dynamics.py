@@ -204,70 +204,162 @@ def _gravity_acceleration(model, n, out):
 
 
 @njit(cache=True)
+def _block(s, off, r0, c0):
+    """The 3×3 block at (r0, c0) of the row-major 6×6 matrix at ``s[off:]``, as a 9-tuple."""
+    o = off + 6 * r0 + c0
+    return (s[o], s[o + 1], s[o + 2], s[o + 6], s[o + 7], s[o + 8], s[o + 12], s[o + 13], s[o + 14])
+
+
+@njit(cache=True)
+def _rotated(r, m):
+    """R M Rᵀ of 9-tuples (row-major)."""
+    a = (r[0] * m[0] + r[1] * m[3] + r[2] * m[6], r[0] * m[1] + r[1] * m[4] + r[2] * m[7],
+         r[0] * m[2] + r[1] * m[5] + r[2] * m[8],
+         r[3] * m[0] + r[4] * m[3] + r[5] * m[6], r[3] * m[1] + r[4] * m[4] + r[5] * m[7],
+         r[3] * m[2] + r[4] * m[5] + r[5] * m[8],
+         r[6] * m[0] + r[7] * m[3] + r[8] * m[6], r[6] * m[1] + r[7] * m[4] + r[8] * m[7],
+         r[6] * m[2] + r[7] * m[5] + r[8] * m[8])
+    return (a[0] * r[0] + a[1] * r[1] + a[2] * r[2], a[0] * r[3] + a[1] * r[4] + a[2] * r[5],
+            a[0] * r[6] + a[1] * r[7] + a[2] * r[8],
+            a[3] * r[0] + a[4] * r[1] + a[5] * r[2], a[3] * r[3] + a[4] * r[4] + a[5] * r[5],
+            a[3] * r[6] + a[4] * r[7] + a[5] * r[8],
+            a[6] * r[0] + a[7] * r[1] + a[8] * r[2], a[6] * r[3] + a[7] * r[4] + a[8] * r[5],
+            a[6] * r[6] + a[7] * r[7] + a[8] * r[8])
+
+
+@njit(cache=True)
+def _times_skew(m, t0, t1, t2):
+    """M [t]× of a 9-tuple: column k of [t]× is t × e_k."""
+    return (m[1] * t2 - m[2] * t1, m[2] * t0 - m[0] * t2, m[0] * t1 - m[1] * t0,
+            m[4] * t2 - m[5] * t1, m[5] * t0 - m[3] * t2, m[3] * t1 - m[4] * t0,
+            m[7] * t2 - m[8] * t1, m[8] * t0 - m[6] * t2, m[6] * t1 - m[7] * t0)
+
+
+@njit(cache=True)
+def _skew_times(t0, t1, t2, m):
+    """[t]× M of a 9-tuple: row r of the product is (t × column) read by rows."""
+    return (t1 * m[6] - t2 * m[3], t1 * m[7] - t2 * m[4], t1 * m[8] - t2 * m[5],
+            t2 * m[0] - t0 * m[6], t2 * m[1] - t0 * m[7], t2 * m[2] - t0 * m[8],
+            t0 * m[3] - t1 * m[0], t0 * m[4] - t1 * m[1], t0 * m[5] - t1 * m[2])
+
+
+@njit(cache=True)
+def _articulated_to_parent(s, child, parent, li):
+    """Add X* Iᵃ X*ᵀ of the symmetric 6×6 at ``s[child:]`` into ``s[parent:]``, X* the force transform of
+    liMi = (R, t) at ``s[li:]``: rotate the three blocks (R M Rᵀ), then shift by t
+    (A'' = A', B'' = B' − A'[t]×, C'' = C' + [t]×B' + ([t]×B')ᵀ − [t]×A'[t]×)."""
+    r = (s[li], s[li + 1], s[li + 2], s[li + 3], s[li + 4], s[li + 5], s[li + 6], s[li + 7], s[li + 8])
+    t0, t1, t2 = s[li + 9], s[li + 10], s[li + 11]
+    a = _rotated(r, _block(s, child, 0, 0))
+    b = _rotated(r, _block(s, child, 0, 3))
+    c = _rotated(r, _block(s, child, 3, 3))
+    at = _times_skew(a, t0, t1, t2)
+    tb = _skew_times(t0, t1, t2, b)
+    tat = _skew_times(t0, t1, t2, at)
+    for i in range(3):
+        for j in range(3):
+            k = 3 * i + j
+            s[parent + 6 * i + j] += a[k]
+            upper = b[k] - at[k]
+            s[parent + 6 * i + 3 + j] += upper
+            s[parent + 6 * (3 + j) + i] += upper
+            s[parent + 6 * (3 + i) + 3 + j] += c[k] + tb[k] + tb[3 * j + i] - tat[k]
+
+
+@njit(cache=True)
+def _pa_row(s, pa, uv, ia, cv, r, scale):
+    """Row r of pa + Iᵃ c + U u / D."""
+    o = ia + 6 * r
+    return (s[pa + r] + s[uv + r] * scale + s[o] * s[cv] + s[o + 1] * s[cv + 1] + s[o + 2] * s[cv + 2]
+            + s[o + 3] * s[cv + 3] + s[o + 4] * s[cv + 4] + s[o + 5] * s[cv + 5])
+
+
+@njit(cache=True)
 def aba(model, scratch, q, qd, tau, qdd):
     """q̈ = M(q)⁻¹ (τ − C(q, q̇) q̇ − g(q)) into ``qdd`` (Featherstone's articulated-body algorithm, rotor
-    inertia as armature: ``pinocchio.aba``)."""
+    inertia as armature: ``pinocchio.aba``). Indexes the scratch directly (no array views: each would cost a
+    reference count)."""
     n = q.shape[0]
-    _velocity_pass(model, scratch, q, qd, n)
+    s = scratch
+    _velocity_pass(model, s, q, qd, n)
     for i in range(n):
-        base = i * _PER_JOINT
-        ia = scratch[base + _IA:base + _IA + 36].reshape((6, 6))
-        inertia = _spatial_inertia(model, i)
-        for r in range(6):
-            for c in range(6):
-                ia[r, c] = inertia[r, c]
-        v, pa = scratch[base + _V:base + _V + 6], scratch[base + _PA:base + _PA + 6]
-        h = scratch[base + _U:base + _U + 6]  # U's slot as a temporary: I v
-        _inertia_times(inertia, v, h)
-        for r in range(6):
-            pa[r] = 0.0
-        _bias_force(v, h, pa)
+        b = i * _PER_JOINT
+        for k in range(36):
+            s[b + _IA + k] = model[i, INERTIA + k]
+        for r in range(6):  # h = I v into U's slot (a temporary here)
+            acc = 0.0
+            for k in range(6):
+                acc += model[i, INERTIA + 6 * r + k] * s[b + _V + k]
+            s[b + _U + r] = acc
+        v0, v1, v2, w0, w1, w2 = s[b + _V], s[b + _V + 1], s[b + _V + 2], s[b + _V + 3], s[b + _V + 4], s[b + _V + 5]
+        f0, f1, f2, n0, n1, n2 = s[b + _U], s[b + _U + 1], s[b + _U + 2], s[b + _U + 3], s[b + _U + 4], s[b + _U + 5]
+        # pa = v ×* (I v) = [ω × f; ω × n + v × f]
+        s[b + _PA] = w1 * f2 - w2 * f1
+        s[b + _PA + 1] = w2 * f0 - w0 * f2
+        s[b + _PA + 2] = w0 * f1 - w1 * f0
+        s[b + _PA + 3] = w1 * n2 - w2 * n1 + v1 * f2 - v2 * f1
+        s[b + _PA + 4] = w2 * n0 - w0 * n2 + v2 * f0 - v0 * f2
+        s[b + _PA + 5] = w0 * n1 - w1 * n0 + v0 * f1 - v1 * f0
     for i in range(n - 1, -1, -1):
-        base = i * _PER_JOINT
-        ia = scratch[base + _IA:base + _IA + 36].reshape((6, 6))
-        pa, u_vec = scratch[base + _PA:base + _PA + 6], scratch[base + _U:base + _U + 6]
-        c = scratch[base + _C:base + _C + 6]
+        b = i * _PER_JOINT
+        ia, pa, uv, cv = b + _IA, b + _PA, b + _U, b + _C
         ax, ay, az = model[i, AXIS], model[i, AXIS + 1], model[i, AXIS + 2]
         for r in range(6):
-            u_vec[r] = ia[r, 3] * ax + ia[r, 4] * ay + ia[r, 5] * az
-        d = ax * u_vec[3] + ay * u_vec[4] + az * u_vec[5] + model[i, ARMATURE]
-        u = tau[i] - (ax * pa[3] + ay * pa[4] + az * pa[5])
-        scratch[base + _D], scratch[base + _SMALL_U] = d, u
+            s[uv + r] = s[ia + 6 * r + 3] * ax + s[ia + 6 * r + 4] * ay + s[ia + 6 * r + 5] * az
+        d = ax * s[uv + 3] + ay * s[uv + 4] + az * s[uv + 5] + model[i, ARMATURE]
+        u = tau[i] - (ax * s[pa + 3] + ay * s[pa + 4] + az * s[pa + 5])
+        s[b + _D], s[b + _SMALL_U] = d, u
         if i == 0:
             continue
         inv_d = 1.0 / d
         for r in range(6):
-            for c2 in range(6):
-                ia[r, c2] -= u_vec[r] * u_vec[c2] * inv_d
-        tail = n * _PER_JOINT
-        pa_new = scratch[tail + _VEC:tail + _VEC + 6]
-        for r in range(6):
-            acc = pa[r] + u_vec[r] * u * inv_d
-            for k in range(6):
-                acc += ia[r, k] * c[k]
-            pa_new[r] = acc
-        parent = base - _PER_JOINT
-        _inertia_to_parent(scratch, n, i, ia, scratch[parent + _IA:parent + _IA + 36].reshape((6, 6)))
-        _force_to_parent(scratch, i, pa_new, scratch[parent + _PA:parent + _PA + 6])
-    tail = n * _PER_JOINT
-    base_acc = scratch[tail + _VEC:tail + _VEC + 6]
-    _gravity_acceleration(model, n, base_acc)
+            scaled = s[uv + r] * inv_d
+            for c in range(6):
+                s[ia + 6 * r + c] -= scaled * s[uv + c]
+        parent = b - _PER_JOINT
+        _articulated_to_parent(s, ia, parent + _IA, b + _LI_R)
+        # pa' = pa + Iᵃ c + U u / D, carried to the parent (liMi acting on a force)
+        scale = u * inv_d
+        p0, p1, p2 = _pa_row(s, pa, uv, ia, cv, 0, scale), _pa_row(s, pa, uv, ia, cv, 1, scale), \
+            _pa_row(s, pa, uv, ia, cv, 2, scale)
+        p3, p4, p5 = _pa_row(s, pa, uv, ia, cv, 3, scale), _pa_row(s, pa, uv, ia, cv, 4, scale), \
+            _pa_row(s, pa, uv, ia, cv, 5, scale)
+        li = b + _LI_R
+        t0, t1, t2 = s[b + _LI_T], s[b + _LI_T + 1], s[b + _LI_T + 2]
+        f0 = s[li] * p0 + s[li + 1] * p1 + s[li + 2] * p2
+        f1 = s[li + 3] * p0 + s[li + 4] * p1 + s[li + 5] * p2
+        f2 = s[li + 6] * p0 + s[li + 7] * p1 + s[li + 8] * p2
+        pp = parent + _PA
+        s[pp] += f0
+        s[pp + 1] += f1
+        s[pp + 2] += f2
+        s[pp + 3] += s[li] * p3 + s[li + 1] * p4 + s[li + 2] * p5 + t1 * f2 - t2 * f1
+        s[pp + 4] += s[li + 3] * p3 + s[li + 4] * p4 + s[li + 5] * p5 + t2 * f0 - t0 * f2
+        s[pp + 5] += s[li + 6] * p3 + s[li + 7] * p4 + s[li + 8] * p5 + t0 * f1 - t1 * f0
+    g = model[n, GRAVITY:GRAVITY + 3]
+    a0, a1, a2, a3, a4, a5 = -g[0], -g[1], -g[2], 0.0, 0.0, 0.0  # the base's acceleration −g
     for i in range(n):
-        base = i * _PER_JOINT
-        acc, c = scratch[base + _ACC:base + _ACC + 6], scratch[base + _C:base + _C + 6]
-        u_vec = scratch[base + _U:base + _U + 6]
-        parent = base_acc if i == 0 else scratch[base - _PER_JOINT + _ACC:base - _PER_JOINT + _ACC + 6]
-        _motion_to_child(scratch, i, parent, acc)
-        for r in range(6):
-            acc[r] += c[r]
-        dot = 0.0
-        for r in range(6):
-            dot += u_vec[r] * acc[r]
-        a_i = (scratch[base + _SMALL_U] - dot) / scratch[base + _D]
+        b = i * _PER_JOINT
+        li = b + _LI_R
+        t0, t1, t2 = s[b + _LI_T], s[b + _LI_T + 1], s[b + _LI_T + 2]
+        # liMi⁻¹ a_parent + c: v at the child's origin v + ω × t, then Rᵀ
+        u0 = a0 + a4 * t2 - a5 * t1
+        u1 = a1 + a5 * t0 - a3 * t2
+        u2 = a2 + a3 * t1 - a4 * t0
+        cv = b + _C
+        c0 = s[li] * u0 + s[li + 3] * u1 + s[li + 6] * u2 + s[cv]
+        c1 = s[li + 1] * u0 + s[li + 4] * u1 + s[li + 7] * u2 + s[cv + 1]
+        c2 = s[li + 2] * u0 + s[li + 5] * u1 + s[li + 8] * u2 + s[cv + 2]
+        c3 = s[li] * a3 + s[li + 3] * a4 + s[li + 6] * a5 + s[cv + 3]
+        c4 = s[li + 1] * a3 + s[li + 4] * a4 + s[li + 7] * a5 + s[cv + 4]
+        c5 = s[li + 2] * a3 + s[li + 5] * a4 + s[li + 8] * a5 + s[cv + 5]
+        uv = b + _U
+        dot = (s[uv] * c0 + s[uv + 1] * c1 + s[uv + 2] * c2 + s[uv + 3] * c3 + s[uv + 4] * c4
+               + s[uv + 5] * c5)
+        a_i = (s[b + _SMALL_U] - dot) / s[b + _D]
         qdd[i] = a_i
-        acc[3] += model[i, AXIS] * a_i
-        acc[4] += model[i, AXIS + 1] * a_i
-        acc[5] += model[i, AXIS + 2] * a_i
+        a0, a1, a2 = c0, c1, c2
+        a3, a4, a5 = c3 + model[i, AXIS] * a_i, c4 + model[i, AXIS + 1] * a_i, c5 + model[i, AXIS + 2] * a_i
 
 
 @njit(cache=True)
