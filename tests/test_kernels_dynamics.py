@@ -145,3 +145,28 @@ def test_unaligned_revolute_axis_equals_pinocchio():
         kd.kinematics(packed, scratch, q, position)
         jac = pin.computeFrameJacobian(model, data, q, frame, pin.LOCAL_WORLD_ALIGNED)
         assert _relative(kd.jacobian_of(scratch, 4), jac) <= RTOL
+
+
+@pytest.mark.parametrize("name", ROBOTS)
+def test_task_space_on_the_kernels_equals_it_on_pinocchio(name):
+    """CompiledTaskSpace (the compiled laws' nominal model) with the dynamics kernels against Pinocchio's
+    calls: J, J̇q̇, the tool pose (written into the same data.oMf views) and rnea."""
+    from fsmc_lab.core.controllers.task_space import CompiledTaskSpace, law_dynamics
+
+    nominal = load_robot(name).perturbed(np.linspace(0.8, 1.2, 6))
+    with law_dynamics("pinocchio"):
+        reference = CompiledTaskSpace(nominal)
+    compiled = CompiledTaskSpace(nominal.perturbed(np.linspace(0.8, 1.2, 6)))
+    assert (reference.dynamics, compiled.dynamics) == ("pinocchio", "compiled")
+    for q, qd, qdd, _ in _states(nominal.n, 30, 6):
+        jac, acc = (a.copy() for a in reference.kinematics(q, qd))
+        pose = reference.position.copy(), reference.rotation.copy()
+        jac_k, acc_k = compiled.kinematics(q, qd)
+        assert _relative(jac_k, jac) <= RTOL and _relative(acc_k, acc) <= RTOL
+        np.testing.assert_allclose(compiled.position, pose[0], rtol=0, atol=RTOL)
+        np.testing.assert_allclose(compiled.rotation, pose[1], rtol=0, atol=RTOL)
+        assert _relative(compiled.jacobian(q + 0.1), reference.jacobian(q + 0.1)) <= RTOL
+        reference.joint_acc[:], compiled.joint_acc[:] = qdd, qdd
+        assert _relative(compiled.inverse_dynamics(q, qd), reference.inverse_dynamics(q, qd)) <= RTOL
+    with pytest.raises(ValueError, match="sim.dynamics must be one of compiled, pinocchio, got 'mujoco'"):
+        CompiledTaskSpace(nominal, "mujoco")

@@ -456,7 +456,10 @@ def simulate(robot, task, controller, uncertainty, sim: SimConfig | None = None,
         q, qd = plant.q, plant.qd  # views of the fast plant's state, updated in place
         # A controller (a task) with a kernel offers it through compiled_step() (compiled_update_reference());
         # either returns None when this configuration has none, and the Python then runs.
-        compiled = controller.compiled_step() if hasattr(controller, "compiled_step") else None
+        from fsmc_lab.core.controllers.task_space import law_dynamics
+
+        with law_dynamics(sim.dynamics):  # the compiled law's nominal model on the same dynamics as the plant
+            compiled = controller.compiled_step() if hasattr(controller, "compiled_step") else None
         if hasattr(task, "compiled_update_reference"):
             update_reference = task.compiled_update_reference() or update_reference
         # A Python law gets copies: it may keep q, q̇ between samples.

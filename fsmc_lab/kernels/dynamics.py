@@ -535,3 +535,24 @@ def classical_acceleration(model, scratch, qd, out):
     out[1] = a1 + al2 * r0 - al0 * r2 + w2 * c0 - w0 * c2
     out[2] = a2 + al0 * r1 - al1 * r0 + w0 * c1 - w1 * c0
     out[3], out[4], out[5] = al0, al1, al2
+
+
+@njit(cache=True)
+def _tool_pose_into(scratch, n, position, rotation):
+    tail = n * _PER_JOINT
+    for r in range(3):
+        position[r] = scratch[tail + _TOOL_P + r]
+        for c in range(3):
+            rotation[r, c] = scratch[tail + _TOOL_R + 3 * r + c]
+
+
+@njit(cache=True)
+def frame_kinematics(model, scratch, q, qd, position, rotation, acc):
+    """One call for a task-space law: :func:`kinematics` (the Jacobian stays in the scratch), the tool pose
+    into ``position`` and ``rotation`` (any layout: Pinocchio's own ``oMf`` views) and, when ``qd`` has the
+    joints' length, the classical acceleration into ``acc``."""
+    n = q.shape[0]
+    kinematics(model, scratch, q, position)
+    _tool_pose_into(scratch, n, position, rotation)
+    if qd.shape[0] == n:
+        classical_acceleration(model, scratch, qd, acc)
