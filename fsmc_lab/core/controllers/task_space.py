@@ -26,7 +26,6 @@ from fsmc_lab.kernels.task_space import (
     task_torque,
 )
 
-
 #: The nominal model's dynamics for the compiled laws built in this context (``sim.dynamics``: ``compiled``,
 #: the kernels of :mod:`fsmc_lab.kernels.dynamics`; ``pinocchio``, Pinocchio's calls, as before that option).
 _DYNAMICS = contextvars.ContextVar("fsmc_lab_law_dynamics", default="compiled")
