@@ -21,14 +21,17 @@ import math
 
 from numba import njit
 
+from fsmc_lab.kernels.dynamics import frame_kinematics, jacobian_view, rnea
 from fsmc_lab.kernels.task_space import (
     COMMAND,
     ED,
+    JOINT_ACC,
     XDD_D,
     E,
     evaluate_pose,
     evaluate_position,
     joint_acceleration,
+    task_torque,
 )
 
 SMC, FSMC1, FSMC2 = 0, 1, 2
@@ -131,3 +134,21 @@ def sliding_mode_pose(law, ts, jac6, acc6, qd, p, rot, x_d, v_d, a_d, frame, rot
     evaluate_pose(ts, jac6, acc6, qd, p, rot, x_d, v_d, a_d, frame, rot_d, w_d, wd_d)
     sliding_mode_switching(law, ts)
     joint_acceleration(ts)
+
+
+@njit(cache=True)
+def sliding_mode_sample(law, ts, model, scratch, q, qd, p, rot, acc6, x_d, v_d, a_d, frame, rot_d, w_d, wd_d,
+                        force, tau):
+    """One whole sample of the law in one call, on the nominal model's dynamics kernels
+    (:mod:`fsmc_lab.kernels.dynamics`): kinematics and J̇q̇, :func:`sliding_mode_position` (3-DOF; ``rot_d``
+    and the angular references unused) or :func:`sliding_mode_pose`, rnea of the joint acceleration and the
+    torque map, into ``tau``. The tool pose goes into ``p`` and ``rot``."""
+    n = q.shape[0]
+    frame_kinematics(model, scratch, q, qd, p, rot, acc6)
+    jac6 = jacobian_view(scratch, n)
+    if n == 3:
+        sliding_mode_position(law, ts, jac6, acc6, qd, p, x_d, v_d, a_d, frame)
+    else:
+        sliding_mode_pose(law, ts, jac6, acc6, qd, p, rot, x_d, v_d, a_d, frame, rot_d, w_d, wd_d)
+    rnea(model, scratch, q, qd, ts[JOINT_ACC], tau)
+    task_torque(tau, ts, force)

@@ -21,6 +21,7 @@ from fsmc_lab.kernels.laws import (
     K,
     sliding_mode_pose,
     sliding_mode_position,
+    sliding_mode_sample,
 )
 from fsmc_lab.kernels.task_space import task_torque
 
@@ -65,6 +66,17 @@ class CompiledSlidingMode:
         controller.signals = self.law[SIGNALS, :2 * m]  # s_0..s_m−1, switch_0..switch_m−1 (a view)
         controller.task.e = self.task.e
         self.step = self._step_pose if self.task.pose else self._step_position
+        if self.task.dynamics == "compiled":
+            self.step = self._step_compiled
+
+    def _step_compiled(self, t, q, qd, force, ref) -> np.ndarray:
+        """The whole sample in one kernel call (the nominal model on the dynamics kernels)."""
+        task = self.task
+        tau = np.empty(task.n)
+        sliding_mode_sample(self.law, task.state, task.packed, task.scratch, q, qd, task.position, task.rotation,
+                            task.acc6, ref.position, ref.velocity, ref.acceleration, ref.frame, ref.rotation,
+                            ref.angular_velocity, ref.angular_acceleration, force, tau)
+        return tau
 
     def _step_position(self, t, q, qd, force, ref) -> np.ndarray:
         task = self.task

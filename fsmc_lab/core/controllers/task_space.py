@@ -80,18 +80,18 @@ class CompiledTaskSpace:
         if self.dynamics == "compiled":
             self.packed = pack_model(robot.model, self.frame)
             self.scratch = np.zeros(kd.scratch_size(n))
-            self._jac6, self._acc6 = kd.jacobian_of(self.scratch, n), np.zeros(6)
+            self.jac6, self.acc6 = kd.jacobian_of(self.scratch, n), np.zeros(6)
             self.kinematics, self.jacobian = self._kinematics_compiled, self._jacobian_compiled
             self.inverse_dynamics = self._inverse_dynamics_compiled
 
     def _kinematics_compiled(self, q, qd):
-        kd.frame_kinematics(self.packed, self.scratch, q, qd, self.position, self.rotation, self._acc6)
-        return self._jac6, self._acc6
+        kd.frame_kinematics(self.packed, self.scratch, q, qd, self.position, self.rotation, self.acc6)
+        return self.jac6, self.acc6
 
     def _jacobian_compiled(self, q):
         kd.frame_kinematics(self.packed, self.scratch, q, self._zeros[:0], self.position, self.rotation,
-                            self._acc6)
-        return self._jac6
+                            self.acc6)
+        return self.jac6
 
     def _inverse_dynamics_compiled(self, q, qd) -> np.ndarray:
         tau = np.empty(self.n)
