@@ -264,7 +264,8 @@ def main() -> None:
                     law[case] = law_backend
     print(f"{args.duration} s per run, {args.repeat} interleaved rounds; CPU µs per step, median over rounds "
           "(median of the per-round ratios to aba4 | to bare)")
-    print(f"{'controller / task':<22} {'law':<9} {'aba4':>6} {'bare':>6} {'python':>20} {'before':>20} {'fast':>20}")
+    print(f"{'controller / task':<22} {'law':<9} {'aba4':>6} {'bare':>6} {'python':>20} {'before':>20} {'fast':>20} "
+          f"{'fast/before':>11}")
     for case in cases:
         runs = per_step[case]
 
@@ -273,9 +274,10 @@ def main() -> None:
             ratio_bare = statistics.median(m / b for m, b in zip(runs[mode], runs["bare"], strict=True))
             return f" {statistics.median(runs[mode]):>6.1f} ({ratio_aba:4.2f} | {ratio_bare:4.2f})"
 
+        gain = statistics.median(f / b for f, b in zip(runs["fast"], runs["before"], strict=True))
         print(f"{case[0] + ' / ' + case[1]:<22} {law[case]:<9} {statistics.median(runs['aba4']):>6.1f} "
-              f"{statistics.median(runs['bare']):>6.1f}" + "".join(cell(m) for m in ("python", "before", "fast")),
-              flush=True)
+              f"{statistics.median(runs['bare']):>6.1f}" + "".join(cell(m) for m in ("python", "before", "fast"))
+              + f" {gain:>11.2f}", flush=True)
     if mujoco:
         print(f"\nMuJoCo {mujoco}, {MUJOCO_MODEL.name} (RK4, one sphere-plane contact; µs per mj_step, ratio to the "
               "bare loop):")
