@@ -21,6 +21,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
+from fsmc_lab.kernels.dynamics import frame_kinematics, jacobian_view, rnea
 from fsmc_lab.kernels.task_space import ED, FRAME, E, evaluate_pose, evaluate_position, jacobian_transpose_wrench
 
 HYBRID_PI, IMPEDANCE = 0, 1
@@ -91,3 +92,19 @@ def baseline_pose(law, ts, jac6, qd, p, rot, x_d, v_d, a_d, frame, rot_d, w_d, f
     """:func:`baseline_position` for a 5- or 6-DOF task vector (ω̇_d is not used: ẍ_d is not read)."""
     evaluate_pose(ts, jac6, np.zeros(6), qd, p, rot, x_d, v_d, a_d, frame, rot_d, w_d, w_d)
     gravity_compensated_torque(law, ts, force, f_d, tau)
+
+
+@njit(cache=True)
+def baseline_sample(law, ts, model, scratch, q, qd, p, rot, x_d, v_d, a_d, frame, rot_d, w_d, force, f_d, tau):
+    """One whole sample of a baseline in one call, on the nominal model's dynamics kernels
+    (:mod:`fsmc_lab.kernels.dynamics`): the tool pose into ``p`` and ``rot`` and the Jacobian, g(q) = rnea(q, 0,
+    0) into ``tau``, then :func:`baseline_position` (3-DOF) or :func:`baseline_pose`."""
+    n = q.shape[0]
+    zeros = np.zeros(n)
+    frame_kinematics(model, scratch, q, zeros[:0], p, rot, zeros)
+    rnea(model, scratch, q, zeros, zeros, tau)
+    jac6 = jacobian_view(scratch, n)
+    if n == 3:
+        baseline_position(law, ts, jac6, qd, p, x_d, v_d, a_d, frame, force, f_d, tau)
+    else:
+        baseline_pose(law, ts, jac6, qd, p, rot, x_d, v_d, a_d, frame, rot_d, w_d, force, f_d, tau)

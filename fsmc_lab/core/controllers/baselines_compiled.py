@@ -19,6 +19,7 @@ from fsmc_lab.kernels.baselines import (
     STIFFNESS,
     baseline_pose,
     baseline_position,
+    baseline_sample,
 )
 
 
@@ -57,6 +58,17 @@ class CompiledBaseline:
             controller.integral_state = self.law[STATE, :1]
         controller.task.e = self.task.e
         self.step = self._step_pose if self.task.pose else self._step_position
+        if self.task.dynamics == "compiled":
+            self.step = self._step_compiled
+
+    def _step_compiled(self, t, q, qd, force, ref) -> np.ndarray:
+        """The whole sample in one kernel call (g(q) and the kinematics on the dynamics kernels)."""
+        task = self.task
+        tau = np.empty(task.n)
+        baseline_sample(self.law, task.state, task.packed, task.scratch, q, qd, task.position, task.rotation,
+                        ref.position, ref.velocity, ref.acceleration, ref.frame, ref.rotation, ref.angular_velocity,
+                        force, ref.force, tau)
+        return tau
 
     def _step_position(self, t, q, qd, force, ref) -> np.ndarray:
         task = self.task
