@@ -15,6 +15,8 @@ import pytest
 ROOT = Path(__file__).resolve().parents[1]
 README = ROOT / "README.md"
 
+#: Lines printed only when a step takes long enough to be worth a word ("validated 3 jobs in 1.1 s").
+TIMED_LINES = ("validated ",)
 #: What differs from one run of the same command to the next.
 MASKS = [
     (re.compile(r"\[\d{4}-\d\d-\d\d \d\d:\d\d:\d\d,\d+\]"), "[TIME]"),    # Hydra's log prefix
@@ -70,7 +72,7 @@ def test_the_readme_examples_print_what_the_readme_shows(tmp_path):
         wall = any("wall" in line for line in shown)
         got = {normalized(line, wall_column=wall) for line in printed.splitlines()}
         for line in shown:
-            if line.strip():
+            if line.strip() and not line.startswith(TIMED_LINES):
                 assert normalized(line, wall_column=wall) in got, \
                     f"`{command}` no longer prints:\n{line}\nit printed:\n{printed}"
 
