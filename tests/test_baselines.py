@@ -12,13 +12,13 @@ import numpy as np
 import pytest
 from hydra import compose, initialize_config_dir
 
-from fsmc_lab.locations import CONF_DIR
 from fsmc_lab.config.build import build, register_schemas
 from fsmc_lab.core.controllers import make_controller
 from fsmc_lab.core.robots import load_robot
 from fsmc_lab.core.sim import SimConfig, simulate
 from fsmc_lab.core.tasks import TASKS, make_task
 from fsmc_lab.core.uncertainty import make_uncertainty
+from fsmc_lab.locations import CONF_DIR
 
 BASELINES = ("hybrid_pi", "impedance")
 #: task → (robot, period, duration): each task's own robot and rate.

@@ -7,8 +7,8 @@ from __future__ import annotations
 import pandas as pd
 import pytest
 
-from fsmc_lab.report.registry import NOT_STUDIED, REPRODUCED
 from fsmc_lab.report.checks import SATURATION_LIMIT, evaluate_row, saturated_shares
+from fsmc_lab.report.registry import NOT_STUDIED, REPRODUCED
 
 
 def runs(fsmhic: float | None, smc: float | None) -> pd.DataFrame:

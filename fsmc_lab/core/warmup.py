@@ -31,7 +31,8 @@ def run_all(on_case: Callable[[int, int, str], None] | None = None) -> list[str]
     runs = [(c, t, "compiled") for c, t in CASES] + [(*PINOCCHIO_CASE, "pinocchio")]
     for n, (controller, task_name, dynamics) in enumerate(runs):
         if on_case is not None:
-            on_case(n, len(runs), f"{controller} on {task_name}" + (" (Pinocchio's aba)" if dynamics == "pinocchio" else ""))
+            suffix = " (Pinocchio's aba)" if dynamics == "pinocchio" else ""
+            on_case(n, len(runs), f"{controller} on {task_name}{suffix}")
         task, uncertainty = make_task(task_name, duration=0.005), make_uncertainty("mass30")
         robot = load_robot(task.default_robot)
         result = simulate(robot, task, make_controller(controller, robot, uncertainty, task=task), uncertainty,

@@ -89,8 +89,8 @@ def forked_worker_count(overrides: list[str]) -> int | None:
 
     start = os.environ.get(worker_pool.WORKERS_ENV, "fork")
     if start not in ("fork", "spawn"):
-        raise UsageError(f"environment variable {worker_pool.WORKERS_ENV}={start!r}: expected fork (the default on Linux) "
-             "or spawn (loky's workers)")
+        raise UsageError(f"environment variable {worker_pool.WORKERS_ENV}={start!r}: expected fork (the default on "
+                         "Linux) or spawn (loky's workers)")
     return worker_pool.worker_count(overrides) if worker_pool.fork_wanted() else None
 
 

@@ -39,9 +39,9 @@ _PARENT_WATCH: list = []  # this worker's exit_with_parent thread
 
 #: Modules every job of a sweep imports (the CLI's job, the builders, the simulator and its kernels, the
 #: run files): imported by :func:`warm_worker` in each worker ahead of its first job.
-WORKER_MODULES = ("hydra_plugins.hydra_joblib_launcher._core", "fsmc_lab.experiment.job", "fsmc_lab.config.build", "fsmc_lab.core.sim",
-                  "fsmc_lab.kernels", "fsmc_lab.store.runs", "fsmc_lab.experiment.progress", "fsmc_lab.experiment.directories",
-                  "fsmc_lab.experiment.compose_cache", "pyarrow._parquet")
+WORKER_MODULES = ("hydra_plugins.hydra_joblib_launcher._core", "fsmc_lab.experiment.job", "fsmc_lab.config.build",
+                  "fsmc_lab.core.sim", "fsmc_lab.kernels", "fsmc_lab.store.runs", "fsmc_lab.experiment.progress",
+                  "fsmc_lab.experiment.directories", "fsmc_lab.experiment.compose_cache", "pyarrow._parquet")
 
 
 def warm_worker(main_pid: int) -> int:

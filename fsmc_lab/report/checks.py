@@ -281,7 +281,8 @@ def evaluate_row(df: pd.DataFrame, row: Mapping) -> dict:
         out["ours"] = f"{out['ours']} ({_saturation_text(df, row['check'], shares)})"
     if len(shares) == 2 and all(math.isfinite(v) and v > SATURATION_LIMIT for v in shares):
         why = (f"both laws clip the actuators more than {format_number(100 * SATURATION_LIMIT)} % of the time "
-               f"({_saturation_text(df, row['check'], shares)}): the comparison measures the torque limits, not the laws")
+               f"({_saturation_text(df, row['check'], shares)}): the comparison measures the torque limits, "
+               "not the laws")
         return {**out, "verdict": NOT_STUDIED, "why": why, "evidence": False}
     if row.get("by_construction"):
         check_word = "check holds" if result["holds"] else "check fails"

@@ -12,7 +12,7 @@ import pandas as pd
 
 from fsmc_lab.report.common import where_runs
 from fsmc_lab.report.load import read_timeseries, run_config
-from fsmc_lab.report.plots import MAX_LINES_PER_AXIS, line_label, line_keys, place_legend, save_figure
+from fsmc_lab.report.plots import MAX_LINES_PER_AXIS, line_keys, line_label, place_legend, save_figure
 
 
 def contour_plot(df: pd.DataFrame, spec: Mapping, label_keys: list[str], plots_dir: Path) -> list[tuple]:

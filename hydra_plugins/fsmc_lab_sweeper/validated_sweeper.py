@@ -9,8 +9,9 @@ sweeper skips that second pass. Job order and numbering are BasicSweeper's own.
 from dataclasses import dataclass
 from typing import Dict, Optional, Sequence
 
-from fsmc_lab.experiment.hydra_private import BasicSweeper
 from hydra.core.config_store import ConfigStore
+
+from fsmc_lab.experiment.hydra_private import BasicSweeper
 
 
 @dataclass

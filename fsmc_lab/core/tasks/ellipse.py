@@ -571,7 +571,8 @@ class EllipseTask(core_fields(EllipseTaskConf, skip=CONFIG_ONLY_KEYS)):
         s = self.surface
         u, v = s.a * np.cos(t), s.b * np.sin(t)
         height = self.z0 + self.height_amplitude if z is None else z
-        return np.column_stack((s.center[0] + s.cos_angle * u - s.sin_angle * v, s.center[1] + s.sin_angle * u + s.cos_angle * v,
+        return np.column_stack((s.center[0] + s.cos_angle * u - s.sin_angle * v,
+                                s.center[1] + s.sin_angle * u + s.cos_angle * v,
                                 np.full(n + 1, height)))
 
     def contour_path(self, lap: int, n: int = PLOT_POINTS) -> np.ndarray:
