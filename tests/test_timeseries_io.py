@@ -50,7 +50,10 @@ def smc_plane():
     return simulate(robot, task, make_controller("smc", robot, unc), unc, SimConfig())
 
 
-def test_simulate_hands_over_columns_and_builds_the_dataframe_once_on_first_access(smc_plane):
+def test_simulate_hands_over_columns_and_builds_the_dataframe_once_on_first_access():
+    # A result of its own: the module's shared one may have built its table in an earlier test (any order).
+    robot, task, unc = load_robot("puma560_3link"), make_task("plane", duration=0.05), make_uncertainty("mass30")
+    smc_plane = simulate(robot, task, make_controller("smc", robot, unc), unc, SimConfig())
     columns = smc_plane.timeseries_columns
     assert smc_plane._table is None  # nothing built yet: the run itself did not need pandas
     assert all(isinstance(v, np.ndarray) and v.ndim == 1 and not v.flags.writeable for v in columns.values())
