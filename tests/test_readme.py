@@ -46,6 +46,8 @@ def examples() -> list[tuple[str, list[str]]]:
 
 
 def normalized(line: str, *, wall_column: bool) -> str:
+    if re.fullmatch(r"[-\s]+", line) and "-" in line:
+        return "---"  # a plain table's rule: its widths follow the cells (a commit with or without +dirty)
     for pattern, replacement in MASKS:
         line = pattern.sub(replacement, line)
     cells = re.split(r"[│┃]", line) if ("│" in line or "┃" in line) else None
