@@ -373,22 +373,12 @@ def test_prose_counts_come_from_the_data():
 
 # ------------------------------------------------------------------------------------------ the README's examples
 def readme_error_examples() -> list[tuple[str, str]]:
-    """(command, the error line shown after it) of every ``$ fsmc-lab ...`` in a console block of the README."""
-    from fsmc_lab.locations import PROJECT_ROOT
+    """(command, the error line shown after it) of every ``$ fsmc-lab ...`` in a console block of the README
+    (the README's examples as :func:`test_readme.examples` reads them)."""
+    from test_readme import examples
 
-    readme = PROJECT_ROOT / "README.md"
-    if not readme.is_file():
-        return []
-    examples, command, in_console = [], None, False
-    for line in readme.read_text(encoding="utf-8").splitlines():
-        if line.startswith("```"):
-            in_console, command = line.strip() == "```console", None
-        elif in_console and line.startswith("$ fsmc-lab "):
-            command = line[2:]
-        elif in_console and command and line.startswith("error: "):
-            examples.append((command, line))
-            command = None
-    return examples
+    return [(command, next(line for line in shown if line.startswith("error: "))) for command, shown in examples()
+            if command.startswith("fsmc-lab ") and any(line.startswith("error: ") for line in shown)]
 
 
 @pytest.mark.slow

@@ -1,7 +1,8 @@
 """Fixed-step RK4 simulation of the robot in contact under a sampled controller (docs/sampling.md).
 
-Plant: M(q)q̈ + C(q, q̇)q̇ + g(q) = τ + τ_f(q̇) + J_pᵀF_env + τ_dist, solved with Pinocchio's aba (rotor
-inertia as armature). The contact force is evaluated at every RK4 stage. The controller runs at its
+Plant: M(q)q̈ + C(q, q̇)q̇ + g(q) = τ + τ_f(q̇) + J_pᵀF_env + τ_dist (rotor inertia as armature), solved
+with Pinocchio's aba, or, in the fast backend, with the same ABA compiled on the Pinocchio model's parameters
+(``sim.dynamics``). The contact force is evaluated at every RK4 stage. The controller runs at its
 own rate (a multiple of dt) with zero-order hold, or — for stateless controllers on time-only tasks —
 at every integrator stage (``control_mode = "per_stage"``, what a continuous Simulink block does).
 Deterministic: no wall clock enters the results, every random draw comes from the uncertainty's seed.

@@ -197,14 +197,6 @@ class SingleRun:
             GlobalHydra.instance().clear()
 
 
-def check_single(overrides: list[str], single: SingleRun) -> tuple[list[str], DictConfig]:
-    """Compose (once) and validate a run's one job (:func:`fsmc_lab.experiment.validation.check_composed`): the overrides
-    and the config to launch. Raises UsageError (one line) on bad input."""
-    from fsmc_lab.experiment.validation import check_composed
-
-    return check_composed(overrides, single.compose)
-
-
 def sweeper_override(overrides: list[str]) -> list[str]:
     """``hydra/sweeper=fsmc_validated`` unless the command line or the ``+experiment=NAME`` file picks a sweeper.
 
@@ -267,7 +259,9 @@ def run_experiment(overrides: list[str], flags: list[str], *, multirun: bool, mo
     cfg = None
     workers = None  # forked from this process once the jobs are validated (fsmc_lab.experiment.workers)
     if single is not None:
-        overrides, cfg = check_single(overrides, single)
+        from fsmc_lab.experiment.validation import check_composed
+
+        overrides, cfg = check_composed(overrides, single.compose)  # composed once, validated on that config
         os.environ["FSMC_LAB_SWEEP_JOBS"] = "1"
     elif not {"--config-name", "-cn"} & set(flags) and not shell_completion:
         if multirun:
