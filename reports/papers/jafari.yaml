@@ -721,7 +721,8 @@ rows:
   source: J abstract, §IV ("improves tracking error as well"), §I ("traditional sliding mode ... using boundary layer")
   published: better tracking than traditional SMC
   label: 'comparator and target ours: J does not define its SMC; "better" read as at least 10 % lower, the index''s rule for
-    a "beats" row; φ = σ gives the saturation law the fuzzy law''s slope E/σ at s_s = 0 (jafari_saturation)'
+    a "beats" row, chosen after both runs had been read (0.496 mm each); φ = σ gives the saturation law the fuzzy
+    law''s slope E/σ at s_s = 0 (jafari_saturation)'
   check:
     ratio:
       metric: path_error_rms
@@ -804,7 +805,8 @@ rows:
     error ratio < 0.9, φ = σ, 1 kHz)
   source: J §I, §III.D (robust hybrid impedance control vs traditional SMC)
   published: more robust than traditional SMC
-  label: 'set-up, comparator and target ours: jafari_disturbance_saturation'
+  label: 'set-up, comparator and target ours, the target (at least 10 % lower) chosen after both runs had been read:
+    jafari_disturbance_saturation'
   check:
     ratio:
       metric: force_error_rms_after_impact
