@@ -504,41 +504,57 @@ def simulate(robot, task, controller, uncertainty, sim: SimConfig | None = None,
         return plant.acceleration_after_contact(t_now, q_now, qd_now, control(t_now, q_now, qd_now))
 
     stage = stage_per_stage if per_stage else (None if fast else plant.acceleration_held)
-    status, reason, diverged_at = "ok", None, None
-    tau = np.zeros(robot.n)
     progress_stride = max(1, n_steps // 200) if progress is not None else n_steps + 1
+    loop = None
+    if fast:  # the whole loop in compiled calls when every part of it has a kernel (the same kernels, bit for bit)
+        from fsmc_lab.core.sim_compiled import compiled_loop
+
+        loop = compiled_loop(plant, compiled, update_reference, ref, sensor, limits,
+                             {"dt": dt, "ratio": ratio, "n_steps": n_steps, "max_speed": sim.max_joint_speed,
+                              "max_penetration": sim.max_penetration}, log)
+    info["loop_backend"] = "compiled" if loop is not None else "python"
+
+    def python_loop():
+        """The loop: (k, status, reason, diverged_at) where it ended."""
+        q_now, qd_now = q, qd
+        tau = np.zeros(robot.n)
+        for k in range(n_steps + 1):
+            t = k * dt
+            if k % progress_stride == 0 and progress is not None:
+                progress(t, duration)
+            if not fast:  # the fast plant's advance (and set_state) leaves this state's contact evaluated
+                plant.contact(q_now, qd_now)
+            if k % ratio == 0:
+                tau, f_n, depth = sample(t, q_now, qd_now)
+                if not (np.isfinite(tau).all() and math.isfinite(f_n)):
+                    return k, "diverged", "non-finite torque or force", t
+                if depth > sim.max_penetration:
+                    return k, "diverged", f"penetration {depth:.3g} m > {sim.max_penetration}", t
+            if k == n_steps:
+                return k, "ok", None, None
+            # RK4 on (q, q̇); the torque is held (or re-evaluated per stage). Contact at every stage.
+            if fast:
+                q_now, qd_now, speed = plant.advance(t, tau, dt)
+            else:
+                plant.held_torque = tau
+                a1 = plant.acceleration_after_contact(t, q_now, qd_now, control(t, q_now, qd_now) if per_stage else tau)
+                q_now, qd_now = rk4_step(stage, t, q_now, qd_now, a1, dt)
+                # A NaN anywhere in the state reaches q̇ within a step, so one reduction checks both limits.
+                speed = float(np.abs(qd_now).max())
+            if not math.isfinite(speed):
+                return k, "diverged", "non-finite state", t + dt
+            if speed > sim.max_joint_speed:
+                return k, "diverged", f"joint speed {speed:.3g} rad/s > {sim.max_joint_speed}", t + dt
+        return n_steps, "ok", None, None  # pragma: no cover (the last step returns)
+
     wall_start = time.perf_counter()
-    for k in range(n_steps + 1):
-        t = k * dt
-        if k % progress_stride == 0 and progress is not None:
-            progress(t, duration)
-        if not fast:  # the fast plant's advance (and set_state) leaves this state's contact evaluated
-            plant.contact(q, qd)
-        if k % ratio == 0:
-            tau, f_n, depth = sample(t, q, qd)
-            if not (np.isfinite(tau).all() and math.isfinite(f_n)):
-                status, reason, diverged_at = "diverged", "non-finite torque or force", t
-                break
-            if depth > sim.max_penetration:
-                status, reason, diverged_at = "diverged", f"penetration {depth:.3g} m > {sim.max_penetration}", t
-                break
-        if k == n_steps:
-            break
-        # RK4 on (q, q̇); the torque is held (or re-evaluated per stage). Contact at every stage.
-        if fast:
-            q, qd, speed = plant.advance(t, tau, dt)
-        else:
-            plant.held_torque = tau
-            a1 = plant.acceleration_after_contact(t, q, qd, control(t, q, qd) if per_stage else tau)
-            q, qd = rk4_step(stage, t, q, qd, a1, dt)
-            # A NaN anywhere in the state reaches q̇ within a step, so one reduction checks both limits.
-            speed = float(np.abs(qd).max())
-        if not math.isfinite(speed):
-            status, reason, diverged_at = "diverged", "non-finite state", t + dt
-            break
-        if speed > sim.max_joint_speed:
-            status, reason, diverged_at = "diverged", f"joint speed {speed:.3g} rad/s > {sim.max_joint_speed}", t + dt
-            break
+    if loop is not None:
+        from fsmc_lab.core.sim_compiled import run_chunks
+
+        run_chunks(loop, n_steps, progress, progress_stride, duration)
+        k, status, reason, diverged_at = loop.finish(ref, dt, sim.max_joint_speed, sim.max_penetration)
+    else:
+        k, status, reason, diverged_at = python_loop()
     wall = time.perf_counter() - wall_start
     metrics, more = _run_metrics(log, task, controller, sim, info, limits)
     warnings.extend(more)

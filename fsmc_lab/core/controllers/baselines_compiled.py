@@ -21,6 +21,7 @@ from fsmc_lab.kernels.baselines import (
     baseline_position,
     baseline_sample,
 )
+from fsmc_lab.kernels.run import BASELINE
 
 
 def pack_baseline(controller) -> np.ndarray:
@@ -58,8 +59,16 @@ class CompiledBaseline:
             controller.integral_state = self.law[STATE, :1]
         controller.task.e = self.task.e
         self.step = self._step_pose if self.task.pose else self._step_position
+        self.signal_count = width
         if self.task.dynamics == "compiled":
             self.step = self._step_compiled
+
+    def loop_arrays(self) -> dict | None:
+        """What the run kernel (:mod:`fsmc_lab.kernels.run`) reads of this law, or None on Pinocchio's dynamics."""
+        if self.task.dynamics != "compiled":
+            return None
+        return {"kind": BASELINE, "law": self.law, "ts": self.task.state, "model": self.task.packed,
+                "scratch": self.task.scratch, "signal_row": SIGNALS, "signal_count": self.signal_count}
 
     def _step_compiled(self, t, q, qd, force, ref) -> np.ndarray:
         """The whole sample in one kernel call (g(q) and the kinematics on the dynamics kernels)."""

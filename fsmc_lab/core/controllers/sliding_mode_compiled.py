@@ -23,6 +23,7 @@ from fsmc_lab.kernels.laws import (
     sliding_mode_position,
     sliding_mode_sample,
 )
+from fsmc_lab.kernels.run import SLIDING_MODE
 from fsmc_lab.kernels.task_space import task_torque
 
 
@@ -68,6 +69,13 @@ class CompiledSlidingMode:
         self.step = self._step_pose if self.task.pose else self._step_position
         if self.task.dynamics == "compiled":
             self.step = self._step_compiled
+
+    def loop_arrays(self) -> dict | None:
+        """What the run kernel (:mod:`fsmc_lab.kernels.run`) reads of this law, or None on Pinocchio's dynamics."""
+        if self.task.dynamics != "compiled":
+            return None
+        return {"kind": SLIDING_MODE, "law": self.law, "ts": self.task.state, "model": self.task.packed,
+                "scratch": self.task.scratch, "signal_row": SIGNALS, "signal_count": 2 * self.task.m}
 
     def _step_compiled(self, t, q, qd, force, ref) -> np.ndarray:
         """The whole sample in one kernel call (the nominal model on the dynamics kernels)."""

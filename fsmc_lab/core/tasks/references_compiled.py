@@ -69,6 +69,7 @@ def time_reference(kernel, settings: np.ndarray):
     def update_reference(ref, t, tool_position=None, measured_force=None) -> None:
         ref.force, ref.force_rate, ref.lap, ref.phase = kernel(packed.work_for(ref), t, ref.ke_nominal)
 
+    update_reference.kernel, update_reference.packed = kernel, packed  # what a whole compiled run calls instead
     return update_reference
 
 

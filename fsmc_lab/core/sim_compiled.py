@@ -1,0 +1,129 @@
+"""The loop of :func:`fsmc_lab.core.sim.simulate` on the run kernels (:mod:`fsmc_lab.kernels.run`): the arrays a
+whole zero-order-hold run reads and writes, packed from the fast plant, the compiled law, the compiled reference
+and the run's log, and the calls that run it in chunks — one run, or many runs of one structure at once
+(Monte Carlo draws, :func:`run_batch`)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from fsmc_lab.kernels import run as kr
+from fsmc_lab.kernels.references import circle_reference, plane_reference, tilted_plane_reference
+
+#: The time-only reference kernels the run kernel dispatches to.
+REFERENCE_KINDS = {plane_reference: kr.PLANE, circle_reference: kr.CIRCLE, tilted_plane_reference: kr.TILTED_PLANE}
+#: Steps per compiled call when nobody asks for progress (a Ctrl-C reaches Python between calls).
+CHUNK_STEPS = 4096
+#: The log's vector blocks in the order of :data:`fsmc_lab.kernels.run.LOG_Q` …
+LOG_BLOCKS = ("q", "qd", "tau", "tau_demanded", "x", "x_d", "f_meas", "e", "ctrl")
+
+
+class CompiledLoop:
+    """One run's arrays for :func:`fsmc_lab.kernels.run.run_zoh`. The plant's, the law's and the reference's
+    own arrays are passed (so the objects see the run's final state); the log's arrays are the
+    :class:`~fsmc_lab.core.sim.RunLog`'s."""
+
+    def __init__(self, plant, law, reference_kind: int, ref_work: np.ndarray, ref, limits, settings: dict,
+                 log) -> None:
+        n = plant.n
+        values = np.zeros(kr.SETTINGS_WIDTH)
+        values[kr.DT], values[kr.RATIO], values[kr.N_STEPS] = settings["dt"], settings["ratio"], settings["n_steps"]
+        values[kr.MAX_SPEED], values[kr.MAX_PENETRATION] = settings["max_speed"], settings["max_penetration"]
+        values[kr.KE_NOMINAL] = ref.ke_nominal
+        values[kr.HAS_LIMITS] = float(limits is not None)
+        values[kr.LAW_KIND], values[kr.REFERENCE_KIND] = law["kind"], reference_kind
+        values[kr.SIGNAL_ROW], values[kr.SIGNAL_COUNT] = law["signal_row"], law["signal_count"]
+        self.settings = values
+        self.limits = np.asarray(limits, dtype=float) if limits is not None else np.zeros(n)
+        self.plant = (plant.work, plant.scratch, plant.model, plant.surface, plant.friction)
+        self.law = (law["law"], law["ts"], law["model"], law["scratch"])
+        self.pose, self.acc6 = np.zeros((4, 3)), np.zeros(6)
+        self.ref, self.ref_motion = ref_work, np.zeros((5, 3))
+        self.ref_motion[0:3], self.ref_motion[3], self.ref_motion[4] = (
+            ref.rotation, ref.angular_velocity, ref.angular_acceleration)
+        self.tau, self.demanded = np.zeros(n), np.zeros(n)
+        self.log = log
+        self.offsets = np.array([log.offsets[name].start for name in LOG_BLOCKS], dtype=np.int64)
+        self.outcome = np.zeros(kr.OUTCOME_WIDTH)
+
+    def arguments(self) -> tuple:
+        """The per-run arguments of the run kernels, in their order (after k_start, k_end)."""
+        return (self.settings, self.limits, *self.plant, *self.law, self.pose, self.acc6, self.ref, self.ref_motion,
+                self.tau, self.demanded, self.log.scalars, self.log.vectors)
+
+    def advance(self, k_start: int, k_end: int) -> None:
+        kr.run_zoh(k_start, k_end, *self.arguments(), self.offsets, self.outcome)
+
+    def finish(self, ref, dt: float, max_speed: float, max_penetration: float) -> tuple:
+        """After the last call: the log's rows and the reference's scalars set; returns (k, status, reason,
+        diverged_at) as :func:`fsmc_lab.core.sim.simulate`'s loop leaves them."""
+        outcome = self.outcome
+        self.log.rows = int(outcome[kr.ROWS])
+        ref.force, ref.force_rate = float(outcome[kr.F_D]), float(outcome[kr.F_D_RATE])
+        ref.lap, ref.phase = int(outcome[kr.LAP]), float(outcome[kr.PHASE])
+        return outcome_of(outcome, dt, max_speed, max_penetration)
+
+
+def outcome_of(outcome: np.ndarray, dt: float, max_speed: float, max_penetration: float) -> tuple:
+    """(k, status, reason, diverged_at) from a run kernel's outcome array, worded as the Python loop words them."""
+    status, k, value = int(outcome[kr.STATUS]), int(outcome[kr.STEP]), float(outcome[kr.VALUE])
+    t = k * dt
+    if status == kr.NONFINITE_TORQUE:
+        return k, "diverged", "non-finite torque or force", t
+    if status == kr.PENETRATION:
+        return k, "diverged", f"penetration {value:.3g} m > {max_penetration}", t
+    if status == kr.NONFINITE_STATE:
+        return k, "diverged", "non-finite state", t + dt
+    if status == kr.JOINT_SPEED:
+        return k, "diverged", f"joint speed {value:.3g} rad/s > {max_speed}", t + dt
+    return k, "ok", None, None
+
+
+def compiled_loop(plant, law_step, update_reference, ref, sensor, limits, settings: dict, log) -> CompiledLoop | None:
+    """The run kernel's arrays for this run, or None when some part has no kernel of the whole loop (a law with
+    more than one kernel call per sample or none, a task whose reference reads the measurement, a non-ideal
+    force sensor, Pinocchio's dynamics): the loop then runs in Python, each sample on the kernels it has."""
+    if getattr(plant, "dynamics", None) != "compiled" or not sensor.ideal:
+        return None
+    adapter = getattr(law_step, "__self__", None)
+    law = adapter.loop_arrays() if hasattr(adapter, "loop_arrays") else None
+    kind = REFERENCE_KINDS.get(getattr(update_reference, "kernel", None))
+    if law is None or kind is None:
+        return None
+    return CompiledLoop(plant, law, kind, update_reference.packed.work_for(ref), ref, limits, settings, log)
+
+
+def run_chunks(loop: CompiledLoop, n_steps: int, progress, progress_stride: int, duration: float) -> None:
+    """Steps 0 … n_steps in calls of ``progress_stride`` steps (``progress(t, duration)`` before each, at the
+    steps the Python loop calls it), or of :data:`CHUNK_STEPS` without progress."""
+    stride = progress_stride if progress is not None else CHUNK_STEPS
+    dt = float(loop.settings[kr.DT])
+    for k_start in range(0, n_steps + 1, stride):
+        if progress is not None:
+            progress(k_start * dt, duration)
+        loop.advance(k_start, min(k_start + stride, n_steps + 1))
+        if loop.outcome[kr.STATUS] != kr.RUNNING:
+            return
+
+
+def run_batch(loops: list[CompiledLoop], n_steps: int, progress=None, duration: float = 0.0) -> None:
+    """Many runs of one structure (same array shapes: one robot, law and task, other draws) at once, in parallel
+    over runs (:func:`fsmc_lab.kernels.run.run_zoh_batch`). Each run's arrays are copied into a stack, run, and
+    copied back, so every run ends as :meth:`CompiledLoop.advance` would have left it alone."""
+    columns = list(zip(*(loop.arguments() for loop in loops), strict=True))
+    stacked = [np.stack(column) for column in columns]
+    outcome = np.stack([loop.outcome for loop in loops])
+    offsets = loops[0].offsets
+    if any(not np.array_equal(loop.offsets, offsets) for loop in loops):
+        raise ValueError("a batch needs runs of one structure (the same log layout)")
+    dt = float(loops[0].settings[kr.DT])
+    for k_start in range(0, n_steps + 1, CHUNK_STEPS):
+        if progress is not None:
+            progress(k_start * dt, duration)
+        kr.run_zoh_batch(k_start, min(k_start + CHUNK_STEPS, n_steps + 1), *stacked, offsets, outcome)
+        if (outcome[:, kr.STATUS] != kr.RUNNING).all():
+            break
+    for i, loop in enumerate(loops):
+        for own, stack in zip(loop.arguments(), stacked, strict=True):
+            own[...] = stack[i]
+        loop.outcome[:] = outcome[i]

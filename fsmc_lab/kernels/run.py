@@ -1,0 +1,185 @@
+"""Run kernels: a whole zero-order-hold run — plant, sensor, reference, law, actuator limits and log — in
+compiled code from the first step to the last.
+
+The compiled twin of the loop of :func:`fsmc_lab.core.sim.simulate` (the reference; ``docs/sampling.md``) for
+the laws and tasks that have kernels of one call per sample: the sliding-mode family
+(:func:`~fsmc_lab.kernels.laws.sliding_mode_sample`) and the baselines
+(:func:`~fsmc_lab.kernels.baselines.baseline_sample`) on the tasks whose reference depends on t only (plane,
+circle, tilted plane), with an ideal force sensor, on the dynamics kernels. Every control sample it measures
+the force (−F_env), updates the reference, steps the law, clips the torque at the actuator limits, writes the
+log row into preallocated arrays and checks for divergence; every step it advances the plant by one RK4 step
+(:func:`~fsmc_lab.kernels.plant.rk4_advance`). The same kernels in the same order as the per-sample path:
+bit for bit.
+
+:func:`run_zoh` runs the steps ``k_start ≤ k < k_end`` and returns, so the caller can report progress and a
+Ctrl-C reaches Python between chunks. :func:`run_zoh_batch` runs many runs of one structure (Monte Carlo
+draws) in parallel over the first axis of every per-run array (``numba.prange``); each run's arithmetic is
+that of :func:`run_zoh` alone.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit, prange
+
+from fsmc_lab.kernels.baselines import baseline_sample
+from fsmc_lab.kernels.laws import sliding_mode_sample
+from fsmc_lab.kernels.plant import DEPTH, F_N, FORCE, POSITION, QD, SCALARS, Q, rk4_advance
+from fsmc_lab.kernels.references import (
+    ACCELERATION,
+    FRAME,
+    SURFACE_POINT,
+    VELOCITY,
+    circle_reference,
+    plane_reference,
+    tilted_plane_reference,
+)
+from fsmc_lab.kernels.references import POSITION as REF_POSITION
+from fsmc_lab.kernels.task_space import E
+
+#: Law kinds (the law's own packed array says which member of its family).
+SLIDING_MODE, BASELINE = 0, 1
+#: Reference kinds: the time-only reference kernels.
+PLANE, CIRCLE, TILTED_PLANE = 0, 1, 2
+#: Entries of the settings array.
+#: The controller's signals (what the log's ``ctrl_*`` columns read) are the first SIGNAL_COUNT entries of row
+#: SIGNAL_ROW of the law's array.
+(DT, RATIO, N_STEPS, MAX_SPEED, MAX_PENETRATION, KE_NOMINAL, HAS_LIMITS, LAW_KIND, REFERENCE_KIND, SIGNAL_ROW,
+ SIGNAL_COUNT) = range(11)
+SETTINGS_WIDTH = 11
+#: Entries of the outcome array: status, the step k it ended on, rows logged, the value that ended it
+#: (depth or speed), then the reference's last f_d, ḟ_d, lap and phase.
+STATUS, STEP, ROWS, VALUE, F_D, F_D_RATE, LAP, PHASE = range(8)
+OUTCOME_WIDTH = 8
+#: Status: running (the chunk ended), done (the last step), non-finite torque or force, penetration beyond
+#: the limit (at the sample), non-finite state, joint speed beyond the limit (after the step).
+RUNNING, DONE, NONFINITE_TORQUE, PENETRATION, NONFINITE_STATE, JOINT_SPEED = range(6)
+#: Start columns of the log's vector blocks (:class:`fsmc_lab.core.sim.RunLog`): q, q̇, τ, τ demanded, x,
+#: x_d, f measured, e, the controller's signals.
+LOG_Q, LOG_QD, LOG_TAU, LOG_TAU_DEMANDED, LOG_X, LOG_X_D, LOG_F_MEAS, LOG_E, LOG_CTRL = range(9)
+
+
+@njit(cache=True)
+def time_reference(kind, work, t, ke_nominal):
+    """The reference of a time-only task at t into its block of ``work``; returns (f_d, ḟ_d, lap, phase)."""
+    if kind == PLANE:
+        f_d, rate, lap, phase = plane_reference(work, t, ke_nominal)
+    elif kind == CIRCLE:
+        f_d, rate, lap, phase = circle_reference(work, t, ke_nominal)
+    else:
+        f_d, rate, lap, phase = tilted_plane_reference(work, t, ke_nominal)
+    return f_d, rate, float(lap), phase
+
+
+@njit(cache=True)
+def law_sample(kind, law, ts, model, scratch, q, qd, p, rot, acc6, ref, rot_d, w_d, wd_d, force, f_d, tau):
+    """One sample of the law into ``tau`` from the reference block ``ref``."""
+    frame = ref[FRAME:REF_POSITION].reshape((3, 3))
+    x_d, v_d, a_d = ref[REF_POSITION:VELOCITY], ref[VELOCITY:ACCELERATION], ref[ACCELERATION:SURFACE_POINT]
+    if kind == SLIDING_MODE:
+        sliding_mode_sample(law, ts, model, scratch, q, qd, p, rot, acc6, x_d, v_d, a_d, frame, rot_d, w_d, wd_d,
+                            force, tau)
+    else:
+        baseline_sample(law, ts, model, scratch, q, qd, p, rot, x_d, v_d, a_d, frame, rot_d, w_d, force, f_d, tau)
+
+
+@njit(cache=True)
+def run_zoh(k_start, k_end, settings, limits, work, scratch, model, surface, friction, law, ts, law_model,
+            law_scratch, pose, acc6, ref, ref_motion, tau, demanded, scalars_log, vectors_log, offsets,
+            outcome):
+    """Steps ``k_start ≤ k < k_end`` of a zero-order-hold run (the loop of :func:`fsmc_lab.core.sim.simulate`).
+
+    ``work``/``scratch``/``model``/``surface``/``friction``: the plant (:class:`fsmc_lab.core.plant.FastPlant`),
+    its contact at step ``k_start`` evaluated; ``law``/``ts``/``law_model``/``law_scratch``: the law's packed
+    arrays and its nominal model; ``pose`` (4 × 3: the nominal tool point, then its rotation) and ``acc6``: the
+    law's work arrays; ``ref``: the reference block
+    (:class:`~fsmc_lab.core.tasks.references_compiled.PackedReference`); ``ref_motion`` (3 × 3 + 2 rows: R_d,
+    ω_d, ω̇_d); ``tau``: the held torque (kept between chunks); ``demanded``: scratch; the log's ``scalars_log``
+    and ``vectors_log`` with the block starts ``offsets``; ``outcome`` (entries above) is updated."""
+    dt, ratio, n_steps = settings[DT], int(settings[RATIO]), int(settings[N_STEPS])
+    max_speed, max_penetration, ke_nominal = settings[MAX_SPEED], settings[MAX_PENETRATION], settings[KE_NOMINAL]
+    has_limits, law_kind, ref_kind = settings[HAS_LIMITS] != 0.0, int(settings[LAW_KIND]), int(settings[REFERENCE_KIND])
+    n = work.shape[1]
+    m = ts.shape[1]
+    signals = law[int(settings[SIGNAL_ROW]), :int(settings[SIGNAL_COUNT])]
+    n_signals = signals.shape[0]
+    q, qd = work[Q], work[QD]
+    p_nominal, rot = pose[0], pose[1:4]
+    rot_d, w_d, wd_d = ref_motion[0:3], ref_motion[3], ref_motion[4]
+    measured = np.empty(3)
+    row = int(outcome[ROWS])
+    for k in range(k_start, k_end):
+        t = k * dt
+        if k % ratio == 0:
+            f_n, depth = work[SCALARS, F_N], work[SCALARS, DEPTH]
+            in_contact = f_n > 0.0
+            for i in range(3):
+                measured[i] = -work[FORCE, i] if in_contact else 0.0
+            f_d, rate, lap, phase = time_reference(ref_kind, ref, t, ke_nominal)
+            outcome[F_D], outcome[F_D_RATE], outcome[LAP], outcome[PHASE] = f_d, rate, lap, phase
+            law_sample(law_kind, law, ts, law_model, law_scratch, q, qd, p_nominal, rot, acc6, ref, rot_d, w_d,
+                       wd_d, measured, f_d, demanded)
+            beyond = False
+            if has_limits:
+                for j in range(n):
+                    if demanded[j] > limits[j] or demanded[j] < -limits[j]:
+                        beyond = True
+            finite = math.isfinite(f_n)
+            for j in range(n):
+                value = demanded[j]
+                if beyond:  # np.minimum(np.maximum(τ, −limits), limits), NaN kept
+                    if value < -limits[j]:
+                        value = -limits[j]
+                    if value > limits[j]:
+                        value = limits[j]
+                tau[j] = value
+                finite = finite and math.isfinite(value)
+            scalars_log[row, 0], scalars_log[row, 1], scalars_log[row, 2], scalars_log[row, 3] = t, f_n, f_d, depth
+            vectors = vectors_log[row]
+            for j in range(n):
+                vectors[offsets[LOG_Q] + j] = q[j]
+                vectors[offsets[LOG_QD] + j] = qd[j]
+                vectors[offsets[LOG_TAU] + j] = tau[j]
+                vectors[offsets[LOG_TAU_DEMANDED] + j] = demanded[j]
+            for i in range(3):
+                vectors[offsets[LOG_X] + i] = work[POSITION, i]
+                vectors[offsets[LOG_X_D] + i] = ref[REF_POSITION + i]
+                vectors[offsets[LOG_F_MEAS] + i] = measured[i]
+            for i in range(m):
+                vectors[offsets[LOG_E] + i] = ts[E, i]
+            for i in range(n_signals):
+                vectors[offsets[LOG_CTRL] + i] = signals[i]
+            row += 1
+            outcome[ROWS] = row
+            if not finite:
+                outcome[STATUS], outcome[STEP] = NONFINITE_TORQUE, k
+                return
+            if depth > max_penetration:
+                outcome[STATUS], outcome[STEP], outcome[VALUE] = PENETRATION, k, depth
+                return
+        if k == n_steps:
+            outcome[STATUS], outcome[STEP] = DONE, k
+            return
+        speed = rk4_advance(work, scratch, model, surface, friction, tau, t, dt)
+        if not math.isfinite(speed):
+            outcome[STATUS], outcome[STEP] = NONFINITE_STATE, k
+            return
+        if speed > max_speed:
+            outcome[STATUS], outcome[STEP], outcome[VALUE] = JOINT_SPEED, k, speed
+            return
+    outcome[STATUS], outcome[STEP] = RUNNING, k_end
+
+
+@njit(cache=True, parallel=True)
+def run_zoh_batch(k_start, k_end, settings, limits, work, scratch, model, surface, friction, law, ts, law_model,
+                  law_scratch, pose, acc6, ref, ref_motion, tau, demanded, scalars_log, vectors_log, offsets,
+                  outcome):
+    """:func:`run_zoh` for runs stacked along the first axis of every argument but ``k_start``, ``k_end`` and
+    ``offsets``, in parallel (a run that has ended is left as it is)."""
+    for d in prange(work.shape[0]):
+        if outcome[d, STATUS] == RUNNING:
+            run_zoh(k_start, k_end, settings[d], limits[d], work[d], scratch[d], model[d], surface[d], friction[d],
+                    law[d], ts[d], law_model[d], law_scratch[d], pose[d], acc6[d], ref[d], ref_motion[d],
+                    tau[d], demanded[d], scalars_log[d], vectors_log[d], offsets, outcome[d])
