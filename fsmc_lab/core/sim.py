@@ -433,6 +433,60 @@ def simulate(robot, task, controller, uncertainty, sim: SimConfig | None = None,
     progress : callable, optional
         ``progress(t, duration)`` called about 200 times per run (for progress bars).
     """
+    prepared = _prepare(robot, task, controller, uncertainty, sim, progress)
+    wall_start = time.perf_counter()
+    if prepared.loop is not None:
+        from fsmc_lab.core.sim_compiled import run_chunks
+
+        run_chunks(prepared.loop, prepared.n_steps, progress, prepared.progress_stride, prepared.duration)
+        ended = prepared.loop.finish(prepared.ref, prepared.dt, prepared.sim.max_joint_speed,
+                                     prepared.sim.max_penetration)
+    else:
+        ended = prepared.python_loop()
+    return prepared.result(*ended, time.perf_counter() - wall_start)
+
+
+def simulate_batch(runs, sim: SimConfig | None = None, batch_size: int = 64) -> list[Result]:
+    """Many runs at once: ``runs`` is a sequence of (robot, task, controller, uncertainty), e.g. the Monte Carlo
+    draws of one experiment. Runs of one structure whose whole loop has a kernel (``info["loop_backend"]``
+    compiled) go through :func:`fsmc_lab.core.sim_compiled.run_batch` in groups of ``batch_size``, in parallel
+    over runs; the others, one by one. Each Result equals :func:`simulate`'s for that run (its metrics'
+    ``wall_time_s`` is its group's wall time divided by the group's size)."""
+    prepared = [_prepare(robot, task, controller, uncertainty, sim, None)
+                for robot, task, controller, uncertainty in runs]
+    results: list[Result | None] = [None] * len(prepared)
+    groups: dict = {}
+    for i, run in enumerate(prepared):
+        if run.loop is None:
+            start = time.perf_counter()
+            results[i] = run.result(*run.python_loop(), time.perf_counter() - start)
+        else:
+            groups.setdefault((run.n_steps, *(a.shape for a in run.loop.arguments())), []).append(i)
+    from fsmc_lab.core.sim_compiled import run_batch
+
+    for members in groups.values():
+        for first in range(0, len(members), batch_size):
+            group = members[first:first + batch_size]
+            start = time.perf_counter()
+            run_batch([prepared[i].loop for i in group], prepared[group[0]].n_steps)
+            wall = (time.perf_counter() - start) / len(group)
+            for i in group:
+                run = prepared[i]
+                results[i] = run.result(*run.loop.finish(run.ref, run.dt, run.sim.max_joint_speed,
+                                                         run.sim.max_penetration), wall)
+    return results
+
+
+class _Prepared:
+    """A run set up for its loop (what :func:`_prepare` returns)."""
+
+    def __init__(self, **parts) -> None:
+        self.__dict__.update(parts)
+
+
+def _prepare(robot, task, controller, uncertainty, sim: SimConfig | None, progress) -> _Prepared:
+    """Everything of :func:`simulate` before its loop: the plant, the law, the reference and the log, the loop in
+    Python (``python_loop``) and, when every part has a kernel, on the run kernels (``loop``), and ``result``."""
     sim = sim or SimConfig()
     dt, control_period, duration, ratio = _timing(task, sim)
     per_stage = sim.control_mode == "per_stage"
@@ -547,15 +601,17 @@ def simulate(robot, task, controller, uncertainty, sim: SimConfig | None = None,
                 return k, "diverged", f"joint speed {speed:.3g} rad/s > {sim.max_joint_speed}", t + dt
         return n_steps, "ok", None, None  # pragma: no cover (the last step returns)
 
-    wall_start = time.perf_counter()
-    if loop is not None:
-        from fsmc_lab.core.sim_compiled import run_chunks
+    def result(k, status, reason, diverged_at, wall) -> Result:
+        return _result(k, status, reason, diverged_at, wall, log, task, controller, sim, info, warnings, limits, dt,
+                       duration)
 
-        run_chunks(loop, n_steps, progress, progress_stride, duration)
-        k, status, reason, diverged_at = loop.finish(ref, dt, sim.max_joint_speed, sim.max_penetration)
-    else:
-        k, status, reason, diverged_at = python_loop()
-    wall = time.perf_counter() - wall_start
+    return _Prepared(loop=loop, python_loop=python_loop, result=result, n_steps=n_steps, dt=dt, duration=duration,
+                     progress_stride=progress_stride, ref=ref, sim=sim)
+
+
+def _result(k, status, reason, diverged_at, wall, log, task, controller, sim, info, warnings, limits, dt,
+            duration) -> Result:
+    """The Result of a loop that ended at step ``k``: the metrics of the log, the run's figures, the info."""
     metrics, more = _run_metrics(log, task, controller, sim, info, limits)
     warnings.extend(more)
     simulated = k * dt

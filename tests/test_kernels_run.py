@@ -1,0 +1,166 @@
+"""The whole run on the run kernels (fsmc_lab/kernels/run.py, fsmc_lab/core/sim_compiled.py) against the loop in
+Python over the same per-sample kernels, and batched runs against single ones.
+
+Both paths call the same kernels with the same arrays in the same order, so every comparison is bit for bit:
+the time series, the metrics, where and why a run diverged, the progress calls, the controller's state after
+the run."""
+
+from __future__ import annotations
+
+import json
+import math
+
+import numpy as np
+import pytest
+
+from fsmc_lab.core import sim_compiled
+from fsmc_lab.core.controllers import make_controller
+from fsmc_lab.core.robots import load_robot
+from fsmc_lab.core.sim import SimConfig, simulate, simulate_batch
+from fsmc_lab.core.tasks import make_task
+from fsmc_lab.core.uncertainty import make_uncertainty
+
+#: Every law family with a one-call sample on every time-only task (3-, 5- and 6-DOF arms).
+CASES = [("smc", "plane"), ("fsmc1", "plane"), ("fsmc2", "plane"), ("hybrid_pi", "plane"), ("impedance", "plane"),
+         ("smc", "circle"), ("fsmc2", "circle"), ("hybrid_pi", "circle"), ("fsmc2", "tilted_plane"),
+         ("impedance", "tilted_plane")]
+#: Metrics of the wall clock.
+CLOCK = ("wall_time_s", "steps_per_second", "real_time_factor")
+
+
+def _make(controller, task_name, *, duration=0.04, seed=0, robot_params=None, uncertainty="mass30", **unc_params):
+    task = make_task(task_name, duration=duration)
+    unc = make_uncertainty(uncertainty, seed=seed, **unc_params)
+    robot = load_robot(task.default_robot, **(robot_params or {}))
+    return robot, task, make_controller(controller, robot, unc, task=task), unc
+
+
+def _per_sample(monkeypatch, parts, sim=None, **kwargs):
+    """simulate() with the loop in Python (each sample on its kernels)."""
+    with monkeypatch.context() as patch:
+        patch.setattr(sim_compiled, "compiled_loop", lambda *args, **kw: None)
+        return simulate(*parts, sim or SimConfig(), **kwargs)
+
+
+def _exact(metrics: dict) -> str:
+    return json.dumps(metrics, sort_keys=True, default=lambda value: value.tolist() if hasattr(value, "tolist")
+                      else repr(value))
+
+
+def _assert_same_run(a, b):
+    ca, cb = a.timeseries_columns, b.timeseries_columns
+    assert list(ca) == list(cb)
+    for name in ca:
+        assert np.array_equal(ca[name], cb[name], equal_nan=True), name
+    assert (a.status, a.reason, a.diverged_at) == (b.status, b.reason, b.diverged_at)
+    ma = {k: v for k, v in a.metrics.items() if k not in CLOCK}
+    mb = {k: v for k, v in b.metrics.items() if k not in CLOCK}
+    assert _exact(ma) == _exact(mb)  # repr of every float: bit for bit, NaN equal to NaN
+    assert a.warnings == b.warnings
+
+
+@pytest.mark.parametrize(("controller", "task_name"), CASES)
+def test_whole_run_equals_the_per_sample_loop_bit_for_bit(monkeypatch, controller, task_name):
+    whole = simulate(*_make(controller, task_name), SimConfig())
+    assert whole.info["loop_backend"] == "compiled"
+    per_sample = _per_sample(monkeypatch, _make(controller, task_name))
+    assert per_sample.info["loop_backend"] == "python" and per_sample.info["law_backend"] == "compiled"
+    assert whole.status == "ok" and len(whole.timeseries_columns["t"]) > 10
+    _assert_same_run(whole, per_sample)
+
+
+def test_whole_run_clips_at_the_actuator_limits_as_the_python_clip(monkeypatch):
+    # Limits far below what the law demands: every sample clips, the demanded torque is logged beside it.
+    limits = {"torque_limits": (20.0, 20.0, 5.0)}
+    whole = simulate(*_make("fsmc2", "plane", robot_params=limits), SimConfig())
+    per_sample = _per_sample(monkeypatch, _make("fsmc2", "plane", robot_params=limits))
+    _assert_same_run(whole, per_sample)
+    columns = whole.timeseries_columns
+    assert np.abs(columns["tau_2"]).max() == 5.0 and np.abs(columns["tau_demanded_2"]).max() > 5.0
+    assert whole.metrics["saturated_fraction"] > 0.0
+
+
+@pytest.mark.parametrize("limit", [{"max_joint_speed": 0.05}, {"max_penetration": 1e-5}])
+def test_whole_run_diverges_where_and_why_the_python_loop_does(monkeypatch, limit):
+    # The start pose is at rest on the surface, so both limits are crossed within the first steps.
+    sim = SimConfig(duration=0.2, **limit)
+    whole = simulate(*_make("smc", "plane", duration=0.2), sim)
+    per_sample = _per_sample(monkeypatch, _make("smc", "plane", duration=0.2), sim)
+    assert whole.status == "diverged"
+    assert ("joint speed" if "max_joint_speed" in limit else "penetration") in whole.reason
+    _assert_same_run(whole, per_sample)
+    assert whole.metrics["simulated_time"] == per_sample.metrics["simulated_time"] < 0.2
+
+
+def test_whole_run_stops_on_a_non_finite_torque(monkeypatch):
+    parts = _make("smc", "plane")
+    parts[2].gains.k[:] = math.inf  # k y: ±inf or nan at the first sample
+    whole = simulate(*parts, SimConfig())
+    parts = _make("smc", "plane")
+    parts[2].gains.k[:] = math.inf
+    per_sample = _per_sample(monkeypatch, parts)
+    assert whole.status == "diverged" and whole.reason == "non-finite torque or force" and whole.diverged_at == 0.0
+    _assert_same_run(whole, per_sample)
+
+
+def test_whole_run_reports_progress_at_the_same_times(monkeypatch):
+    calls, python_calls = [], []
+    simulate(*_make("fsmc1", "plane", duration=0.1), SimConfig(), progress=lambda t, d: calls.append((t, d)))
+    _per_sample(monkeypatch, _make("fsmc1", "plane", duration=0.1), progress=lambda t, d: python_calls.append((t, d)))
+    assert calls == python_calls and len(calls) == 201
+
+
+def test_the_controller_state_after_a_whole_run_is_the_per_sample_loops(monkeypatch):
+    parts = _make("hybrid_pi", "plane", duration=0.1)
+    simulate(*parts, SimConfig())
+    python_parts = _make("hybrid_pi", "plane", duration=0.1)
+    _per_sample(monkeypatch, python_parts)
+    assert parts[2].integral != 0.0 and parts[2].integral == python_parts[2].integral
+    assert np.array_equal(parts[2].signals, python_parts[2].signals)
+
+
+@pytest.mark.parametrize(("controller", "task_name", "uncertainty", "params"), [
+    ("afhc", "circle", "mass30", {}),                      # two kernel calls per sample
+    ("fsmc2", "ellipse", "mass30", {}),                    # the reference reads the measured force
+    ("fsmc2", "plane", "sensor", {}),                      # a noisy, delayed sensor
+])
+def test_a_loop_part_without_a_whole_run_kernel_runs_the_python_loop(controller, task_name, uncertainty, params):
+    result = simulate(*_make(controller, task_name, uncertainty=uncertainty, **params), SimConfig(duration=0.01))
+    assert result.info["loop_backend"] == "python" and result.status == "ok"
+
+
+def test_pinocchio_dynamics_runs_the_python_loop():
+    result = simulate(*_make("smc", "plane"), SimConfig(dynamics="pinocchio"))
+    assert result.info["loop_backend"] == "python"
+
+
+def test_a_batch_of_draws_equals_each_draw_run_alone():
+    draws = [_make("fsmc2", "plane", duration=0.05, seed=seed) for seed in range(5)]
+    batch = simulate_batch(draws, SimConfig(), batch_size=2)  # groups of 2, 2 and 1
+    for seed, result in enumerate(batch):
+        alone = simulate(*_make("fsmc2", "plane", duration=0.05, seed=seed), SimConfig())
+        _assert_same_run(result, alone)
+    # the draws differ (the model error is drawn per seed), so the comparison above compares five runs
+    assert len({result.metrics["force_sse"] for result in batch}) == 5
+
+
+def test_a_batch_of_mixed_structures_runs_each_as_alone():
+    runs = [_make("smc", "plane"), _make("afhc", "circle"), _make("fsmc2", "circle"),
+            _make("smc", "plane", duration=0.02), _make("smc", "plane", seed=3)]
+    batch = simulate_batch(runs, SimConfig())
+    alone = [simulate(*_make("smc", "plane"), SimConfig()), simulate(*_make("afhc", "circle"), SimConfig()),
+             simulate(*_make("fsmc2", "circle"), SimConfig()), simulate(*_make("smc", "plane", duration=0.02),
+                                                                        SimConfig()),
+             simulate(*_make("smc", "plane", seed=3), SimConfig())]
+    assert [r.info["loop_backend"] for r in batch] == ["compiled", "python", "compiled", "compiled", "compiled"]
+    for result, single in zip(batch, alone, strict=True):
+        _assert_same_run(result, single)
+
+
+def test_a_batch_keeps_a_diverged_draw_and_runs_the_others_to_the_end():
+    sim = SimConfig(duration=0.1)
+    runs = [_make("smc", "plane", duration=0.1, seed=seed) for seed in range(3)]
+    runs[1][2].gains.k[:] = math.inf
+    batch = simulate_batch(runs, sim)
+    assert [r.status for r in batch] == ["ok", "diverged", "ok"]
+    assert batch[1].diverged_at == 0.0 and batch[0].metrics["simulated_time"] == pytest.approx(0.1)
