@@ -42,6 +42,8 @@ from fsmc_lab.core.uncertainty import Uncertainty
 
 #: Longest run accepted (RK4 steps): 1e8 steps is about 2 h of compute and 10 GB of samples.
 MAX_STEPS = 1e8
+#: Most draws in one run (``draws``): 1e5 M99 draws are about 2 h on two cores.
+MAX_DRAWS = 100_000
 
 
 class ConfigError(ValueError):
@@ -102,6 +104,7 @@ class Config:
     uncertainty: UncertaintyConf = MISSING
     sim: SimConf = MISSING
     record: bool = True
+    draws: int = 1                       # uncertainty draws of the run: seeds uncertainty.seed … + draws − 1
     experiment: str | None = None
     tags: list[str] = param([])          # labels of the run (`fsmc-lab runs --where tags=NAME`)
     gain_set: str = "default"            # conf/gain_set/: default | tuned (conf/gains/tuned/CONTROLLER_TASK.yaml)
@@ -266,6 +269,7 @@ def validate(cfg: DictConfig | dict, groups: tuple[str, ...] = ("robot", "task",
         if schema is not None:
             _check_node(group, data[group], schema, lengths)
     check_gain_set(data)
+    check_draws(data)
     problem = check_objective(data.get("objective"))
     if problem:
         raise ConfigError(problem)
@@ -291,6 +295,25 @@ def validate(cfg: DictConfig | dict, groups: tuple[str, ...] = ("robot", "task",
         if unknown:
             raise ConfigError(f"controller.table: unknown output set {unknown[0]!r}; "
                               f"allowed: {', '.join(ctrl['output_sets'])}")
+
+
+def draws_something(uncertainty: dict) -> bool:
+    """Whether the uncertainty draws anything from its seed (a model error of pattern ``random``, sensor noise,
+    a disturbance's phases): otherwise every draw of a run is the same run."""
+    return ((uncertainty.get("scale", 0.0) > 0.0 and uncertainty.get("pattern") == "random")
+            or uncertainty.get("sensor_noise", 0.0) > 0.0 or uncertainty.get("disturbance_amplitude", 0.0) > 0.0)
+
+
+def check_draws(data: dict) -> None:
+    """``draws``: an integer in [1, MAX_DRAWS], above 1 only with an uncertainty that draws from its seed."""
+    draws = data.get("draws", 1)
+    if isinstance(draws, bool) or not isinstance(draws, int) or not 1 <= draws <= MAX_DRAWS:
+        raise ConfigError(f"draws={format_value(draws)}: must be an integer in [1, {MAX_DRAWS}] (the uncertainty "
+                          "draws of the run: seeds uncertainty.seed, uncertainty.seed + 1, ...)")
+    if draws > 1 and not draws_something(data["uncertainty"]):
+        raise ConfigError(f"draws={draws}: uncertainty={data['uncertainty'].get('name')} draws nothing from its "
+                          "seed (every draw would be the same run); allowed: draws=1, or an uncertainty with "
+                          "scale > 0 and pattern=random, sensor_noise > 0 or disturbance_amplitude > 0")
 
 
 #: Named gain sets: conf/gains/SET/CONTROLLER_TASK.yaml (selected with gain_set=SET).
@@ -360,3 +383,19 @@ def build(cfg: DictConfig | dict) -> Experiment:
     if robot.task_dim < 3:
         raise ConfigError(f"robot {robot.name} cannot run task {task.name}")
     return Experiment(robot, task, controller, uncertainty, sim)
+
+
+def build_draws(cfg: DictConfig | dict, first: Experiment | None = None):
+    """The experiments of every draw of ``cfg`` (``draws`` of them, seeds ``uncertainty.seed`` + 0, 1, …), one at a
+    time (a generator: a draw's objects are built when its batch runs). ``first``: draw 0, already built."""
+    import copy
+
+    data = plain(cfg)
+    seed = int(data["uncertainty"]["seed"])
+    for draw in range(int(data.get("draws", 1))):
+        if draw == 0 and first is not None:
+            yield first
+            continue
+        job = copy.deepcopy(data)
+        job["uncertainty"]["seed"] = seed + draw
+        yield build(job)

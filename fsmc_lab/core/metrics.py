@@ -11,7 +11,7 @@ from __future__ import annotations
 import numpy as np
 
 #: Names of the metrics that depend on the machine, not on the config.
-WALL_CLOCK_FIELDS = ("wall_time_s", "steps_per_second", "real_time_factor")
+WALL_CLOCK_FIELDS = ("wall_time_s", "steps_per_second", "real_time_factor", "draws_wall_time_s")
 
 
 def _rms(x: np.ndarray) -> float:
@@ -213,3 +213,63 @@ def impact_metrics(t: np.ndarray, f_n: np.ndarray, f_d: np.ndarray, e_task: np.n
     if tau is not None and np.count_nonzero(after) > 1:
         out["chattering_index_after_impact"] = chattering_index(t[after], tau[after])
     return out
+
+
+# ---------------------------------------------------------------------------------------------------- draws
+
+#: The metrics whose distribution over a Monte Carlo run's draws ``metrics.json`` summarizes (median, 5th and
+#: 95th percentile, mean over the draws that ran to the end): ``force_sse_median``, ``force_sse_p05``, ...
+DRAW_SUMMARY = ("force_sse", "force_error_rms", "force_error_max", "tangential_error_rms", "tangential_error_max",
+                "peak_torque", "saturated_fraction", "chattering_index", "max_penetration", "time_out_of_contact")
+
+
+def draw_table(results, seeds) -> dict[str, np.ndarray]:
+    """One row per draw (``draws.parquet``): ``seed``, ``diverged`` (1/0), ``diverged_at`` (s, NaN when it ran to
+    the end) and every metric that is a number in some draw, a list of numbers (per joint, per lap) as one column
+    per element, ``name[i]``; NaN where a draw has none. Not the wall clock."""
+    names: dict[str, int | None] = {}  # name → list length (None: a number)
+    for result in results:
+        for name, value in result.metrics.items():
+            if name in WALL_CLOCK_FIELDS or name in ("status", "diverged_at"):
+                continue
+            if _is_number(value):
+                names.setdefault(name, None)
+            elif isinstance(value, (list, tuple)) and value and all(_is_number(v) for v in value):
+                if names.get(name, 0) is not None:
+                    names[name] = max(names.get(name) or 0, len(value))
+    table = {"seed": np.asarray(seeds, dtype=np.int64),
+             "diverged": np.array([result.status != "ok" for result in results], dtype=np.int64),
+             "diverged_at": np.array([np.nan if result.diverged_at is None else result.diverged_at
+                                      for result in results], dtype=float)}
+    for name, length in names.items():
+        values = [result.metrics.get(name) for result in results]
+        if length is None:
+            table[name] = np.array([v if _is_number(v) else np.nan for v in values], dtype=float)
+            continue
+        for i in range(length):
+            table[f"{name}[{i}]"] = np.array([v[i] if isinstance(v, (list, tuple)) and i < len(v) and _is_number(v[i])
+                                              else np.nan for v in values], dtype=float)
+    return table
+
+
+def _is_number(value) -> bool:
+    return isinstance(value, (int, float)) and not isinstance(value, bool)
+
+
+def draw_summary(table: dict[str, np.ndarray]) -> dict:
+    """The draws' counts and the distribution of :data:`DRAW_SUMMARY` over the draws that ran to the end:
+    ``draws``, ``draws_diverged``, ``draws_diverged_seeds``, ``<metric>_median``, ``_p05``, ``_p95``, ``_mean``
+    (None without such a draw; NaN values of a metric are left out of its figures)."""
+    ok = table["diverged"] == 0
+    summary = {"draws": int(len(table["seed"])), "draws_diverged": int((~ok).sum()),
+               "draws_diverged_seeds": table["seed"][~ok].tolist()}
+    for name in DRAW_SUMMARY:
+        if name not in table:
+            continue
+        values = table[name][ok]
+        values = values[np.isfinite(values)]
+        figures = ((float(np.median(values)), float(np.percentile(values, 5)), float(np.percentile(values, 95)),
+                    float(np.mean(values))) if len(values) else (None,) * 4)
+        for suffix, figure in zip(("median", "p05", "p95", "mean"), figures, strict=True):
+            summary[f"{name}_{suffix}"] = figure
+    return summary

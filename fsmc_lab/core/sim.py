@@ -446,35 +446,64 @@ def simulate(robot, task, controller, uncertainty, sim: SimConfig | None = None,
     return prepared.result(*ended, time.perf_counter() - wall_start)
 
 
-def simulate_batch(runs, sim: SimConfig | None = None, batch_size: int = 64) -> list[Result]:
-    """Many runs at once: ``runs`` is a sequence of (robot, task, controller, uncertainty), e.g. the Monte Carlo
-    draws of one experiment. Runs of one structure whose whole loop has a kernel (``info["loop_backend"]``
-    compiled) go through :func:`fsmc_lab.core.sim_compiled.run_batch` in groups of ``batch_size``, in parallel
-    over runs; the others, one by one. Each Result equals :func:`simulate`'s for that run (its metrics'
-    ``wall_time_s`` is its group's wall time divided by the group's size)."""
-    prepared = [_prepare(robot, task, controller, uncertainty, sim, None)
-                for robot, task, controller, uncertainty in runs]
-    results: list[Result | None] = [None] * len(prepared)
-    groups: dict = {}
-    for i, run in enumerate(prepared):
-        if run.loop is None:
-            start = time.perf_counter()
-            results[i] = run.result(*run.python_loop(), time.perf_counter() - start)
-        else:
-            groups.setdefault((run.n_steps, *(a.shape for a in run.loop.arguments())), []).append(i)
-    from fsmc_lab.core.sim_compiled import run_batch
+def simulate_batch(runs, sim: SimConfig | None = None, batch_size: int = 64, keep_timeseries=None,
+                   progress: Callable[[int], None] | None = None) -> list[Result]:
+    """Many runs at once, e.g. the Monte Carlo draws of one experiment.
 
-    for members in groups.values():
-        for first in range(0, len(members), batch_size):
-            group = members[first:first + batch_size]
+    runs : iterable of (robot, task, controller, uncertainty)
+        Consumed ``batch_size`` at a time (a generator builds each batch's objects when it runs).
+    keep_timeseries : callable, optional
+        ``keep_timeseries(i)`` false: the i-th Result carries no time series (its metrics are made from it
+        first), so a thousand draws do not hold a thousand logs.
+    progress : callable, optional
+        ``progress(done)`` after each batch, with the number of runs done.
+
+    The runs of a batch that have one structure and whose whole loop has a kernel (``info["loop_backend"]``
+    compiled) go through :func:`fsmc_lab.core.sim_compiled.run_batch`, in parallel over runs; the others one by
+    one. Each Result equals :func:`simulate`'s for that run (its ``wall_time_s`` is its group's wall time divided
+    by the group's size).
+    """
+    import itertools
+
+    from fsmc_lab.core.sim_compiled import run_batch, share_logs
+
+    results: list[Result] = []
+    iterator = iter(runs)
+    while chunk := list(itertools.islice(iterator, batch_size)):
+        prepared = [_prepare(robot, task, controller, uncertainty, sim, None)
+                    for robot, task, controller, uncertainty in chunk]
+        done: list[Result | None] = [None] * len(prepared)
+        groups: dict = {}
+        for i, run in enumerate(prepared):
+            if run.loop is None:
+                start = time.perf_counter()
+                done[i] = run.result(*run.python_loop(), time.perf_counter() - start)
+            else:
+                groups.setdefault((run.n_steps, *(a.shape for a in run.loop.arguments())), []).append(i)
+        for group in groups.values():
             start = time.perf_counter()
+            share_logs([prepared[i].loop for i in group])
             run_batch([prepared[i].loop for i in group], prepared[group[0]].n_steps)
             wall = (time.perf_counter() - start) / len(group)
             for i in group:
                 run = prepared[i]
-                results[i] = run.result(*run.loop.finish(run.ref, run.dt, run.sim.max_joint_speed,
-                                                         run.sim.max_penetration), wall)
+                done[i] = run.result(*run.loop.finish(run.ref, run.dt, run.sim.max_joint_speed,
+                                                      run.sim.max_penetration), wall)
+        for i, result in enumerate(done):
+            if keep_timeseries is not None and not keep_timeseries(len(results)):
+                result.timeseries_columns, result._table = {}, None
+            elif prepared[i].loop is not None:  # its own copy: the batch's shared log is let go
+                result.timeseries_columns = {name: _read_only(values.copy())
+                                             for name, values in result.timeseries_columns.items()}
+            results.append(result)
+        if progress is not None:
+            progress(len(results))
     return results
+
+
+def _read_only(values: np.ndarray) -> np.ndarray:
+    values.flags.writeable = False
+    return values
 
 
 class _Prepared:

@@ -106,24 +106,47 @@ def run_chunks(loop: CompiledLoop, n_steps: int, progress, progress_stride: int,
             return
 
 
+def share_logs(loops: list[CompiledLoop]) -> None:
+    """Put the logs of ``loops`` (of one structure, nothing logged yet) into one stacked array each, so that
+    :func:`run_batch` runs them without copying them in and out."""
+    for name in ("scalars", "vectors"):
+        stacked = np.zeros((len(loops), *getattr(loops[0].log, name).shape))
+        for loop, own in zip(loops, stacked, strict=True):
+            setattr(loop.log, name, own)
+
+
+def _stacked(column: tuple) -> tuple[np.ndarray, bool]:
+    """(the stack of ``column``'s arrays, whether it is a copy): the array they are consecutive views of when they
+    are (:func:`share_logs`), else a new stack."""
+    base = column[0].base
+    if (base is not None and base.shape == (len(column), *column[0].shape) and base.flags.c_contiguous
+            and all(a.base is base and a.ctypes.data == base.ctypes.data + i * a.nbytes
+                    for i, a in enumerate(column))):
+        return base, False
+    return np.stack(column), True
+
+
 def run_batch(loops: list[CompiledLoop], n_steps: int, progress=None, duration: float = 0.0) -> None:
     """Many runs of one structure (same array shapes: one robot, law and task, other draws) at once, in parallel
-    over runs (:func:`fsmc_lab.kernels.run.run_zoh_batch`). Each run's arrays are copied into a stack, run, and
-    copied back, so every run ends as :meth:`CompiledLoop.advance` would have left it alone."""
-    columns = list(zip(*(loop.arguments() for loop in loops), strict=True))
-    stacked = [np.stack(column) for column in columns]
-    outcome = np.stack([loop.outcome for loop in loops])
+    over runs (:func:`fsmc_lab.kernels.run.run_zoh_batch`). Each run's arrays are stacked (the logs shared with
+    :func:`share_logs` are not copied), run, and copied back, so every run ends as :meth:`CompiledLoop.advance`
+    would have left it alone."""
     offsets = loops[0].offsets
     if any(not np.array_equal(loop.offsets, offsets) for loop in loops):
         raise ValueError("a batch needs runs of one structure (the same log layout)")
+    columns = list(zip(*(loop.arguments() for loop in loops), strict=True))
+    stacked = [_stacked(column) for column in columns]
+    outcome = np.stack([loop.outcome for loop in loops])
+    arrays = [array for array, _ in stacked]
     dt = float(loops[0].settings[kr.DT])
     for k_start in range(0, n_steps + 1, CHUNK_STEPS):
         if progress is not None:
             progress(k_start * dt, duration)
-        kr.run_zoh_batch(k_start, min(k_start + CHUNK_STEPS, n_steps + 1), *stacked, offsets, outcome)
+        kr.run_zoh_batch(k_start, min(k_start + CHUNK_STEPS, n_steps + 1), *arrays, offsets, outcome)
         if (outcome[:, kr.STATUS] != kr.RUNNING).all():
             break
     for i, loop in enumerate(loops):
-        for own, stack in zip(loop.arguments(), stacked, strict=True):
-            own[...] = stack[i]
+        for own, (array, copied) in zip(loop.arguments(), stacked, strict=True):
+            if copied:
+                own[...] = array[i]
         loop.outcome[:] = outcome[i]

@@ -22,7 +22,6 @@ def run_job(cfg: DictConfig) -> dict:
     from omegaconf import OmegaConf
 
     from fsmc_lab.config.build import build
-    from fsmc_lab.core.sim import simulate
     from fsmc_lab.experiment.progress import ProgressBar, print_summary
     from fsmc_lab.store import runs
 
@@ -46,27 +45,49 @@ def run_job(cfg: DictConfig) -> dict:
         if not kernels_cached():  # a wheel's (or an updated checkout's) first run: say why it is slow
             print("note: compiling the fast kernels for this run (the first since an install or an update, ≈ 1 min; "
                   "`fsmc-lab warmup` compiles them all at once, with progress)", file=sys.stderr, flush=True)
-    progress = ProgressBar(cfg.sim.duration) if not multirun and sys.stdout.isatty() else None
+    draws = int(cfg.get("draws", 1))
+    progress = None
+    if not multirun and sys.stdout.isatty():
+        progress = ProgressBar(cfg.sim.duration) if draws == 1 else ProgressBar(draws, unit="draws")
     try:
-        result = simulate(experiment.robot, experiment.task, experiment.controller, experiment.uncertainty,
-                          experiment.sim, progress=progress.update if progress else None)
+        results, draw_table = runs.simulate_draws(cfg, experiment, progress=progress.update if progress else None)
     finally:
         if progress:
             progress.close()
+    result = results[0]
     recording = None
     if cfg.record:
         recording = _recording_writer(experiment, result, overrides)
-    metrics = runs.write_results(run_dir, result, recording=recording)
+    metrics = runs.write_results(run_dir, result, recording=recording, draws=draw_table)
     LAST_RUN.update({"run_dir": str(run_dir), "metrics": metrics})
     if not multirun:
         for warning in result.warnings:
             print(f"warning: {warning}", file=sys.stderr)
         print_summary([(run_dir, overrides, metrics)])
+        if draw_table is not None:
+            print(draws_line(metrics), flush=True)
         # As the user gave it: relative (the default outputs/DATE/TIME, hydra.run.dir=outputs/NAME) or absolute.
         configured = str(OmegaConf.to_container(hc.run, resolve=False).get("dir", ""))
         relative = not Path(configured).is_absolute() and run_dir.is_relative_to(Path.cwd())
         print(f"run directory: {run_dir.relative_to(Path.cwd()) if relative else run_dir}", flush=True)
     return metrics
+
+
+def draws_line(metrics: dict) -> str:
+    """One line on a Monte Carlo run's draws beside the table's medians (the run's time series is draw 0's), in
+    the table's units."""
+    def figure(name: str, label: str, unit: str, factor: float) -> str:
+        median, low, high = (metrics.get(f"{name}_{s}") for s in ("median", "p05", "p95"))
+        if median is None:
+            return f"{label}: no draw ran to the end"
+        return f"{label} median {median * factor:.4g} {unit} (5–95 %: {low * factor:.4g}–{high * factor:.4g})"
+
+    diverged = metrics["draws_diverged"]
+    seeds = metrics["draws_diverged_seeds"]
+    return (f"{metrics['draws']} draws (every draw in draws.parquet; the time series and recording are draw 0's): "
+            f"{figure('force_sse', 'force SSE', 'N²', 1.0)}, {figure('tangential_error_rms', 'tangential RMS', 'mm', 1e3)}; "
+            f"{diverged} diverged" + (f" (seeds {', '.join(map(str, seeds[:10]))}{', ...' if diverged > 10 else ''})"
+                                       if diverged else ""))
 
 
 def _recording_writer(experiment, result, overrides):

@@ -35,33 +35,49 @@ def describe_status(metrics: dict | None) -> str:
     if reason:
         at = metrics.get("diverged_at")
         status += f" ({reason}" + (f" at {at:.6g} s" if isinstance(at, (int, float)) else "") + ")"
+    draws = metrics.get("draws")
+    if isinstance(draws, int) and draws > 1:  # a Monte Carlo run: its status is draw 0's; the cells are medians
+        diverged = metrics.get("draws_diverged") or 0
+        status = (f"{draws} draws, medians" + (f"; {diverged} diverged" if diverged else "")
+                  + (f"; draw 0 {status}" if status != "ok" else ""))
     return status
 
 
 class ProgressBar:
-    """A rich progress bar over simulated time."""
+    """A rich progress bar over simulated time (or, with ``unit="draws"``, over a run's draws)."""
 
-    def __init__(self, duration: float) -> None:
+    def __init__(self, total: float, unit: str = "s") -> None:
         from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 
-        self.progress = Progress(TextColumn("simulating"), BarColumn(), TextColumn("{task.completed:.2f}/"
-                                 "{task.total:.2f} s"), TimeElapsedColumn(), transient=True)
-        self.task = self.progress.add_task("sim", total=float(duration))
+        figures = ("{task.completed:.2f}/{task.total:.2f} s" if unit == "s"
+                   else "{task.completed:.0f}/{task.total:.0f} " + unit)
+        self.progress = Progress(TextColumn("simulating"), BarColumn(), TextColumn(figures), TimeElapsedColumn(),
+                                 transient=True)
+        self.task = self.progress.add_task("sim", total=float(total))
         self.progress.start()
 
-    def update(self, t: float, duration: float) -> None:
-        """``progress(t, duration)`` of :func:`fsmc_lab.core.sim.simulate`: the simulator's own duration is the total."""
-        self.progress.update(self.task, completed=t, total=float(duration))
+    def update(self, t: float, duration: float | None = None) -> None:
+        """``progress(t, duration)`` of :func:`fsmc_lab.core.sim.simulate` (the simulator's own duration is the
+        total), or ``progress(done)`` of :func:`fsmc_lab.core.sim.simulate_batch`."""
+        if duration is None:
+            self.progress.update(self.task, completed=t)
+        else:
+            self.progress.update(self.task, completed=t, total=float(duration))
 
     def close(self) -> None:
         self.progress.stop()
 
 
 def summary_cells(metrics: dict | None) -> list[str]:
-    """The :data:`SUMMARY_METRICS` of one run, formatted in the units of the headers."""
+    """The :data:`SUMMARY_METRICS` of one run, formatted in the units of the headers; of a Monte Carlo run
+    (``draws`` > 1) the medians over its draws where it has them (``force_sse_median``, ...) and the wall time of
+    all its draws."""
+    metrics = metrics or {}
+    several = isinstance(metrics.get("draws"), int) and metrics["draws"] > 1
     cells = []
     for key, _, factor in SUMMARY_METRICS:
-        value = (metrics or {}).get(key)
+        summary_key = "draws_wall_time_s" if key == "wall_time_s" else f"{key}_median"
+        value = metrics.get(summary_key, metrics.get(key)) if several else metrics.get(key)
         cells.append("" if not isinstance(value, (int, float)) or isinstance(value, bool)
                      else f"{value * factor:.4g}")
     return cells

@@ -55,17 +55,21 @@ def run_objective(data: dict, run_dir: Path) -> float:
         The job's config as plain containers (:func:`fsmc_lab.config.build.plain`), with an ``objective`` node.
     """
     from fsmc_lab.config.build import build
-    from fsmc_lab.core.sim import simulate
+    from fsmc_lab.core.sim import SimConfig, simulate_batch
     from fsmc_lab.store.runs import METRICS_FILE, write_json_atomic
 
     objective = data["objective"]
+
+    def experiments():
+        for seed in objective["draws"]:
+            job = copy.deepcopy(data)
+            job["uncertainty"]["seed"] = int(seed)
+            experiment = build(job)
+            yield experiment.robot, experiment.task, experiment.controller, experiment.uncertainty
+
+    results = simulate_batch(experiments(), SimConfig(**data["sim"]), keep_timeseries=lambda i: False)
     draws = []
-    for seed in objective["draws"]:
-        job = copy.deepcopy(data)
-        job["uncertainty"]["seed"] = int(seed)
-        experiment = build(job)
-        result = simulate(experiment.robot, experiment.task, experiment.controller, experiment.uncertainty,
-                          experiment.sim)
+    for seed, result in zip(objective["draws"], results, strict=True):  # the draws as one batch, each as alone
         metrics = {**result.metrics, "status": result.status, "reason": result.reason}
         draws.append({"seed": int(seed), "value": draw_value(metrics, objective),
                       **{name: metrics.get(name) for name in objective["terms"]},

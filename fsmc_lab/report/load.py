@@ -9,6 +9,7 @@ A sweep directory (Hydra multirun) holds numbered run directories.
 from __future__ import annotations
 
 import json
+import math
 import os
 from collections.abc import Iterable, Mapping
 from pathlib import Path
@@ -133,6 +134,53 @@ def _load_one(run_dir: Path) -> tuple[dict, list, list, Mapping]:
     return row, list(overrides), metric_keys, config
 
 
+def _draw_rows(run_dir: Path, row: dict) -> list[dict]:
+    """A Monte Carlo run (``draws.parquet``, ``draws`` > 1) as one row per draw, as a sweep over
+    ``uncertainty.seed`` would give: draw 0 is the run's own row (its time series is the run's), draw i > 0 has
+    ``run_dir`` ``DIR#draw=i`` (no time series of its own), its seed, status and scalar metrics from the table;
+    the draws' summary (``draws``, ``*_median``, ...) stays on the run's metrics, not on the draws' rows."""
+    path = Path(run_dir) / "draws.parquet"
+    if row.get("status") == "incomplete" or not path.is_file():
+        return [row]
+    import pyarrow.parquet as pq
+
+    from fsmc_lab.core.metrics import DRAW_SUMMARY
+
+    try:
+        table = pq.read_table(path).to_pydict()
+    except Exception:  # noqa: BLE001 - a damaged table: the run's own row only, as without it
+        return [row]
+    summary = {"draws", "draws_diverged", "draws_diverged_seeds",
+               *(f"{name}_{suffix}" for name in DRAW_SUMMARY for suffix in ("median", "p05", "p95", "mean"))}
+    base = {key: value for key, value in row.items() if key not in summary}
+    scalars = [name for name in table if name not in ("seed", "diverged", "diverged_at")]
+    rows = []
+    for draw, seed in enumerate(table["seed"]):
+        if draw == 0:
+            rows.append({**row, "uncertainty.seed": int(seed)})
+            continue
+        entry = {key: value for key, value in base.items() if not isinstance(value, (list, dict)) or key == "tags"}
+        entry.update({"run_dir": f"{run_dir}#draw={draw}", "uncertainty.seed": int(seed),
+                      "status": "diverged" if table["diverged"][draw] else "ok",
+                      "reason": "diverged (draws.parquet)" if table["diverged"][draw] else None,
+                      "diverged_at": table["diverged_at"][draw]})
+        lists: dict[str, list] = {}
+        for name in scalars:
+            value = table[name][draw]
+            value = None if value is None or (isinstance(value, float) and math.isnan(value)) else value
+            head, _, index = name.partition("[")
+            if index.endswith("]") and index[:-1].isdigit():  # an element of a list metric (per joint, per lap)
+                lists.setdefault(head, []).append(value)
+            else:
+                entry[name] = value
+        for name, values in lists.items():
+            while values and values[-1] is None:
+                values.pop()
+            entry[name] = values
+        rows.append(entry)
+    return rows
+
+
 def _config_value(config: Mapping, key: str):
     """``uncertainty.scale`` looked up in the composed config; a group (``controller``) gives its name."""
     node = config
@@ -180,10 +228,11 @@ def load_runs(paths) -> pd.DataFrame:
         row, override_keys, metric_keys, config = _load_one(run_dir)
         row.update(provenance_row(run_dir, config))  # the `tags` override becomes the run's tags (catalog)
         override_keys = [k for k in override_keys if k not in PROVENANCE_COLUMNS]
-        rows.append(row)
-        override_lists.append(override_keys)
-        metric_lists.append(metric_keys)
-        configs.append(config)
+        for draw_row in _draw_rows(run_dir, row):
+            rows.append(draw_row)
+            override_lists.append(override_keys + (["uncertainty.seed"] if draw_row is not row else []))
+            metric_lists.append(metric_keys)
+            configs.append(config)
     config_keys = _ordered_union(override_lists + [[g for g in (*GROUP_KEYS, "experiment")
                                                     if any(g in r for r in rows)]])
     for row, config in zip(rows, configs, strict=True):

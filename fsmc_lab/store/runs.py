@@ -21,6 +21,7 @@ import re
 import subprocess
 import sys
 import tempfile
+import time
 from collections.abc import Mapping
 from datetime import datetime, timezone
 from importlib import metadata
@@ -33,6 +34,8 @@ from fsmc_lab.locations import PROJECT_ROOT  # noqa: E402
 METRICS_FILE = "metrics.json"
 RUN_FILE = "run.json"
 TIMESERIES_FILE = "timeseries.parquet"
+#: A Monte Carlo run's table, one row per draw (``draws`` > 1; :func:`fsmc_lab.core.metrics.draw_table`).
+DRAWS_FILE = "draws.parquet"
 RECORDING_FILE = "recording.rrd"
 DIFF_FILE = "diff.patch"
 PACKAGES_FILE = "packages.txt"
@@ -290,8 +293,9 @@ def _errno_in(text: str) -> int | None:
     return int(found.group(1)) if found else None
 
 
-def write_results(run_dir: Path, result, *, recording=None) -> dict:
-    """Time series, recording (``recording(path)`` callback, optional), then metrics.json last.
+def write_results(run_dir: Path, result, *, recording=None, draws: Mapping[str, np.ndarray] | None = None) -> dict:
+    """Time series, recording (``recording(path)`` callback, optional), the draws' table (``draws``, a Monte
+    Carlo run's: :data:`DRAWS_FILE`), then metrics.json last.
 
     The time series goes from the result's columns (:attr:`fsmc_lab.core.sim.Result.timeseries_columns`) through
     :func:`write_timeseries`, without pandas; a result made from a DataFrame is written by pandas.
@@ -306,6 +310,9 @@ def write_results(run_dir: Path, result, *, recording=None) -> dict:
     if recording is not None:
         with naming_the_file(run_dir / RECORDING_FILE):
             recording(run_dir / RECORDING_FILE)
+    if draws is not None:
+        with naming_the_file(run_dir / DRAWS_FILE):
+            write_timeseries(run_dir / DRAWS_FILE, draws)
     backends = {key: result.info[key] for key in ("law_backend", "reference_backend", "dynamics")
                 if key in result.info}
     if backends and (run_dir / RUN_FILE).is_file():  # which code ran the law and the reference, known now
@@ -429,6 +436,30 @@ def timeseries_difference(stored, now) -> str | None:
     return f"{len(differing)} columns differ: " + "; ".join(differing[:4]) + (" …" if len(differing) > 4 else "")
 
 
+def simulate_draws(cfg, first=None, progress=None) -> tuple[list, dict | None]:
+    """The run of ``cfg``: one simulation, or with ``draws`` > 1 every draw as one batch
+    (:func:`fsmc_lab.core.sim.simulate_batch`; only draw 0 keeps its time series). Returns (results, the draws'
+    table or None); draw 0's metrics get the draws' summary (:func:`fsmc_lab.core.metrics.draw_summary`).
+    ``first``: draw 0's experiment, already built; ``progress``: simulate's callback, or simulate_batch's."""
+    from fsmc_lab.config.build import build, build_draws, plain
+    from fsmc_lab.core.metrics import draw_summary, draw_table
+    from fsmc_lab.core.sim import simulate, simulate_batch
+
+    data = plain(cfg)
+    first = first or build(data)
+    draws = int(data.get("draws", 1))
+    if draws == 1:
+        return [simulate(first.robot, first.task, first.controller, first.uncertainty, first.sim,
+                         progress=progress)], None
+    runs = ((e.robot, e.task, e.controller, e.uncertainty) for e in build_draws(data, first))
+    start = time.perf_counter()
+    results = simulate_batch(runs, first.sim, keep_timeseries=lambda i: i == 0, progress=progress)
+    seed = int(data["uncertainty"]["seed"])
+    table = draw_table(results, range(seed, seed + draws))
+    results[0].metrics.update(draw_summary(table), draws_wall_time_s=time.perf_counter() - start)
+    return results, table
+
+
 def reproduce_run(run_dir: Path) -> dict:
     """Rebuild a run from its saved config (and seed), rerun it and compare with what is stored.
 
@@ -439,7 +470,6 @@ def reproduce_run(run_dir: Path) -> dict:
     from omegaconf import OmegaConf
 
     from fsmc_lab.config.build import build, register_schemas
-    from fsmc_lab.core.sim import simulate
 
     run_dir = Path(run_dir)
     for name in (".hydra/config.yaml", METRICS_FILE, TIMESERIES_FILE):
@@ -452,9 +482,8 @@ def reproduce_run(run_dir: Path) -> dict:
     if OmegaConf.select(cfg, "sim") is not None and OmegaConf.select(cfg, "sim.dynamics") is None:
         # A run from before sim.dynamics existed ran its fast plant on Pinocchio's aba (bit for bit so again).
         cfg.sim.dynamics = "pinocchio"
-    experiment = build(cfg)
-    result = simulate(experiment.robot, experiment.task, experiment.controller, experiment.uncertainty,
-                      experiment.sim)
+    results, draws = simulate_draws(cfg, build(cfg))
+    result = results[0]
     now = json.loads(json.dumps(_clean({**result.metrics, "status": result.status,
                                          "diverged_at": result.diverged_at, "reason": result.reason,
                                          "warnings": list(result.warnings)})))
@@ -463,6 +492,13 @@ def reproduce_run(run_dir: Path) -> dict:
     diffs = [(key, stored_cmp.get(key), now_cmp.get(key)) for key in sorted(set(stored_cmp) | set(now_cmp))
              if _differs(stored_cmp.get(key), now_cmp.get(key))]
     timeseries_diff = timeseries_difference(pd.read_parquet(run_dir / TIMESERIES_FILE), result.timeseries)
+    if timeseries_diff is None and (draws is not None or (run_dir / DRAWS_FILE).exists()):
+        if not (run_dir / DRAWS_FILE).exists() or draws is None:
+            timeseries_diff = f"{DRAWS_FILE}: {'missing' if draws is not None else 'not made by this config'}"
+        else:
+            stored_draws = pd.read_parquet(run_dir / DRAWS_FILE)
+            difference = timeseries_difference(stored_draws, pd.DataFrame(draws))
+            timeseries_diff = f"{DRAWS_FILE}: {difference}" if difference else None
     notes = provenance_notes(run_dir)
     return {"identical": not diffs and timeseries_diff is None, "metric_diffs": diffs,
             "timeseries_diff": timeseries_diff, "provenance_notes": notes}
