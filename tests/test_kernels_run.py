@@ -7,13 +7,13 @@ the run."""
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import math
 
 import numpy as np
 import pytest
 
-from fsmc_lab.core import sim_compiled
 from fsmc_lab.core.controllers import make_controller
 from fsmc_lab.core.robots import load_robot
 from fsmc_lab.core.sim import SimConfig, simulate, simulate_batch
@@ -24,11 +24,14 @@ from fsmc_lab.core.uncertainty import make_uncertainty
 CASES = [("smc", "plane"), ("fsmc1", "plane"), ("fsmc2", "plane"), ("hybrid_pi", "plane"), ("impedance", "plane"),
          ("smc", "circle"), ("fsmc2", "circle"), ("hybrid_pi", "circle"), ("fsmc2", "tilted_plane"),
          ("impedance", "tilted_plane")]
+#: The adaptive laws' compiled loop: bit for bit where their 10 ms M(q) does not enter (no slope bound, no
+#: gravity compensation), as the sliding-mode family's; the other columns to rounding (below).
 #: Metrics of the wall clock.
 CLOCK = ("wall_time_s", "steps_per_second", "real_time_factor")
 
 
-def _make(controller, task_name, *, duration=0.04, seed=0, robot_params=None, uncertainty="mass30", **unc_params):
+def _make(controller, task_name, *, duration=0.04, seed=0, robot_params=None, uncertainty="mass30",
+          **unc_params):
     task = make_task(task_name, duration=duration)
     unc = make_uncertainty(uncertainty, seed=seed, **unc_params)
     robot = load_robot(task.default_robot, **(robot_params or {}))
@@ -36,10 +39,9 @@ def _make(controller, task_name, *, duration=0.04, seed=0, robot_params=None, un
 
 
 def _per_sample(monkeypatch, parts, sim=None, **kwargs):
-    """simulate() with the loop in Python (each sample on its kernels)."""
-    with monkeypatch.context() as patch:
-        patch.setattr(sim_compiled, "compiled_loop", lambda *args, **kw: None)
-        return simulate(*parts, sim or SimConfig(), **kwargs)
+    """simulate() with the loop in Python (each sample on its kernels): ``sim.loop=python``."""
+    sim = dataclasses.replace(sim or SimConfig(), loop="python")
+    return simulate(*parts, sim, **kwargs)
 
 
 def _exact(metrics: dict) -> str:
@@ -119,9 +121,41 @@ def test_the_controller_state_after_a_whole_run_is_the_per_sample_loops(monkeypa
     assert np.array_equal(parts[2].signals, python_parts[2].signals)
 
 
+@pytest.mark.parametrize(("controller", "slope_bound"), [("afhc", "none"), ("afhc", "axis"), ("afhc", "coupled"), ("afcf", "coupled")])
+def test_adaptive_whole_run_equals_the_per_sample_loop_to_rounding(controller, slope_bound):
+    # The compiled loop takes the 10 ms M(q) and ĝ(q) from the dynamics kernels, the Python loop from Pinocchio
+    # (equal to ~1e-15, tests/test_kernels_dynamics.py): the learned tables and every series agree to rounding.
+    def parts():
+        task = make_task("circle", duration=0.2)
+        unc = make_uncertainty("mass30")
+        robot = load_robot(task.default_robot)
+        return robot, task, make_controller(controller, robot, unc, task=task, slope_bound=slope_bound), unc
+
+    whole_parts, python_parts = parts(), parts()
+    whole = simulate(*whole_parts, SimConfig())
+    python = simulate(*python_parts, SimConfig(loop="python"))
+    assert whole.info["loop_backend"] == "compiled" and python.info["loop_backend"] == "python"
+    assert whole.status == python.status == "ok"
+    for name, values in whole.timeseries_columns.items():
+        other = python.timeseries_columns[name]
+        scale = max(float(np.abs(other).max()), 1e-300)
+        assert np.abs(values - other).max() <= 1e-9 * scale, name
+    assert np.array_equal(whole.timeseries_columns["f_n"] != 0, python.timeseries_columns["f_n"] != 0)
+    # what the Python loop leaves on the controller, the compiled one leaves too
+    a, b = whole_parts[2], python_parts[2]
+    assert a.sample_count == b.sample_count == len(whole.timeseries_columns["t"])
+    np.testing.assert_allclose(a.compensator.theta, b.compensator.theta, rtol=0, atol=1e-9 * np.abs(b.compensator.theta).max())
+    assert np.abs(a.compensator.theta).max() > 0  # it learned
+    if controller == "afhc":
+        assert a.ke_hat == pytest.approx(b.ke_hat, rel=1e-12) and a.xi_hat == pytest.approx(b.xi_hat, rel=1e-12, abs=1e-12)
+    if slope_bound != "none":
+        np.testing.assert_allclose(a.compensator.slope_bounds(), b.compensator.slope_bounds(), rtol=1e-12)
+
+
 @pytest.mark.parametrize(("controller", "task_name", "uncertainty", "params"), [
-    ("afhc", "circle", "mass30", {}),                      # two kernel calls per sample
-    ("fsmc2", "ellipse", "mass30", {}),                    # the reference reads the measured force
+    ("fsmhic", "tilted_plane", "mass30", {}),              # its law still calls Pinocchio
+    ("afcf", "ellipse", "mass30", {}),                     # the reference reads the measured force
+    ("fsmc2", "ellipse", "mass30", {}),
     ("fsmc2", "plane", "sensor", {}),                      # a noisy, delayed sensor
 ])
 def test_a_loop_part_without_a_whole_run_kernel_runs_the_python_loop(controller, task_name, uncertainty, params):
@@ -145,10 +179,10 @@ def test_a_batch_of_draws_equals_each_draw_run_alone():
 
 
 def test_a_batch_of_mixed_structures_runs_each_as_alone():
-    runs = [_make("smc", "plane"), _make("afhc", "circle"), _make("fsmc2", "circle"),
+    runs = [_make("smc", "plane"), _make("fsmhic", "tilted_plane"), _make("fsmc2", "circle"),
             _make("smc", "plane", duration=0.02), _make("smc", "plane", seed=3)]
     batch = simulate_batch(runs, SimConfig())
-    alone = [simulate(*_make("smc", "plane"), SimConfig()), simulate(*_make("afhc", "circle"), SimConfig()),
+    alone = [simulate(*_make("smc", "plane"), SimConfig()), simulate(*_make("fsmhic", "tilted_plane"), SimConfig()),
              simulate(*_make("fsmc2", "circle"), SimConfig()), simulate(*_make("smc", "plane", duration=0.02),
                                                                         SimConfig()),
              simulate(*_make("smc", "plane", seed=3), SimConfig())]

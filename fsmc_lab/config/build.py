@@ -94,6 +94,7 @@ class SimConf:
     sse_sample_period: float = param(0.001, "s", "> 0")
     backend: str = param("fast", choices=("fast", "python"))
     dynamics: str = param("compiled", choices=("compiled", "pinocchio"))
+    loop: str = param("compiled", choices=("compiled", "python"))
 
 
 @dataclass

@@ -66,6 +66,12 @@ class SimConfig:
         ``computeFrameJacobian`` and ``aba`` called between the kernels, as every fast run did before this
         option existed: :func:`fsmc_lab.store.runs.reproduce_run` reruns those with it, bit for bit). The
         python backend always calls Pinocchio.
+    loop : str
+        The fast backend's loop: ``compiled`` (:mod:`fsmc_lab.kernels.run`, the whole run in compiled calls when
+        every part of it has a kernel, else the Python loop) or ``python`` (the loop in Python over the
+        per-sample kernels, as every fast run did before this option existed: ``reproduce`` reruns those with
+        it). The two are bit for bit the same but for the adaptive laws, whose compiled loop takes M(q) and
+        g(q) from the dynamics kernels instead of Pinocchio (equal to rounding).
     """
 
     dt: float | None = None
@@ -77,6 +83,7 @@ class SimConfig:
     sse_sample_period: float = 1e-3
     backend: str = "fast"
     dynamics: str = "compiled"
+    loop: str = "compiled"
 
 
 class Result:
@@ -191,6 +198,8 @@ def rk4_step(accel, t: float, q: np.ndarray, qd: np.ndarray, a1: np.ndarray, dt:
 BACKENDS = ("fast", "python")
 #: ``sim.dynamics`` values (the fast plant's dynamics: :class:`fsmc_lab.core.plant.FastPlant`).
 DYNAMICS = ("compiled", "pinocchio")
+#: ``sim.loop`` values (the fast backend's loop: :mod:`fsmc_lab.core.sim_compiled`, or Python's).
+LOOPS = ("compiled", "python")
 
 #: Stability limit of the loop figure K_d T: zero-order hold, and the law evaluated per RK4 stage (dt = T).
 SAMPLING_LIMITS = {"zoh": 2.0, "per_stage": 2.785}
@@ -309,6 +318,8 @@ def _timing(task, sim: SimConfig) -> tuple[float, float, float, int]:
         raise ValueError(f"sim.backend must be 'fast' or 'python', got {sim.backend!r}")
     if sim.dynamics not in DYNAMICS:
         raise ValueError(f"sim.dynamics must be 'compiled' or 'pinocchio', got {sim.dynamics!r}")
+    if sim.loop not in LOOPS:
+        raise ValueError(f"sim.loop must be 'compiled' or 'python', got {sim.loop!r}")
     return dt, control_period, duration, ratio
 
 
@@ -589,7 +600,7 @@ def _prepare(robot, task, controller, uncertainty, sim: SimConfig | None, progre
     stage = stage_per_stage if per_stage else (None if fast else plant.acceleration_held)
     progress_stride = max(1, n_steps // 200) if progress is not None else n_steps + 1
     loop = None
-    if fast:  # the whole loop in compiled calls when every part of it has a kernel (the same kernels, bit for bit)
+    if fast and sim.loop == "compiled":  # the whole loop in compiled calls when every part of it has a kernel
         from fsmc_lab.core.sim_compiled import compiled_loop
 
         loop = compiled_loop(plant, compiled, update_reference, ref, sensor, limits,

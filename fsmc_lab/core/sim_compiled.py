@@ -21,7 +21,9 @@ LOG_BLOCKS = ("q", "qd", "tau", "tau_demanded", "x", "x_d", "f_meas", "e", "ctrl
 class CompiledLoop:
     """One run's arrays for :func:`fsmc_lab.kernels.run.run_zoh`. The plant's, the law's and the reference's
     own arrays are passed (so the objects see the run's final state); the log's arrays are the
-    :class:`~fsmc_lab.core.sim.RunLog`'s."""
+    :class:`~fsmc_lab.core.sim.RunLog`'s. ``law`` is the adapter's ``loop_arrays()``: the law's arrays, and for
+    a law that keeps state on its controller a ``before(ref)`` (called here) and an ``after(samples)`` (called
+    by :meth:`finish`)."""
 
     def __init__(self, plant, law, reference_kind: int, ref_work: np.ndarray, ref, limits, settings: dict,
                  log) -> None:
@@ -33,6 +35,7 @@ class CompiledLoop:
         values[kr.HAS_LIMITS] = float(limits is not None)
         values[kr.LAW_KIND], values[kr.REFERENCE_KIND] = law["kind"], reference_kind
         values[kr.SIGNAL_ROW], values[kr.SIGNAL_COUNT] = law["signal_row"], law["signal_count"]
+        values[kr.THETA_STRIDE] = law.get("theta_stride", 1)
         self.settings = values
         self.limits = np.asarray(limits, dtype=float) if limits is not None else np.zeros(n)
         self.plant = (plant.work, plant.scratch, plant.model, plant.surface, plant.friction)
@@ -41,6 +44,12 @@ class CompiledLoop:
         self.ref, self.ref_motion = ref_work, np.zeros((5, 3))
         self.ref_motion[0:3], self.ref_motion[3], self.ref_motion[4] = (
             ref.rotation, ref.angular_velocity, ref.angular_acceleration)
+        # An adaptive law's compensator and its M(q), ĝ(q); placeholders of fixed rank for the others.
+        self.adaptive = (law.get("theta", np.zeros((1, 1, 1))), law.get("tables", np.zeros((1, 1, 1))),
+                         law.get("mass", np.zeros((n, n))), law.get("gravity", np.zeros(n)))
+        self.after = law.get("after")
+        if "before" in law:
+            law["before"](ref)
         self.tau, self.demanded = np.zeros(n), np.zeros(n)
         self.log = log
         self.offsets = np.array([log.offsets[name].start for name in LOG_BLOCKS], dtype=np.int64)
@@ -49,7 +58,7 @@ class CompiledLoop:
     def arguments(self) -> tuple:
         """The per-run arguments of the run kernels, in their order (after k_start, k_end)."""
         return (self.settings, self.limits, *self.plant, *self.law, self.pose, self.acc6, self.ref, self.ref_motion,
-                self.tau, self.demanded, self.log.scalars, self.log.vectors)
+                *self.adaptive, self.tau, self.demanded, self.log.scalars, self.log.vectors)
 
     def advance(self, k_start: int, k_end: int) -> None:
         kr.run_zoh(k_start, k_end, *self.arguments(), self.offsets, self.outcome)
@@ -61,6 +70,8 @@ class CompiledLoop:
         self.log.rows = int(outcome[kr.ROWS])
         ref.force, ref.force_rate = float(outcome[kr.F_D]), float(outcome[kr.F_D_RATE])
         ref.lap, ref.phase = int(outcome[kr.LAP]), float(outcome[kr.PHASE])
+        if self.after is not None:  # the law's state the Python loop keeps on the controller, after each sample
+            self.after(self.log.rows)
         return outcome_of(outcome, dt, max_speed, max_penetration)
 
 

@@ -24,7 +24,10 @@ import math
 import numpy as np
 from numba import njit, prange
 
+from fsmc_lab.kernels import adaptive as ka
+from fsmc_lab.kernels.adaptive import afcf_sample, afhc_sample
 from fsmc_lab.kernels.baselines import baseline_sample
+from fsmc_lab.kernels.dynamics import crba, frame_kinematics, jacobian_view, rnea
 from fsmc_lab.kernels.laws import sliding_mode_sample
 from fsmc_lab.kernels.plant import DEPTH, F_N, FORCE, POSITION, QD, SCALARS, Q, rk4_advance
 from fsmc_lab.kernels.references import (
@@ -37,20 +40,22 @@ from fsmc_lab.kernels.references import (
     tilted_plane_reference,
 )
 from fsmc_lab.kernels.references import POSITION as REF_POSITION
+from fsmc_lab.kernels.references import SETTINGS as REF_SETTINGS
 from fsmc_lab.kernels.task_space import E
 
 #: Law kinds (the law's own packed array says which member of its family).
-SLIDING_MODE, BASELINE = 0, 1
+SLIDING_MODE, BASELINE, AFHC, AFCF = 0, 1, 2, 3
 #: Reference kinds: the time-only reference kernels.
 PLANE, CIRCLE, TILTED_PLANE = 0, 1, 2
 #: Entries of the settings array.
 #: The controller's signals (what the log's ``ctrl_*`` columns read) are the first SIGNAL_COUNT entries of row
 #: SIGNAL_ROW of the law's array.
+#: THETA_STRIDE: the adaptive laws' samples between two of their 10 ms figures (M(q), the slope bounds).
 (DT, RATIO, N_STEPS, MAX_SPEED, MAX_PENETRATION, KE_NOMINAL, HAS_LIMITS, LAW_KIND, REFERENCE_KIND, SIGNAL_ROW,
- SIGNAL_COUNT) = range(11)
-SETTINGS_WIDTH = 11
-#: Entries of the outcome array: status, the step k it ended on, rows logged, the value that ended it
-#: (depth or speed), then the reference's last f_d, ḟ_d, lap and phase.
+ SIGNAL_COUNT, THETA_STRIDE) = range(12)
+SETTINGS_WIDTH = 12
+#: Entries of the outcome array: status, the step k it ended on, rows logged (= control samples taken), the
+#: value that ended it (depth or speed), then the reference's last f_d, ḟ_d, lap and phase.
 STATUS, STEP, ROWS, VALUE, F_D, F_D_RATE, LAP, PHASE = range(8)
 OUTCOME_WIDTH = 8
 #: Status: running (the chunk ended), done (the last step), non-finite torque or force, penetration beyond
@@ -74,21 +79,44 @@ def time_reference(kind, work, t, ke_nominal):
 
 
 @njit(cache=True)
-def law_sample(kind, law, ts, model, scratch, q, qd, p, rot, acc6, ref, rot_d, w_d, wd_d, force, f_d, tau):
-    """One sample of the law into ``tau`` from the reference block ``ref``."""
+def law_sample(kind, law, ts, model, scratch, q, qd, p, rot, acc6, ref, rot_d, w_d, wd_d, force, f_d, f_d_rate,
+               ke_nominal, adaptive, stride, tau):
+    """One sample of the law into ``tau`` from the reference block ``ref``. ``adaptive``: the afhc/afcf arrays
+    (Θ, the tables, M(q), ĝ(q)); ``stride``: an adaptive law's 10 ms sample."""
     frame = ref[FRAME:REF_POSITION].reshape((3, 3))
     x_d, v_d, a_d = ref[REF_POSITION:VELOCITY], ref[VELOCITY:ACCELERATION], ref[ACCELERATION:SURFACE_POINT]
     if kind == SLIDING_MODE:
         sliding_mode_sample(law, ts, model, scratch, q, qd, p, rot, acc6, x_d, v_d, a_d, frame, rot_d, w_d, wd_d,
                             force, tau)
-    else:
+    elif kind == BASELINE:
         baseline_sample(law, ts, model, scratch, q, qd, p, rot, x_d, v_d, a_d, frame, rot_d, w_d, force, f_d, tau)
+    else:  # afhc, afcf: M(q) every 10 ms, ĝ(q), the Jacobian, then the sample (CompiledAdaptiveLaw.step)
+        theta, tables, mass, gravity = adaptive
+        n = q.shape[0]
+        if stride:
+            crba(model, scratch, q, mass)
+        if law[ka.SETTINGS, ka.GRAVITY] != 0.0:
+            zeros = np.zeros(n)
+            rnea(model, scratch, q, zeros, zeros, gravity)
+        else:
+            gravity[:] = 0.0
+        frame_kinematics(model, scratch, q, qd[:0], p, rot, acc6)
+        jac6 = jacobian_view(scratch, n)
+        surface_point = ref[SURFACE_POINT:REF_SETTINGS]
+        if kind == AFHC:
+            afhc_sample(law, theta, tables, ts, jac6, p, rot, qd, force, x_d, v_d, frame, rot_d, w_d, surface_point,
+                        gravity, mass, f_d, f_d_rate, stride)
+        else:
+            afcf_sample(law, theta, tables, ts, jac6, p, rot, qd, x_d, v_d, frame, rot_d, w_d, surface_point,
+                        gravity, mass, f_d, ke_nominal, stride)
+        for j in range(n):
+            tau[j] = law[ka.TAU, j]
 
 
 @njit(cache=True)
 def run_zoh(k_start, k_end, settings, limits, work, scratch, model, surface, friction, law, ts, law_model,
-            law_scratch, pose, acc6, ref, ref_motion, tau, demanded, scalars_log, vectors_log, offsets,
-            outcome):
+            law_scratch, pose, acc6, ref, ref_motion, theta, tables, mass, gravity, tau, demanded, scalars_log,
+            vectors_log, offsets, outcome):
     """Steps ``k_start ≤ k < k_end`` of a zero-order-hold run (the loop of :func:`fsmc_lab.core.sim.simulate`).
 
     ``work``/``scratch``/``model``/``surface``/``friction``: the plant (:class:`fsmc_lab.core.plant.FastPlant`),
@@ -96,7 +124,8 @@ def run_zoh(k_start, k_end, settings, limits, work, scratch, model, surface, fri
     arrays and its nominal model; ``pose`` (4 × 3: the nominal tool point, then its rotation) and ``acc6``: the
     law's work arrays; ``ref``: the reference block
     (:class:`~fsmc_lab.core.tasks.references_compiled.PackedReference`); ``ref_motion`` (3 × 3 + 2 rows: R_d,
-    ω_d, ω̇_d); ``tau``: the held torque (kept between chunks); ``demanded``: scratch; the log's ``scalars_log``
+    ω_d, ω̇_d); ``theta``/``tables``/``mass``/``gravity``: an adaptive law's compensator and its M(q), ĝ(q)
+    (placeholders for the other laws); ``tau``: the held torque (kept between chunks); ``demanded``: scratch; the log's ``scalars_log``
     and ``vectors_log`` with the block starts ``offsets``; ``outcome`` (entries above) is updated."""
     dt, ratio, n_steps = settings[DT], int(settings[RATIO]), int(settings[N_STEPS])
     max_speed, max_penetration, ke_nominal = settings[MAX_SPEED], settings[MAX_PENETRATION], settings[KE_NOMINAL]
@@ -110,6 +139,8 @@ def run_zoh(k_start, k_end, settings, limits, work, scratch, model, surface, fri
     rot_d, w_d, wd_d = ref_motion[0:3], ref_motion[3], ref_motion[4]
     measured = np.empty(3)
     row = int(outcome[ROWS])
+    theta_stride = max(int(settings[THETA_STRIDE]), 1)
+    adaptive = (theta, tables, mass, gravity)
     for k in range(k_start, k_end):
         t = k * dt
         if k % ratio == 0:
@@ -120,7 +151,7 @@ def run_zoh(k_start, k_end, settings, limits, work, scratch, model, surface, fri
             f_d, rate, lap, phase = time_reference(ref_kind, ref, t, ke_nominal)
             outcome[F_D], outcome[F_D_RATE], outcome[LAP], outcome[PHASE] = f_d, rate, lap, phase
             law_sample(law_kind, law, ts, law_model, law_scratch, q, qd, p_nominal, rot, acc6, ref, rot_d, w_d,
-                       wd_d, measured, f_d, demanded)
+                       wd_d, measured, f_d, rate, ke_nominal, adaptive, row % theta_stride == 0, demanded)
             beyond = False
             if has_limits:
                 for j in range(n):
@@ -174,12 +205,13 @@ def run_zoh(k_start, k_end, settings, limits, work, scratch, model, surface, fri
 
 @njit(cache=True, parallel=True)
 def run_zoh_batch(k_start, k_end, settings, limits, work, scratch, model, surface, friction, law, ts, law_model,
-                  law_scratch, pose, acc6, ref, ref_motion, tau, demanded, scalars_log, vectors_log, offsets,
-                  outcome):
+                  law_scratch, pose, acc6, ref, ref_motion, theta, tables, mass, gravity, tau, demanded, scalars_log,
+                  vectors_log, offsets, outcome):
     """:func:`run_zoh` for runs stacked along the first axis of every argument but ``k_start``, ``k_end`` and
     ``offsets``, in parallel (a run that has ended is left as it is)."""
     for d in prange(work.shape[0]):
         if outcome[d, STATUS] == RUNNING:
             run_zoh(k_start, k_end, settings[d], limits[d], work[d], scratch[d], model[d], surface[d], friction[d],
-                    law[d], ts[d], law_model[d], law_scratch[d], pose[d], acc6[d], ref[d], ref_motion[d],
-                    tau[d], demanded[d], scalars_log[d], vectors_log[d], offsets, outcome[d])
+                    law[d], ts[d], law_model[d], law_scratch[d], pose[d], acc6[d], ref[d], ref_motion[d], theta[d],
+                    tables[d], mass[d], gravity[d], tau[d], demanded[d], scalars_log[d], vectors_log[d], offsets,
+                    outcome[d])

@@ -313,7 +313,7 @@ def write_results(run_dir: Path, result, *, recording=None, draws: Mapping[str, 
     if draws is not None:
         with naming_the_file(run_dir / DRAWS_FILE):
             write_timeseries(run_dir / DRAWS_FILE, draws)
-    backends = {key: result.info[key] for key in ("law_backend", "reference_backend", "dynamics")
+    backends = {key: result.info[key] for key in ("law_backend", "reference_backend", "loop_backend", "dynamics")
                 if key in result.info}
     if backends and (run_dir / RUN_FILE).is_file():  # which code ran the law and the reference, known now
         started = json.loads((run_dir / RUN_FILE).read_text(encoding="utf-8"))
@@ -482,6 +482,8 @@ def reproduce_run(run_dir: Path) -> dict:
     if OmegaConf.select(cfg, "sim") is not None and OmegaConf.select(cfg, "sim.dynamics") is None:
         # A run from before sim.dynamics existed ran its fast plant on Pinocchio's aba (bit for bit so again).
         cfg.sim.dynamics = "pinocchio"
+    if OmegaConf.select(cfg, "sim") is not None and OmegaConf.select(cfg, "sim.loop") is None:
+        cfg.sim.loop = "python"  # a run from before sim.loop existed ran its loop in Python (bit for bit so again)
     results, draws = simulate_draws(cfg, build(cfg))
     result = results[0]
     now = json.loads(json.dumps(_clean({**result.metrics, "status": result.status,

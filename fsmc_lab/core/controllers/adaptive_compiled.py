@@ -47,6 +47,7 @@ from fsmc_lab.kernels.adaptive import (
     afcf_sample,
     afhc_sample,
 )
+from fsmc_lab.kernels.run import AFCF, AFHC
 
 
 def pack_compensator(compensator) -> tuple[np.ndarray, np.ndarray]:
@@ -139,6 +140,27 @@ class CompiledAdaptiveLaw:
             self.work[ESTIMATES, KE_HAT], self.work[ESTIMATES, XI_HAT] = ctl.ke_hat, ctl.xi_hat
         if self.compensator is not None:
             load_slope_bounds(self.tables, self.compensator.slope_bounds())
+
+    def loop_arrays(self) -> dict | None:
+        """What the run kernel (:mod:`fsmc_lab.kernels.run`) reads of this law, or None on Pinocchio's dynamics.
+        The compiled loop takes M(q) and ĝ(q) from the dynamics kernels (:meth:`step` takes them from
+        Pinocchio: equal to rounding)."""
+        if self.space.dynamics != "compiled":
+            return None
+        return {"kind": AFHC if self.afhc else AFCF, "law": self.work, "ts": self.space.state,
+                "model": self.space.packed, "scratch": self.space.scratch, "signal_row": SIGNALS,
+                "signal_count": len(self.controller.signal_names), "theta": self.theta, "tables": self.tables,
+                "mass": self._mass, "gravity": np.zeros(self.n), "theta_stride": self.stride,
+                "before": self._load_state, "after": self._after_loop}
+
+    def _after_loop(self, samples: int) -> None:
+        """What :meth:`step` leaves on the controller after each sample, after a compiled loop of ``samples``."""
+        ctl = self.controller
+        if self.afhc:
+            ctl.ke_hat, ctl.xi_hat = self.work[ESTIMATES, :2].tolist()
+        if self.bounded and samples:
+            self.compensator.set_slope_bounds(self.tables[:, AXIS, SLOPE_MAX])
+        ctl.sample_count += samples
 
     def step(self, t, q, qd, force, ref) -> np.ndarray:
         ctl, work, space = self.controller, self.work, self.space
