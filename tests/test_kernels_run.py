@@ -30,9 +30,9 @@ CASES = [("smc", "plane"), ("fsmc1", "plane"), ("fsmc2", "plane"), ("hybrid_pi",
 CLOCK = ("wall_time_s", "steps_per_second", "real_time_factor")
 
 
-def _make(controller, task_name, *, duration=0.04, seed=0, robot_params=None, uncertainty="mass30",
+def _make(controller, task_name, *, duration=0.04, seed=0, robot_params=None, uncertainty="mass30", task_params=None,
           **unc_params):
-    task = make_task(task_name, duration=duration)
+    task = make_task(task_name, duration=duration, **(task_params or {}))
     unc = make_uncertainty(uncertainty, seed=seed, **unc_params)
     robot = load_robot(task.default_robot, **(robot_params or {}))
     return robot, task, make_controller(controller, robot, unc, task=task), unc
@@ -121,6 +121,30 @@ def test_the_controller_state_after_a_whole_run_is_the_per_sample_loops(monkeypa
     assert np.array_equal(parts[2].signals, python_parts[2].signals)
 
 
+@pytest.mark.parametrize("controller", ["smc", "fsmc2", "hybrid_pi"])
+def test_whole_run_on_the_ellipse_equals_the_per_sample_loop_across_laps(monkeypatch, controller):
+    # Laps of 0.2 s: the loop returns to Python before each lap's first sample for the contour's fit.
+    params = {"task_params": {"period": 0.2}, "duration": 0.5}
+    whole_parts = _make(controller, "ellipse", **params)
+    whole = simulate(*whole_parts, SimConfig())
+    python_parts = _make(controller, "ellipse", **params)
+    per_sample = _per_sample(monkeypatch, python_parts)
+    assert whole.info["loop_backend"] == "compiled"
+    _assert_same_run(whole, per_sample)
+    a, b = whole_parts[1], python_parts[1]
+    assert a._lap == b._lap == 2 and len(a._contours) == len(b._contours) == 3
+    assert a._n_records == b._n_records > 0 and a._phi_raw == b._phi_raw
+    assert np.array_equal(a._records[:a._n_records], b._records[:b._n_records])
+    assert a.contour_updates_skipped == b.contour_updates_skipped
+
+
+def test_a_batch_on_the_ellipse_fits_each_draws_contours_as_alone():
+    params = {"task_params": {"period": 0.2}, "duration": 0.45}
+    batch = simulate_batch([_make("fsmc2", "ellipse", seed=seed, **params) for seed in range(3)], SimConfig())
+    for seed, result in enumerate(batch):
+        _assert_same_run(result, simulate(*_make("fsmc2", "ellipse", seed=seed, **params), SimConfig()))
+
+
 @pytest.mark.parametrize(("controller", "slope_bound"), [("afhc", "none"), ("afhc", "axis"), ("afhc", "coupled"), ("afcf", "coupled")])
 def test_adaptive_whole_run_equals_the_per_sample_loop_to_rounding(controller, slope_bound):
     # The compiled loop takes the 10 ms M(q) and ĝ(q) from the dynamics kernels, the Python loop from Pinocchio
@@ -154,8 +178,6 @@ def test_adaptive_whole_run_equals_the_per_sample_loop_to_rounding(controller, s
 
 @pytest.mark.parametrize(("controller", "task_name", "uncertainty", "params"), [
     ("fsmhic", "tilted_plane", "mass30", {}),              # its law still calls Pinocchio
-    ("afcf", "ellipse", "mass30", {}),                     # the reference reads the measured force
-    ("fsmc2", "ellipse", "mass30", {}),
     ("fsmc2", "plane", "sensor", {}),                      # a noisy, delayed sensor
 ])
 def test_a_loop_part_without_a_whole_run_kernel_runs_the_python_loop(controller, task_name, uncertainty, params):

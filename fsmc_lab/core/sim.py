@@ -490,7 +490,7 @@ def simulate_batch(runs, sim: SimConfig | None = None, batch_size: int = 64, kee
                 start = time.perf_counter()
                 done[i] = run.result(*run.python_loop(), time.perf_counter() - start)
             else:
-                groups.setdefault((run.n_steps, *(a.shape for a in run.loop.arguments())), []).append(i)
+                groups.setdefault((run.n_steps, run.loop.stops, *(a.shape for a in run.loop.arguments())), []).append(i)
         for group in groups.values():
             start = time.perf_counter()
             share_logs([prepared[i].loop for i in group])

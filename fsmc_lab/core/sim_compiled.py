@@ -5,13 +5,21 @@ and the run's log, and the calls that run it in chunks — one run, or many runs
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from fsmc_lab.kernels import run as kr
-from fsmc_lab.kernels.references import circle_reference, plane_reference, tilted_plane_reference
+from fsmc_lab.kernels.references import (
+    circle_reference,
+    ellipse_reference,
+    plane_reference,
+    tilted_plane_reference,
+)
 
-#: The time-only reference kernels the run kernel dispatches to.
-REFERENCE_KINDS = {plane_reference: kr.PLANE, circle_reference: kr.CIRCLE, tilted_plane_reference: kr.TILTED_PLANE}
+#: The reference kernels the run kernel dispatches to.
+REFERENCE_KINDS = {plane_reference: kr.PLANE, circle_reference: kr.CIRCLE, tilted_plane_reference: kr.TILTED_PLANE,
+                   ellipse_reference: kr.ELLIPSE}
 #: Steps per compiled call when nobody asks for progress (a Ctrl-C reaches Python between calls).
 CHUNK_STEPS = 4096
 #: The log's vector blocks in the order of :data:`fsmc_lab.kernels.run.LOG_Q` …
@@ -26,7 +34,7 @@ class CompiledLoop:
     by :meth:`finish`)."""
 
     def __init__(self, plant, law, reference_kind: int, ref_work: np.ndarray, ref, limits, settings: dict,
-                 log) -> None:
+                 log, reference=None) -> None:
         n = plant.n
         values = np.zeros(kr.SETTINGS_WIDTH)
         values[kr.DT], values[kr.RATIO], values[kr.N_STEPS] = settings["dt"], settings["ratio"], settings["n_steps"]
@@ -50,15 +58,33 @@ class CompiledLoop:
         self.after = law.get("after")
         if "before" in law:
             law["before"](ref)
+        self.ref_object, self.reference, self.stops = ref, reference, ()
+        self.records = np.zeros((1, 5))
+        if reference_kind == kr.ELLIPSE:  # the task's recorded points, with a free row for every sample
+            task = reference.task
+            room = task._n_records + len(log.scalars) + 1
+            if len(task._records) < room:
+                task._records = np.concatenate([task._records, np.empty((room - len(task._records), 5))])
+            self.records = task._records
+            self.stops = lap_starts(settings["dt"], settings["ratio"], settings["n_steps"], task.period)
         self.tau, self.demanded = np.zeros(n), np.zeros(n)
         self.log = log
         self.offsets = np.array([log.offsets[name].start for name in LOG_BLOCKS], dtype=np.int64)
         self.outcome = np.zeros(kr.OUTCOME_WIDTH)
+        if reference_kind == kr.ELLIPSE:
+            self.outcome[kr.N_RECORDS], self.outcome[kr.PHI_RAW] = reference.task._n_records, reference.task._phi_raw
+
+    def at_stop(self, k: int) -> None:
+        """The reference's Python part before the sample of step ``k`` (the ellipse's next lap: its contour
+        fitted from the points recorded so far, then packed)."""
+        task = self.reference.task
+        task._n_records, task._phi_raw = int(self.outcome[kr.N_RECORDS]), float(self.outcome[kr.PHI_RAW])
+        self.reference.start_sample(self.ref_object, k * float(self.settings[kr.DT]))
 
     def arguments(self) -> tuple:
         """The per-run arguments of the run kernels, in their order (after k_start, k_end)."""
         return (self.settings, self.limits, *self.plant, *self.law, self.pose, self.acc6, self.ref, self.ref_motion,
-                *self.adaptive, self.tau, self.demanded, self.log.scalars, self.log.vectors)
+                *self.adaptive, self.records, self.tau, self.demanded, self.log.scalars, self.log.vectors)
 
     def advance(self, k_start: int, k_end: int) -> None:
         kr.run_zoh(k_start, k_end, *self.arguments(), self.offsets, self.outcome)
@@ -70,6 +96,13 @@ class CompiledLoop:
         self.log.rows = int(outcome[kr.ROWS])
         ref.force, ref.force_rate = float(outcome[kr.F_D]), float(outcome[kr.F_D_RATE])
         ref.lap, ref.phase = int(outcome[kr.LAP]), float(outcome[kr.PHASE])
+        if self.reference is not None and int(self.settings[kr.REFERENCE_KIND]) == kr.ELLIPSE:
+            task = self.reference.task
+            task._n_records, task._phi_raw = int(outcome[kr.N_RECORDS]), float(outcome[kr.PHI_RAW])
+            if self.log.rows:  # the lap and phase of the last sample, as the Python reference sets them
+                laps = float(self.log.scalars[self.log.rows - 1, 0]) / task.period
+                ref.lap = int(math.floor(laps + 1e-12))
+                ref.phase = laps - ref.lap
         if self.after is not None:  # the law's state the Python loop keeps on the controller, after each sample
             self.after(self.log.rows)
         return outcome_of(outcome, dt, max_speed, max_penetration)
@@ -101,18 +134,37 @@ def compiled_loop(plant, law_step, update_reference, ref, sensor, limits, settin
     kind = REFERENCE_KINDS.get(getattr(update_reference, "kernel", None))
     if law is None or kind is None:
         return None
-    return CompiledLoop(plant, law, kind, update_reference.packed.work_for(ref), ref, limits, settings, log)
+    return CompiledLoop(plant, law, kind, update_reference.packed.work_for(ref), ref, limits, settings, log,
+                        update_reference)
+
+
+def lap_starts(dt: float, ratio: int, n_steps: int, period: float) -> tuple[int, ...]:
+    """The steps whose control sample is a lap's first (lap = ⌊t / period + 1e-12⌋ as the ellipse computes it),
+    step 0 included: where the compiled loop returns to Python for the next lap's contour."""
+    steps = np.arange(0, n_steps + 1, ratio)
+    laps = np.floor(steps * dt / period + 1e-12).astype(np.int64)
+    return (0, *(int(k) for k in steps[1:][laps[1:] != laps[:-1]]))
+
+
+def _boundaries(n_steps: int, stride: int, stops) -> list[int]:
+    """Chunk starts: every ``stride`` steps and at every stop, in order."""
+    return sorted(set(range(0, n_steps + 1, stride)) | {k for k in stops if k <= n_steps})
 
 
 def run_chunks(loop: CompiledLoop, n_steps: int, progress, progress_stride: int, duration: float) -> None:
     """Steps 0 … n_steps in calls of ``progress_stride`` steps (``progress(t, duration)`` before each, at the
-    steps the Python loop calls it), or of :data:`CHUNK_STEPS` without progress."""
+    steps the Python loop calls it), or of :data:`CHUNK_STEPS` without progress; a call also ends before each of
+    the loop's stops (:meth:`CompiledLoop.at_stop`)."""
     stride = progress_stride if progress is not None else CHUNK_STEPS
     dt = float(loop.settings[kr.DT])
-    for k_start in range(0, n_steps + 1, stride):
-        if progress is not None:
+    starts = _boundaries(n_steps, stride, loop.stops)
+    stops = set(loop.stops)
+    for k_start, k_next in zip(starts, [*starts[1:], n_steps + 1], strict=True):
+        if progress is not None and k_start % stride == 0:
             progress(k_start * dt, duration)
-        loop.advance(k_start, min(k_start + stride, n_steps + 1))
+        if k_start in stops:
+            loop.at_stop(k_start)
+        loop.advance(k_start, k_next)
         if loop.outcome[kr.STATUS] != kr.RUNNING:
             return
 
@@ -138,26 +190,40 @@ def _stacked(column: tuple) -> tuple[np.ndarray, bool]:
 
 
 def run_batch(loops: list[CompiledLoop], n_steps: int, progress=None, duration: float = 0.0) -> None:
-    """Many runs of one structure (same array shapes: one robot, law and task, other draws) at once, in parallel
-    over runs (:func:`fsmc_lab.kernels.run.run_zoh_batch`). Each run's arrays are stacked (the logs shared with
-    :func:`share_logs` are not copied), run, and copied back, so every run ends as :meth:`CompiledLoop.advance`
-    would have left it alone."""
+    """Many runs of one structure (same array shapes and stops: one robot, law and task, other draws) at once, in
+    parallel over runs (:func:`fsmc_lab.kernels.run.run_zoh_batch`). Each run's arrays are stacked (the logs
+    shared with :func:`share_logs` are not copied), run, and copied back — at a stop too, around each run's
+    :meth:`CompiledLoop.at_stop` — so every run ends as :meth:`CompiledLoop.advance` would have left it alone."""
     offsets = loops[0].offsets
-    if any(not np.array_equal(loop.offsets, offsets) for loop in loops):
-        raise ValueError("a batch needs runs of one structure (the same log layout)")
+    if any(not np.array_equal(loop.offsets, offsets) or loop.stops != loops[0].stops for loop in loops):
+        raise ValueError("a batch needs runs of one structure (the same log layout and stops)")
     columns = list(zip(*(loop.arguments() for loop in loops), strict=True))
     stacked = [_stacked(column) for column in columns]
     outcome = np.stack([loop.outcome for loop in loops])
     arrays = [array for array, _ in stacked]
+
+    def copy_back() -> None:
+        for i, loop in enumerate(loops):
+            for own, (array, copied) in zip(loop.arguments(), stacked, strict=True):
+                if copied:
+                    own[...] = array[i]
+            loop.outcome[:] = outcome[i]
+
     dt = float(loops[0].settings[kr.DT])
-    for k_start in range(0, n_steps + 1, CHUNK_STEPS):
-        if progress is not None:
+    starts = _boundaries(n_steps, CHUNK_STEPS, loops[0].stops)
+    stops = set(loops[0].stops)
+    for k_start, k_next in zip(starts, [*starts[1:], n_steps + 1], strict=True):
+        if progress is not None and k_start % CHUNK_STEPS == 0:
             progress(k_start * dt, duration)
-        kr.run_zoh_batch(k_start, min(k_start + CHUNK_STEPS, n_steps + 1), *arrays, offsets, outcome)
+        if k_start in stops:
+            copy_back()
+            for i, loop in enumerate(loops):
+                if loop.outcome[kr.STATUS] == kr.RUNNING:
+                    loop.at_stop(k_start)
+                for own, (array, copied) in zip(loop.arguments(), stacked, strict=True):
+                    if copied:
+                        array[i] = own
+        kr.run_zoh_batch(k_start, k_next, *arrays, offsets, outcome)
         if (outcome[:, kr.STATUS] != kr.RUNNING).all():
             break
-    for i, loop in enumerate(loops):
-        for own, (array, copied) in zip(loop.arguments(), stacked, strict=True):
-            if copied:
-                own[...] = array[i]
-        loop.outcome[:] = outcome[i]
+    copy_back()

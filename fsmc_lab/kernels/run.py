@@ -3,9 +3,10 @@ compiled code from the first step to the last.
 
 The compiled twin of the loop of :func:`fsmc_lab.core.sim.simulate` (the reference; ``docs/sampling.md``) for
 the laws and tasks that have kernels of one call per sample: the sliding-mode family
-(:func:`~fsmc_lab.kernels.laws.sliding_mode_sample`) and the baselines
-(:func:`~fsmc_lab.kernels.baselines.baseline_sample`) on the tasks whose reference depends on t only (plane,
-circle, tilted plane), with an ideal force sensor, on the dynamics kernels. Every control sample it measures
+(:func:`~fsmc_lab.kernels.laws.sliding_mode_sample`), the baselines
+(:func:`~fsmc_lab.kernels.baselines.baseline_sample`) and the adaptive laws (afhc, afcf,
+:mod:`~fsmc_lab.kernels.adaptive`) on every task (the references of t alone, and the ellipse's, whose next
+lap's contour is fitted in Python between two calls), with an ideal force sensor, on the dynamics kernels. Every control sample it measures
 the force (−F_env), updates the reference, steps the law, clips the torque at the actuator limits, writes the
 log row into preallocated arrays and checks for divergence; every step it advances the plant by one RK4 step
 (:func:`~fsmc_lab.kernels.plant.rk4_advance`). The same kernels in the same order as the per-sample path:
@@ -36,6 +37,7 @@ from fsmc_lab.kernels.references import (
     SURFACE_POINT,
     VELOCITY,
     circle_reference,
+    ellipse_reference,
     plane_reference,
     tilted_plane_reference,
 )
@@ -45,8 +47,9 @@ from fsmc_lab.kernels.task_space import E
 
 #: Law kinds (the law's own packed array says which member of its family).
 SLIDING_MODE, BASELINE, AFHC, AFCF = 0, 1, 2, 3
-#: Reference kinds: the time-only reference kernels.
-PLANE, CIRCLE, TILTED_PLANE = 0, 1, 2
+#: Reference kinds: the time-only reference kernels, and the ellipse's (it reads the tool point and the measured
+#: force and records the contact points; its next lap's contour is fitted in Python between calls).
+PLANE, CIRCLE, TILTED_PLANE, ELLIPSE = 0, 1, 2, 3
 #: Entries of the settings array.
 #: The controller's signals (what the log's ``ctrl_*`` columns read) are the first SIGNAL_COUNT entries of row
 #: SIGNAL_ROW of the law's array.
@@ -55,9 +58,10 @@ PLANE, CIRCLE, TILTED_PLANE = 0, 1, 2
  SIGNAL_COUNT, THETA_STRIDE) = range(12)
 SETTINGS_WIDTH = 12
 #: Entries of the outcome array: status, the step k it ended on, rows logged (= control samples taken), the
-#: value that ended it (depth or speed), then the reference's last f_d, ḟ_d, lap and phase.
-STATUS, STEP, ROWS, VALUE, F_D, F_D_RATE, LAP, PHASE = range(8)
-OUTCOME_WIDTH = 8
+#: value that ended it (depth or speed), then the reference's last f_d, ḟ_d, lap and phase, and the ellipse's
+#: recorded contact points and last raw polar angle.
+STATUS, STEP, ROWS, VALUE, F_D, F_D_RATE, LAP, PHASE, N_RECORDS, PHI_RAW = range(10)
+OUTCOME_WIDTH = 10
 #: Status: running (the chunk ended), done (the last step), non-finite torque or force, penetration beyond
 #: the limit (at the sample), non-finite state, joint speed beyond the limit (after the step).
 RUNNING, DONE, NONFINITE_TORQUE, PENETRATION, NONFINITE_STATE, JOINT_SPEED = range(6)
@@ -115,8 +119,8 @@ def law_sample(kind, law, ts, model, scratch, q, qd, p, rot, acc6, ref, rot_d, w
 
 @njit(cache=True)
 def run_zoh(k_start, k_end, settings, limits, work, scratch, model, surface, friction, law, ts, law_model,
-            law_scratch, pose, acc6, ref, ref_motion, theta, tables, mass, gravity, tau, demanded, scalars_log,
-            vectors_log, offsets, outcome):
+            law_scratch, pose, acc6, ref, ref_motion, theta, tables, mass, gravity, records, tau, demanded,
+            scalars_log, vectors_log, offsets, outcome):
     """Steps ``k_start ≤ k < k_end`` of a zero-order-hold run (the loop of :func:`fsmc_lab.core.sim.simulate`).
 
     ``work``/``scratch``/``model``/``surface``/``friction``: the plant (:class:`fsmc_lab.core.plant.FastPlant`),
@@ -125,7 +129,8 @@ def run_zoh(k_start, k_end, settings, limits, work, scratch, model, surface, fri
     law's work arrays; ``ref``: the reference block
     (:class:`~fsmc_lab.core.tasks.references_compiled.PackedReference`); ``ref_motion`` (3 × 3 + 2 rows: R_d,
     ω_d, ω̇_d); ``theta``/``tables``/``mass``/``gravity``: an adaptive law's compensator and its M(q), ĝ(q)
-    (placeholders for the other laws); ``tau``: the held torque (kept between chunks); ``demanded``: scratch; the log's ``scalars_log``
+    (placeholders for the other laws); ``records``: the ellipse's recorded contact points (a free row for
+    every sample left); ``tau``: the held torque (kept between chunks); ``demanded``: scratch; the log's ``scalars_log``
     and ``vectors_log`` with the block starts ``offsets``; ``outcome`` (entries above) is updated."""
     dt, ratio, n_steps = settings[DT], int(settings[RATIO]), int(settings[N_STEPS])
     max_speed, max_penetration, ke_nominal = settings[MAX_SPEED], settings[MAX_PENETRATION], settings[KE_NOMINAL]
@@ -148,8 +153,14 @@ def run_zoh(k_start, k_end, settings, limits, work, scratch, model, surface, fri
             in_contact = f_n > 0.0
             for i in range(3):
                 measured[i] = -work[FORCE, i] if in_contact else 0.0
-            f_d, rate, lap, phase = time_reference(ref_kind, ref, t, ke_nominal)
-            outcome[F_D], outcome[F_D_RATE], outcome[LAP], outcome[PHASE] = f_d, rate, lap, phase
+            if ref_kind == ELLIPSE:
+                f_d, rate, n_records, phi_raw = ellipse_reference(ref, t, ke_nominal, work[POSITION, :3], measured,
+                                                                  records, int(outcome[N_RECORDS]), outcome[PHI_RAW])
+                outcome[N_RECORDS], outcome[PHI_RAW] = n_records, phi_raw
+                outcome[F_D], outcome[F_D_RATE] = f_d, rate
+            else:
+                f_d, rate, lap, phase = time_reference(ref_kind, ref, t, ke_nominal)
+                outcome[F_D], outcome[F_D_RATE], outcome[LAP], outcome[PHASE] = f_d, rate, lap, phase
             law_sample(law_kind, law, ts, law_model, law_scratch, q, qd, p_nominal, rot, acc6, ref, rot_d, w_d,
                        wd_d, measured, f_d, rate, ke_nominal, adaptive, row % theta_stride == 0, demanded)
             beyond = False
@@ -205,13 +216,13 @@ def run_zoh(k_start, k_end, settings, limits, work, scratch, model, surface, fri
 
 @njit(cache=True, parallel=True)
 def run_zoh_batch(k_start, k_end, settings, limits, work, scratch, model, surface, friction, law, ts, law_model,
-                  law_scratch, pose, acc6, ref, ref_motion, theta, tables, mass, gravity, tau, demanded, scalars_log,
-                  vectors_log, offsets, outcome):
+                  law_scratch, pose, acc6, ref, ref_motion, theta, tables, mass, gravity, records, tau, demanded,
+                  scalars_log, vectors_log, offsets, outcome):
     """:func:`run_zoh` for runs stacked along the first axis of every argument but ``k_start``, ``k_end`` and
     ``offsets``, in parallel (a run that has ended is left as it is)."""
     for d in prange(work.shape[0]):
         if outcome[d, STATUS] == RUNNING:
             run_zoh(k_start, k_end, settings[d], limits[d], work[d], scratch[d], model[d], surface[d], friction[d],
                     law[d], ts[d], law_model[d], law_scratch[d], pose[d], acc6[d], ref[d], ref_motion[d], theta[d],
-                    tables[d], mass[d], gravity[d], tau[d], demanded[d], scalars_log[d], vectors_log[d], offsets,
-                    outcome[d])
+                    tables[d], mass[d], gravity[d], records[d], tau[d], demanded[d], scalars_log[d], vectors_log[d],
+                    offsets, outcome[d])

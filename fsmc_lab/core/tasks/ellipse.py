@@ -469,9 +469,9 @@ class EllipseTask(core_fields(EllipseTaskConf, skip=CONFIG_ONLY_KEYS)):
         packed, python_update = PackedReference(pack_ellipse(self)), self.update_reference
         packed_contour = [None, None]  # (work array, contour) last written into it
 
-        def update_reference(ref, t, tool_position=None, measured_force=None) -> None:
-            if tool_position is None or measured_force is None:
-                return python_update(ref, t, tool_position, measured_force)
+        def start_sample(ref, t):
+            """The Python part of a sample at t: the lap's contour fitted (at a lap's first sample) and packed.
+            Returns (the work array, lap, laps)."""
             work = packed.work_for(ref)
             laps = t / self.period
             lap = int(math.floor(laps + 1e-12))
@@ -481,6 +481,12 @@ class EllipseTask(core_fields(EllipseTaskConf, skip=CONFIG_ONLY_KEYS)):
             if contour is not packed_contour[1] or work is not packed_contour[0]:
                 pack_contour(work, contour)
                 packed_contour[:] = work, contour
+            return work, lap, laps
+
+        def update_reference(ref, t, tool_position=None, measured_force=None) -> None:
+            if tool_position is None or measured_force is None:
+                return python_update(ref, t, tool_position, measured_force)
+            work, lap, laps = start_sample(ref, t)
             records = self._records  # with a free row: reset, _record and _reserve_record keep one
             ref.force, ref.force_rate, self._n_records, self._phi_raw = ellipse_reference(
                 work, t, ref.ke_nominal, tool_position, measured_force, records, self._n_records, self._phi_raw)
@@ -488,6 +494,10 @@ class EllipseTask(core_fields(EllipseTaskConf, skip=CONFIG_ONLY_KEYS)):
                 self._reserve_record()
             ref.lap, ref.phase = lap, laps - lap
 
+        # What a whole compiled run (core/sim_compiled.py) calls instead: the kernel, its packed reference, the
+        # sample's Python part (at the laps' first samples) and this task (its recorded points).
+        update_reference.kernel, update_reference.packed = ellipse_reference, packed
+        update_reference.start_sample, update_reference.task = start_sample, self
         return update_reference
 
     def _record(self, t: float, x_s: np.ndarray) -> None:
