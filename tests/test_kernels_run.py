@@ -145,6 +145,23 @@ def test_a_batch_on_the_ellipse_fits_each_draws_contours_as_alone():
         _assert_same_run(result, simulate(*_make("fsmc2", "ellipse", seed=seed, **params), SimConfig()))
 
 
+@pytest.mark.parametrize("sensor", [
+    {"uncertainty": "sensor"},                                                      # the preset
+    {"sensor_noise": 0.3, "sensor_bias": [0.5, -0.2, 0.1], "sensor_delay": 3, "sensor_filter": 0.002},
+    {"sensor_delay": 1},
+    {"sensor_filter": 0.01, "sensor_bias": [1.0, 0.0, 0.0]},
+])
+def test_whole_run_with_a_sensor_model_equals_the_per_sample_loop(monkeypatch, sensor):
+    # The noise is drawn before the loop from the sensor's generator: the same numbers, sample by sample.
+    whole = simulate(*_make("fsmc2", "plane", duration=0.05, **sensor), SimConfig())
+    per_sample = _per_sample(monkeypatch, _make("fsmc2", "plane", duration=0.05, **sensor))
+    assert whole.info["loop_backend"] == "compiled"
+    _assert_same_run(whole, per_sample)
+    ideal = simulate(*_make("fsmc2", "plane", duration=0.05), SimConfig())
+    measured, exact = whole.timeseries_columns["f_meas_x"], ideal.timeseries_columns["f_meas_x"]
+    assert not np.array_equal(measured, exact)  # the sensor model is on
+
+
 @pytest.mark.parametrize(("controller", "slope_bound"), [("afhc", "none"), ("afhc", "axis"), ("afhc", "coupled"), ("afcf", "coupled")])
 def test_adaptive_whole_run_equals_the_per_sample_loop_to_rounding(controller, slope_bound):
     # The compiled loop takes the 10 ms M(q) and ĝ(q) from the dynamics kernels, the Python loop from Pinocchio
@@ -178,7 +195,6 @@ def test_adaptive_whole_run_equals_the_per_sample_loop_to_rounding(controller, s
 
 @pytest.mark.parametrize(("controller", "task_name", "uncertainty", "params"), [
     ("fsmhic", "tilted_plane", "mass30", {}),              # its law still calls Pinocchio
-    ("fsmc2", "plane", "sensor", {}),                      # a noisy, delayed sensor
 ])
 def test_a_loop_part_without_a_whole_run_kernel_runs_the_python_loop(controller, task_name, uncertainty, params):
     result = simulate(*_make(controller, task_name, uncertainty=uncertainty, **params), SimConfig(duration=0.01))

@@ -605,7 +605,7 @@ def _prepare(robot, task, controller, uncertainty, sim: SimConfig | None, progre
 
         loop = compiled_loop(plant, compiled, update_reference, ref, sensor, limits,
                              {"dt": dt, "ratio": ratio, "n_steps": n_steps, "max_speed": sim.max_joint_speed,
-                              "max_penetration": sim.max_penetration}, log)
+                              "max_penetration": sim.max_penetration, "control_period": control_period}, log)
     info["loop_backend"] = "compiled" if loop is not None else "python"
 
     def python_loop():

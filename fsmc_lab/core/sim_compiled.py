@@ -34,7 +34,7 @@ class CompiledLoop:
     by :meth:`finish`)."""
 
     def __init__(self, plant, law, reference_kind: int, ref_work: np.ndarray, ref, limits, settings: dict,
-                 log, reference=None) -> None:
+                 log, reference=None, sensor=None) -> None:
         n = plant.n
         values = np.zeros(kr.SETTINGS_WIDTH)
         values[kr.DT], values[kr.RATIO], values[kr.N_STEPS] = settings["dt"], settings["ratio"], settings["n_steps"]
@@ -67,6 +67,7 @@ class CompiledLoop:
                 task._records = np.concatenate([task._records, np.empty((room - len(task._records), 5))])
             self.records = task._records
             self.stops = lap_starts(settings["dt"], settings["ratio"], settings["n_steps"], task.period)
+        self.sensor, self.noise = pack_sensor(sensor, len(log.scalars), settings["control_period"])
         self.tau, self.demanded = np.zeros(n), np.zeros(n)
         self.log = log
         self.offsets = np.array([log.offsets[name].start for name in LOG_BLOCKS], dtype=np.int64)
@@ -84,7 +85,8 @@ class CompiledLoop:
     def arguments(self) -> tuple:
         """The per-run arguments of the run kernels, in their order (after k_start, k_end)."""
         return (self.settings, self.limits, *self.plant, *self.law, self.pose, self.acc6, self.ref, self.ref_motion,
-                *self.adaptive, self.records, self.tau, self.demanded, self.log.scalars, self.log.vectors)
+                *self.adaptive, self.records, self.sensor, self.noise, self.tau, self.demanded, self.log.scalars,
+                self.log.vectors)
 
     def advance(self, k_start: int, k_end: int) -> None:
         kr.run_zoh(k_start, k_end, *self.arguments(), self.offsets, self.outcome)
@@ -125,9 +127,9 @@ def outcome_of(outcome: np.ndarray, dt: float, max_speed: float, max_penetration
 
 def compiled_loop(plant, law_step, update_reference, ref, sensor, limits, settings: dict, log) -> CompiledLoop | None:
     """The run kernel's arrays for this run, or None when some part has no kernel of the whole loop (a law with
-    more than one kernel call per sample or none, a task whose reference reads the measurement, a non-ideal
-    force sensor, Pinocchio's dynamics): the loop then runs in Python, each sample on the kernels it has."""
-    if getattr(plant, "dynamics", None) != "compiled" or not sensor.ideal:
+    a Python part per sample (fsmhic), a task without a reference kernel, Pinocchio's dynamics): the loop then
+    runs in Python, each sample on the kernels it has."""
+    if getattr(plant, "dynamics", None) != "compiled":
         return None
     adapter = getattr(law_step, "__self__", None)
     law = adapter.loop_arrays() if hasattr(adapter, "loop_arrays") else None
@@ -135,7 +137,26 @@ def compiled_loop(plant, law_step, update_reference, ref, sensor, limits, settin
     if law is None or kind is None:
         return None
     return CompiledLoop(plant, law, kind, update_reference.packed.work_for(ref), ref, limits, settings, log,
-                        update_reference)
+                        update_reference, sensor)
+
+
+def pack_sensor(sensor, n_samples: int, control_period: float) -> tuple[np.ndarray, np.ndarray]:
+    """(the sensor array, the noise of every sample) of a :class:`fsmc_lab.core.contact.ForceSensor` for the run
+    kernel (:func:`fsmc_lab.kernels.run.measure`). The noise is drawn here, one row per sample, from the sensor's
+    generator: the numbers its ``measure`` would draw one sample at a time, in the same order."""
+    delay = 0 if sensor is None else sensor.delay_samples
+    packed = np.zeros((kr.SENSOR_DELAY_LINE + max(delay, 1), kr.SENSOR_WIDTH))
+    settings = packed[kr.SENSOR_SETTINGS]
+    if sensor is None or sensor.ideal:
+        settings[kr.IDEAL] = 1.0
+        return packed, np.zeros((1, 3))
+    packed[kr.SENSOR_BIAS, :3] = sensor.bias
+    settings[kr.NOISE_STD], settings[kr.DELAY] = sensor.noise_std, delay
+    if sensor.filter_time_constant > 0:
+        settings[kr.FILTER_ON] = 1.0
+        settings[kr.ALPHA] = control_period / (sensor.filter_time_constant + control_period)
+    noise = sensor.rng.normal(0.0, sensor.noise_std, (n_samples, 3)) if sensor.noise_std > 0 else np.zeros((1, 3))
+    return packed, noise
 
 
 def lap_starts(dt: float, ratio: int, n_steps: int, period: float) -> tuple[int, ...]:

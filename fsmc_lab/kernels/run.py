@@ -6,7 +6,8 @@ the laws and tasks that have kernels of one call per sample: the sliding-mode fa
 (:func:`~fsmc_lab.kernels.laws.sliding_mode_sample`), the baselines
 (:func:`~fsmc_lab.kernels.baselines.baseline_sample`) and the adaptive laws (afhc, afcf,
 :mod:`~fsmc_lab.kernels.adaptive`) on every task (the references of t alone, and the ellipse's, whose next
-lap's contour is fitted in Python between two calls), with an ideal force sensor, on the dynamics kernels. Every control sample it measures
+lap's contour is fitted in Python between two calls), with the force sensor's bias, noise (drawn beforehand),
+delay and filter, on the dynamics kernels. Every control sample it measures
 the force (−F_env), updates the reference, steps the law, clips the torque at the actuator limits, writes the
 log row into preallocated arrays and checks for divergence; every step it advances the plant by one RK4 step
 (:func:`~fsmc_lab.kernels.plant.rk4_advance`). The same kernels in the same order as the per-sample path:
@@ -65,6 +66,11 @@ OUTCOME_WIDTH = 10
 #: Status: running (the chunk ended), done (the last step), non-finite torque or force, penetration beyond
 #: the limit (at the sample), non-finite state, joint speed beyond the limit (after the step).
 RUNNING, DONE, NONFINITE_TORQUE, PENETRATION, NONFINITE_STATE, JOINT_SPEED = range(6)
+#: Rows of the sensor array (width 8): the bias; [ideal (1/0), σ of the noise, delay (samples), filter α,
+#: filter on (1/0), filter started (1/0), the delay line's next slot]; the filter's state; the delay line.
+SENSOR_BIAS, SENSOR_SETTINGS, SENSOR_FILTERED, SENSOR_DELAY_LINE = 0, 1, 2, 3
+IDEAL, NOISE_STD, DELAY, ALPHA, FILTER_ON, FILTER_STARTED, DELAY_SLOT = range(7)
+SENSOR_WIDTH = 8
 #: Start columns of the log's vector blocks (:class:`fsmc_lab.core.sim.RunLog`): q, q̇, τ, τ demanded, x,
 #: x_d, f measured, e, the controller's signals.
 LOG_Q, LOG_QD, LOG_TAU, LOG_TAU_DEMANDED, LOG_X, LOG_X_D, LOG_F_MEAS, LOG_E, LOG_CTRL = range(9)
@@ -80,6 +86,34 @@ def time_reference(kind, work, t, ke_nominal):
     else:
         f_d, rate, lap, phase = tilted_plane_reference(work, t, ke_nominal)
     return f_d, rate, float(lap), phase
+
+
+@njit(cache=True)
+def measure(sensor, noise, sample, f):
+    """The sensor's output for the exerted force in ``f``, in place (:meth:`fsmc_lab.core.contact.ForceSensor.measure`:
+    bias, the sample's noise row, the delay line, the first-order filter, in that order)."""
+    settings = sensor[SENSOR_SETTINGS]
+    for i in range(3):
+        f[i] = f[i] + sensor[SENSOR_BIAS, i]
+    if settings[NOISE_STD] > 0.0:
+        for i in range(3):
+            f[i] = f[i] + noise[sample, i]
+    delay = int(settings[DELAY])
+    if delay > 0:  # the oldest of the line out, this one in
+        slot = SENSOR_DELAY_LINE + int(settings[DELAY_SLOT])
+        for i in range(3):
+            f[i], sensor[slot, i] = sensor[slot, i], f[i]
+        settings[DELAY_SLOT] = (settings[DELAY_SLOT] + 1.0) % delay
+    if settings[FILTER_ON] != 0.0:
+        filtered = sensor[SENSOR_FILTERED]
+        if settings[FILTER_STARTED] == 0.0:
+            for i in range(3):
+                filtered[i] = f[i]
+            settings[FILTER_STARTED] = 1.0
+        alpha = settings[ALPHA]
+        for i in range(3):
+            filtered[i] = filtered[i] + alpha * (f[i] - filtered[i])
+            f[i] = filtered[i]
 
 
 @njit(cache=True)
@@ -119,8 +153,8 @@ def law_sample(kind, law, ts, model, scratch, q, qd, p, rot, acc6, ref, rot_d, w
 
 @njit(cache=True)
 def run_zoh(k_start, k_end, settings, limits, work, scratch, model, surface, friction, law, ts, law_model,
-            law_scratch, pose, acc6, ref, ref_motion, theta, tables, mass, gravity, records, tau, demanded,
-            scalars_log, vectors_log, offsets, outcome):
+            law_scratch, pose, acc6, ref, ref_motion, theta, tables, mass, gravity, records, sensor, noise, tau,
+            demanded, scalars_log, vectors_log, offsets, outcome):
     """Steps ``k_start ≤ k < k_end`` of a zero-order-hold run (the loop of :func:`fsmc_lab.core.sim.simulate`).
 
     ``work``/``scratch``/``model``/``surface``/``friction``: the plant (:class:`fsmc_lab.core.plant.FastPlant`),
@@ -130,7 +164,8 @@ def run_zoh(k_start, k_end, settings, limits, work, scratch, model, surface, fri
     (:class:`~fsmc_lab.core.tasks.references_compiled.PackedReference`); ``ref_motion`` (3 × 3 + 2 rows: R_d,
     ω_d, ω̇_d); ``theta``/``tables``/``mass``/``gravity``: an adaptive law's compensator and its M(q), ĝ(q)
     (placeholders for the other laws); ``records``: the ellipse's recorded contact points (a free row for
-    every sample left); ``tau``: the held torque (kept between chunks); ``demanded``: scratch; the log's ``scalars_log``
+    every sample left); ``sensor`` and ``noise`` (one row per sample, drawn beforehand from the sensor's
+    generator): the force sensor (:func:`measure`); ``tau``: the held torque (kept between chunks); ``demanded``: scratch; the log's ``scalars_log``
     and ``vectors_log`` with the block starts ``offsets``; ``outcome`` (entries above) is updated."""
     dt, ratio, n_steps = settings[DT], int(settings[RATIO]), int(settings[N_STEPS])
     max_speed, max_penetration, ke_nominal = settings[MAX_SPEED], settings[MAX_PENETRATION], settings[KE_NOMINAL]
@@ -153,6 +188,8 @@ def run_zoh(k_start, k_end, settings, limits, work, scratch, model, surface, fri
             in_contact = f_n > 0.0
             for i in range(3):
                 measured[i] = -work[FORCE, i] if in_contact else 0.0
+            if sensor[SENSOR_SETTINGS, IDEAL] == 0.0:
+                measure(sensor, noise, row, measured)
             if ref_kind == ELLIPSE:
                 f_d, rate, n_records, phi_raw = ellipse_reference(ref, t, ke_nominal, work[POSITION, :3], measured,
                                                                   records, int(outcome[N_RECORDS]), outcome[PHI_RAW])
@@ -216,13 +253,13 @@ def run_zoh(k_start, k_end, settings, limits, work, scratch, model, surface, fri
 
 @njit(cache=True, parallel=True)
 def run_zoh_batch(k_start, k_end, settings, limits, work, scratch, model, surface, friction, law, ts, law_model,
-                  law_scratch, pose, acc6, ref, ref_motion, theta, tables, mass, gravity, records, tau, demanded,
-                  scalars_log, vectors_log, offsets, outcome):
+                  law_scratch, pose, acc6, ref, ref_motion, theta, tables, mass, gravity, records, sensor, noise, tau,
+                  demanded, scalars_log, vectors_log, offsets, outcome):
     """:func:`run_zoh` for runs stacked along the first axis of every argument but ``k_start``, ``k_end`` and
     ``offsets``, in parallel (a run that has ended is left as it is)."""
     for d in prange(work.shape[0]):
         if outcome[d, STATUS] == RUNNING:
             run_zoh(k_start, k_end, settings[d], limits[d], work[d], scratch[d], model[d], surface[d], friction[d],
                     law[d], ts[d], law_model[d], law_scratch[d], pose[d], acc6[d], ref[d], ref_motion[d], theta[d],
-                    tables[d], mass[d], gravity[d], records[d], tau[d], demanded[d], scalars_log[d], vectors_log[d],
-                    offsets, outcome[d])
+                    tables[d], mass[d], gravity[d], records[d], sensor[d], noise[d], tau[d], demanded[d],
+                    scalars_log[d], vectors_log[d], offsets, outcome[d])
