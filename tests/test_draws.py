@@ -16,7 +16,7 @@ import pytest
 from hydra import compose, initialize_config_dir
 
 from fsmc_lab.config.build import ConfigError, build, register_schemas, validate
-from fsmc_lab.core.metrics import DRAW_SUMMARY, WALL_CLOCK_FIELDS, draw_summary
+from fsmc_lab.core.metrics import DRAW_SUMMARY, DRAWS_WALL_CLOCK_FIELDS, draw_summary
 from fsmc_lab.core.sim import simulate
 from fsmc_lab.locations import CONF_DIR
 from fsmc_lab.store.runs import simulate_draws
@@ -45,7 +45,7 @@ def test_every_draw_equals_the_run_of_its_seed_alone():
         alone = build(compose_job(*SHORT, f"uncertainty.seed={seed}"))
         single = simulate(alone.robot, alone.task, alone.controller, alone.uncertainty, alone.sim)
         for name, value in single.metrics.items():
-            if name in table and name not in WALL_CLOCK_FIELDS:
+            if name in table and name not in DRAWS_WALL_CLOCK_FIELDS:
                 stored = table[name][draw]
                 assert stored == value or (np.isnan(stored) and (value is None or np.isnan(value))), name
         for i, value in enumerate(single.metrics["peak_torque_per_joint"]):  # a list metric, one column each

@@ -11,7 +11,9 @@ from __future__ import annotations
 import numpy as np
 
 #: Names of the metrics that depend on the machine, not on the config.
-WALL_CLOCK_FIELDS = ("wall_time_s", "steps_per_second", "real_time_factor", "draws_wall_time_s")
+WALL_CLOCK_FIELDS = ("wall_time_s", "steps_per_second", "real_time_factor")
+#: The same for a Monte Carlo run (``draws`` > 1): the clock of its single runs and of all its draws.
+DRAWS_WALL_CLOCK_FIELDS = (*WALL_CLOCK_FIELDS, "draws_wall_time_s")
 
 
 def _rms(x: np.ndarray) -> float:
@@ -230,7 +232,7 @@ def draw_table(results, seeds) -> dict[str, np.ndarray]:
     names: dict[str, int | None] = {}  # name → list length (None: a number)
     for result in results:
         for name, value in result.metrics.items():
-            if name in WALL_CLOCK_FIELDS or name in ("status", "diverged_at"):
+            if name in DRAWS_WALL_CLOCK_FIELDS or name in ("status", "diverged_at"):
                 continue
             if _is_number(value):
                 names.setdefault(name, None)

@@ -406,9 +406,9 @@ def read_metrics(run_dir: Path) -> dict:
 
 def comparable_metrics(metrics: dict) -> dict:
     """Metrics without the wall-clock fields (the only ones allowed to differ between identical runs)."""
-    from fsmc_lab.core.metrics import WALL_CLOCK_FIELDS
+    from fsmc_lab.core.metrics import DRAWS_WALL_CLOCK_FIELDS
 
-    return {k: v for k, v in metrics.items() if k not in WALL_CLOCK_FIELDS}
+    return {k: v for k, v in metrics.items() if k not in DRAWS_WALL_CLOCK_FIELDS}
 
 
 def _differs(stored, now) -> bool:
