@@ -12,6 +12,7 @@ defaults:
   - _self_
 
 record: true                 # write recording.rrd (rerun) next to the metrics
+decimate: 1                  # control samples: the time series and the recording keep every K-th (metrics use all)
 experiment: null             # set by experiment files (+experiment=NAME)
 tags: []                     # labels, e.g. tags=[baseline,v2]; more later with `fsmc-lab tag RUN key=value`
 objective: null              # tuning: the value a sweep minimizes (fsmc_lab/experiment/tuning.py; set by +experiment=tune_*)

@@ -102,6 +102,9 @@ class Config:
     uncertainty: UncertaintyConf = MISSING
     sim: SimConf = MISSING
     record: bool = True
+    # timeseries.parquet and recording.rrd keep every decimate-th control sample (the first included); the
+    # metrics are computed on every sample
+    decimate: int = param(1, "control samples", ">= 1")
     experiment: str | None = None
     tags: list[str] = param([])          # labels of the run (`fsmc-lab runs --where tags=NAME`)
     gain_set: str = "default"            # conf/gain_set/: default | tuned (conf/gains/tuned/CONTROLLER_TASK.yaml)
@@ -251,6 +254,11 @@ def validate(cfg: DictConfig | dict, groups: tuple[str, ...] = ("robot", "task",
     extra = sorted(set(data) - allowed - {"hydra"})
     if extra:
         raise ConfigError(f"{extra[0]}: unknown key; allowed: {', '.join(sorted(allowed))}")
+    for name, spec, shape in fields_of(Config):  # the run-level keys with a declared range
+        if spec.range is not None and name in data:
+            problem = check(name, data[name], spec, shape=shape)
+            if problem:
+                raise ConfigError(problem)
     robot, task, ctrl, sim = data["robot"], data["task"], data["controller"], data["sim"]
     if robot.get("name") not in ROBOTS:
         raise ConfigError(f"robot.name: unknown robot {robot.get('name')!r}; allowed: {', '.join(ROBOTS)}")

@@ -35,6 +35,7 @@ def run_job(cfg: DictConfig) -> dict:
     runs.start_run(run_dir, cfg.uncertainty.seed, overrides,
         {"experiment": cfg.experiment,
          "backend": cfg.sim.backend,
+         "decimate": cfg.decimate,  # the files keep every decimate-th control sample; the metrics saw all
          "job": {"num": OmegaConf.select(hc, "job.num", default=None), "name": hc.job.name},
          "uncertainty_draw": experiment.uncertainty.record(),
          "config": OmegaConf.to_container(cfg, resolve=True)})
@@ -55,8 +56,8 @@ def run_job(cfg: DictConfig) -> dict:
             progress.close()
     recording = None
     if cfg.record:
-        recording = _recording_writer(experiment, result, overrides)
-    metrics = runs.write_results(run_dir, result, recording=recording)
+        recording = _recording_writer(experiment, overrides)
+    metrics = runs.write_results(run_dir, result, recording=recording, decimate=cfg.decimate)
     LAST_RUN.update({"run_dir": str(run_dir), "metrics": metrics})
     if not multirun:
         for warning in result.warnings:
@@ -69,15 +70,15 @@ def run_job(cfg: DictConfig) -> dict:
     return metrics
 
 
-def _recording_writer(experiment, result, overrides):
+def _recording_writer(experiment, overrides):
     from fsmc_lab.experiment.progress import describe_overrides
     from fsmc_lab.store.recording import new_recording_id, write_recording
 
     label = describe_overrides(overrides)
     recording_id = new_recording_id(label)
 
-    def write(path: Path) -> None:
-        write_recording(path, result.timeseries, recording_id=recording_id, robot=experiment.robot,
+    def write(path: Path, columns) -> None:
+        write_recording(path, columns, recording_id=recording_id, robot=experiment.robot,
                         surface=getattr(experiment.task, "surface", None),
                         extra_paths=getattr(experiment.task, "recording_paths", lambda: None)(),
                         recording_name=label)  # a sweep's recordings read by their overrides in the viewer

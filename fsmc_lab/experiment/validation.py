@@ -89,6 +89,15 @@ def explain(err: Exception) -> str:
         name = key.group(1) if key else unknown.group(1)
         allowed = schema_fields(unknown.group(2))
         return f"{name}: unknown key" + (f"; allowed: {', '.join(allowed)}" if allowed else "")
+    converted = re.search(r"Value '(.*)' of type '\w+' could not be converted to (Integer|Float|Boolean)",
+                          cause or text)
+    if key and converted:  # OmegaConf's words name neither what was typed nor what is allowed
+        value, kind = converted.groups()
+        what = {"Integer": "an integer", "Float": "a number", "Boolean": "true or false"}[kind]
+        spec = key_spec(None, key.group(1))
+        allowed = f" {spec.describe()}" if spec is not None and spec.range is not None else ""
+        typed = value.lower() if value in ("True", "False") else value  # as typed on the command line
+        return f"{key.group(1)}={typed}: must be {what}{allowed}"
     if key:
         return f"{key.group(1)}: {(cause or text).strip().splitlines()[0]}"
     return text.strip().splitlines()[0] if text.strip() else type(err).__name__
@@ -156,17 +165,21 @@ class _Parser:
 
 # --------------------------------------------------------------------------- the schema of a key
 def key_spec(cfg, key: str):
-    """The :class:`~fsmc_lab.core.schema.Spec` of ``key`` (``group.field[.sub]``) in composed ``cfg``, or None."""
+    """The :class:`~fsmc_lab.core.schema.Spec` of ``key`` (``group.field[.sub]``, or a run-level key such as
+    ``decimate``) in composed ``cfg``, or None. Without ``cfg`` (None) only the keys whose schema does not
+    depend on an option (run-level, robot, uncertainty, sim) are found."""
     from omegaconf import OmegaConf
 
-    from fsmc_lab.config.build import FIXED_SCHEMAS, GROUP_SCHEMAS
+    from fsmc_lab.config.build import FIXED_SCHEMAS, GROUP_SCHEMAS, Config
     from fsmc_lab.core.schema import fields_of
 
     parts = key.split(".")
     group = parts[0]
+    if len(parts) == 1:
+        return {n: spec for n, spec, _ in fields_of(Config)}.get(key)
     if group in FIXED_SCHEMAS:
         schema = FIXED_SCHEMAS[group]
-    elif group in GROUP_SCHEMAS:
+    elif group in GROUP_SCHEMAS and cfg is not None:
         schema = GROUP_SCHEMAS[group].get(OmegaConf.select(cfg, f"{group}.name", default=None))
     else:
         return None

@@ -4,8 +4,9 @@ Outer layer (STYLE.md): it reads a :class:`fsmc_lab.core.sim.Result` time series
 the contact surface) and writes a file; the core never imports it. Written for rerun-sdk 0.41, whose API
 changes every minor release (see ``shared/STACK.md``).
 
-Every scalar series goes out as one column (``send_columns`` on the ``sim_time`` duration timeline), not
-sample by sample. Joint angles and rates are not plotted (the 3D scene shows the pose, and they are in
+Every scalar series goes out in columns (``send_columns`` on the ``sim_time`` duration timeline), not sample by
+sample, :data:`CHUNK_ROWS` rows at a time, each chunk flushed to the file before the next is made: rerun holds
+in memory what has not reached the file yet, so a long run is streamed rather than copied whole. Joint angles and rates are not plotted (the 3D scene shows the pose, and they are in
 ``Result.timeseries``): every series costs about 22 bytes a sample in the file.
 
 Entity paths (leading ``/``, values in SI units):
@@ -33,9 +34,9 @@ plots beside the 3D view.
 Examples
 --------
 >>> import tempfile, pathlib
->>> import numpy as np, pandas as pd
+>>> import numpy as np
 >>> t = np.arange(4) * 1e-3
->>> frame = pd.DataFrame({"t": t, "f_n": [0.0, 1.0, 2.0, 3.0], "f_d": np.full(4, 2.0)})
+>>> frame = {"t": t, "f_n": np.array([0.0, 1.0, 2.0, 3.0]), "f_d": np.full(4, 2.0)}
 >>> with tempfile.TemporaryDirectory() as tmp:
 ...     path = pathlib.Path(tmp) / "recording.rrd"
 ...     write_recording(path, frame, recording_id="doc")
@@ -55,7 +56,6 @@ from collections.abc import Mapping, Sequence
 from pathlib import Path
 
 import numpy as np
-import pandas as pd
 import pinocchio as pin
 
 # rerun's Rust logger (set up at import from RUST_LOG) prints its own ERROR lines when a write fails; the failure
@@ -73,6 +73,9 @@ from rerun.chunk import RrdReader  # noqa: E402
 TIMELINE = "sim_time"
 #: Upper bound on the number of robot poses in the 3D scene (keeps files small; plots use every sample).
 MAX_SCENE_FRAMES = 300
+#: Rows of the time series sent per chunk (every series' slice of these rows, then a flush to the file): rerun's
+#: buffers stay ≈ 80 MB whatever the run's length (a 10-minute run at 2 kHz sent whole took ≈ 1.2 GB).
+CHUNK_ROWS = 16384
 #: Column name of the values of an ``rr.Scalars`` entity in a chunk's record batch.
 SCALARS_COLUMN = "Scalars:scalars"
 
@@ -100,7 +103,7 @@ def new_recording_id(label: str) -> str:
 
 def write_recording(
     path: str | Path,
-    timeseries: pd.DataFrame,
+    timeseries: Mapping[str, np.ndarray],
     *,
     recording_id: str,
     application_id: str = "fsmc-lab",
@@ -109,6 +112,7 @@ def write_recording(
     extra_paths: Mapping[str, np.ndarray | Sequence[np.ndarray]] | None = None,
     max_scene_frames: int = MAX_SCENE_FRAMES,
     recording_name: str | None = None,
+    chunk_rows: int = CHUNK_ROWS,
 ) -> None:
     """Write a run's time series (and optionally its 3D scene) to the rerun file ``path``.
 
@@ -116,10 +120,10 @@ def write_recording(
     ----------
     path : str or Path
         Output ``.rrd`` file (overwritten; its directory must exist).
-    timeseries : DataFrame
-        :attr:`fsmc_lab.core.sim.Result.timeseries`: one row per control sample, time ``t`` in s. Absent (or
-        non-numeric) columns are skipped, so a partial frame still records; NaN rows of a diverged run
-        leave gaps.
+    timeseries : mapping of str to 1-D array, or DataFrame
+        :attr:`fsmc_lab.core.sim.Result.timeseries_columns` (or :attr:`~fsmc_lab.core.sim.Result.timeseries`): one
+        row per control sample, time ``t`` in s. Absent (or non-numeric) columns are skipped, so a partial table
+        still records; NaN rows of a diverged run leave gaps. Read chunk by chunk, never copied whole.
     recording_id : str
         Rerun recording id (files written with the same id open in the viewer as one recording).
     application_id : str
@@ -134,33 +138,59 @@ def write_recording(
         Most robot poses drawn in the 3D scene (evenly spaced samples, first and last included).
     recording_name : str, optional
         The name the viewer lists the recording by (e.g. the run's overrides; default: its start time).
+    chunk_rows : int
+        Rows sent per chunk before a flush to the file (:data:`CHUNK_ROWS`).
     """
-    if "t" not in timeseries:
+    columns = _numeric_columns(timeseries)
+    if "t" not in columns:
         raise ValueError("timeseries needs a time column 't' (s)")
-    columns = {str(name): timeseries[name].to_numpy(dtype=float) for name in timeseries.columns
-               if pd.api.types.is_numeric_dtype(timeseries[name])}
     t = columns["t"]
-    # rerun truncates float seconds × 1e9 towards zero (1 ns low for 73 of the 6001 samples of a 3 s run at
-    # 0.5 ms, e.g. t = 0.5125 s): round to the nanosecond here instead.
-    time_ns = np.round(t * 1e9).astype("timedelta64[ns]")
-    index = [rr.TimeColumn(TIMELINE, duration=time_ns)]
-
     rec = rr.RecordingStream(application_id, recording_id=recording_id)
     rec.save(Path(path))
     try:
         if recording_name:
             rec.send_recording_name(recording_name)
         rec.send_blueprint(default_blueprint(columns), make_active=True, make_default=True)
-        for entity, (values, style) in _scalar_series(columns).items():
+        series = _scalar_series(columns)
+        for entity, (_, style) in series.items():
             rec.log(entity, style, static=True)
-            rec.send_columns(entity, indexes=index, columns=rr.Scalars.columns(scalars=values), strict=True)
-        _log_scene(rec, time_ns, columns, robot, surface, extra_paths or {}, max_scene_frames)
+        moving = _log_scene(rec, t, columns, robot, surface, extra_paths or {}, max_scene_frames)
+        for start in range(0, len(t), chunk_rows):
+            rows = slice(start, start + chunk_rows)
+            index = [rr.TimeColumn(TIMELINE, duration=_time_ns(t[rows]))]
+            for entity, (values, _) in series.items():
+                rec.send_columns(entity, indexes=index, columns=rr.Scalars.columns(scalars=values[rows]),
+                                 strict=True)
+            for entity, axes in moving.items():
+                points = np.column_stack([axis[rows] for axis in axes])
+                rec.send_columns(entity, indexes=index,
+                                 columns=rr.Points3D.columns(positions=points).partition(np.ones(len(points), int)),
+                                 strict=True)
+            rec.flush()  # this chunk reaches the file before the next is made
         rec.flush()
     except RuntimeError as err:  # rerun's file writer failed: say why as the OSError it was
         raise _write_error(Path(path), err) from err
     finally:
         # Closing the file sink writes the footer (chunk manifest); without it readers fall back to a scan.
         rec.disconnect()
+
+
+def _numeric_columns(timeseries) -> dict[str, np.ndarray]:
+    """Name → float array (a view where the column is float already) of every numeric column, without pandas."""
+    names = timeseries.columns if hasattr(timeseries, "columns") else timeseries.keys()
+    columns = {}
+    for name in names:
+        raw = timeseries[name]
+        values = raw.to_numpy() if hasattr(raw, "to_numpy") else np.asarray(raw)
+        if values.ndim == 1 and values.dtype.kind in "biuf":
+            columns[str(name)] = values.astype(float, copy=False)
+    return columns
+
+
+def _time_ns(t: np.ndarray) -> np.ndarray:
+    """Seconds as rerun's nanosecond durations, rounded: rerun truncates float seconds × 1e9 towards zero (1 ns low
+    for 73 of the 6001 samples of a 3 s run at 0.5 ms, e.g. t = 0.5125 s)."""
+    return np.round(t * 1e9).astype("timedelta64[ns]")
 
 
 def _write_error(path: Path, err: RuntimeError) -> Exception:
@@ -221,11 +251,20 @@ def _scalar_series(columns: Mapping[str, np.ndarray]) -> dict[str, tuple[np.ndar
 
 
 # ---------------------------------------------------------------------------------------------- 3D scene
-def _points(columns: Mapping[str, np.ndarray], prefix: str) -> np.ndarray | None:
+def _axes(columns: Mapping[str, np.ndarray], prefix: str) -> tuple[np.ndarray, ...] | None:
     names = [f"{prefix}{axis}" for axis in _AXES]
     if not all(name in columns for name in names):
         return None
-    return np.column_stack([columns[name] for name in names])
+    return tuple(columns[name] for name in names)
+
+
+def _finite_path(axes: tuple[np.ndarray, ...]) -> np.ndarray:
+    """The points of the three columns as one (N, 3) float32 array (what rerun stores), NaN rows left out."""
+    points = np.empty((len(axes[0]), 3), np.float32)
+    for j, axis in enumerate(axes):
+        points[:, j] = axis
+    finite = np.isfinite(points).all(axis=1)
+    return points if finite.all() else points[finite]
 
 
 def scene_frames(n_samples: int, max_frames: int = MAX_SCENE_FRAMES) -> np.ndarray:
@@ -239,35 +278,38 @@ def scene_frames(n_samples: int, max_frames: int = MAX_SCENE_FRAMES) -> np.ndarr
     return np.unique(np.linspace(0, n_samples - 1, max(max_frames, 2)).round().astype(int))
 
 
-def _log_scene(rec: rr.RecordingStream, time_ns: np.ndarray, columns: Mapping[str, np.ndarray], robot, surface,
-               extra_paths: Mapping, max_scene_frames: int) -> None:
-    n = len(time_ns)
-    index = [rr.TimeColumn(TIMELINE, duration=time_ns)]
-    tool = _points(columns, "x_")
-    desired = _points(columns, "x_d_")
-    path_points = [p[np.all(np.isfinite(p), axis=1)] for p in (tool, desired) if p is not None]
-    path_points = np.concatenate(path_points) if path_points else np.zeros((0, 3))
-
-    if surface is not None:
-        _log_surface(rec, surface, path_points)
-    for entity, points, colour in (("/world/tool_path", tool, _ACTUAL), ("/world/desired_path", desired, _DESIRED)):
-        if points is None or n == 0:
+def _log_scene(rec: rr.RecordingStream, t: np.ndarray, columns: Mapping[str, np.ndarray], robot, surface,
+               extra_paths: Mapping, max_scene_frames: int) -> dict[str, tuple[np.ndarray, ...]]:
+    """The static scene and the robot's poses; returns the points drawn over time (entity → its x, y, z columns),
+    which :func:`write_recording` sends chunk by chunk with the scalars."""
+    n = len(t)
+    tool, desired = _axes(columns, "x_"), _axes(columns, "x_d_")
+    moving = {}
+    paths = []
+    for entity, axes, colour in (("/world/tool_path", tool, _ACTUAL), ("/world/desired_path", desired, _DESIRED)):
+        if axes is None:
             continue
-        rec.log(entity, rr.LineStrips3D([points], colors=[colour], radii=rr.Radius.ui_points(1.5)), static=True)
-    for entity, points, colour in (("/world/tool", tool, _ACTUAL), ("/world/desired", desired, _DESIRED)):
-        if points is None or n == 0:
+        points = _finite_path(axes)
+        paths.append(points)
+        if n:
+            rec.log(entity, rr.LineStrips3D([points], colors=[colour], radii=rr.Radius.ui_points(1.5)), static=True)
+    if surface is not None:
+        _log_surface(rec, surface, paths)
+    del paths  # rerun holds its own copy until the flush
+    for entity, axes, colour in (("/world/tool", tool, _ACTUAL), ("/world/desired", desired, _DESIRED)):
+        if axes is None or n == 0:
             continue
         rec.log(entity, rr.Points3D.from_fields(colors=[colour], radii=rr.Radius.ui_points(6.0)), static=True)
-        one_per_row = rr.Points3D.columns(positions=points).partition(np.ones(n, int))
-        rec.send_columns(entity, indexes=index, columns=one_per_row, strict=True)
+        moving[entity] = axes
     if robot is not None and n:
-        _log_robot(rec, time_ns, columns, robot, scene_frames(n, max_scene_frames))
+        _log_robot(rec, t, columns, robot, scene_frames(n, max_scene_frames))
     for name, strips in extra_paths.items():
         strips = _as_strips(strips)
         for strip in strips:
             if strip.ndim != 2 or strip.shape[1] != 3:
                 raise ValueError(f"extra path {name!r}: expected (N, 3) arrays, got shape {strip.shape}")
         rec.log(f"/world/{name}", rr.LineStrips3D(strips, radii=rr.Radius.ui_points(1.0)), static=True)
+    return moving
 
 
 def _as_strips(strips) -> list[np.ndarray]:
@@ -279,14 +321,14 @@ def _as_strips(strips) -> list[np.ndarray]:
     return [np.asarray(s, float) for s in strips]
 
 
-def _log_robot(rec: rr.RecordingStream, time_ns: np.ndarray, columns: Mapping[str, np.ndarray], robot,
+def _log_robot(rec: rr.RecordingStream, t: np.ndarray, columns: Mapping[str, np.ndarray], robot,
                frames: np.ndarray) -> None:
     model, data = robot.model, robot.data
     joint_columns = [f"q_{i}" for i in range(model.nq)]
     if not all(name in columns for name in joint_columns):
         warnings.warn("recording: no q_i columns for the robot's joints; robot not drawn", stacklevel=3)
         return
-    q = np.column_stack([columns[name] for name in joint_columns])[frames]
+    q = np.column_stack([columns[name][frames] for name in joint_columns])
     frames = frames[np.all(np.isfinite(q), axis=1)]  # a diverged run may end in NaN
     q = q[np.all(np.isfinite(q), axis=1)]
     if len(frames) == 0:
@@ -298,7 +340,7 @@ def _log_robot(rec: rr.RecordingStream, time_ns: np.ndarray, columns: Mapping[st
         pin.forwardKinematics(model, data, q_k)
         for j in range(1, model.njoints):
             chain[k, j - 1] = data.oMi[j].translation
-    times = [rr.TimeColumn(TIMELINE, duration=time_ns[frames])]
+    times = [rr.TimeColumn(TIMELINE, duration=_time_ns(t[frames]))]
     rec.log("/world/robot/links", rr.LineStrips3D.from_fields(colors=[_ROBOT], radii=rr.Radius.ui_points(4.0)),
             static=True)
     rec.send_columns("/world/robot/links", indexes=times,
@@ -312,26 +354,40 @@ def _log_robot(rec: rr.RecordingStream, time_ns: np.ndarray, columns: Mapping[st
                      strict=True)
 
 
-def _log_surface(rec: rr.RecordingStream, surface, path_points: np.ndarray) -> None:
+def _log_surface(rec: rr.RecordingStream, surface, paths: Sequence[np.ndarray]) -> None:
     if hasattr(surface, "normal") and hasattr(surface, "point"):
-        _log_plane(rec, np.asarray(surface.point, float), np.asarray(surface.normal, float), path_points)
+        _log_plane(rec, np.asarray(surface.point, float), np.asarray(surface.normal, float), paths)
     elif all(hasattr(surface, name) for name in ("center", "a", "b", "z_range")):
-        _log_elliptic_cylinder(rec, surface, path_points)
+        _log_elliptic_cylinder(rec, surface, paths)
     else:
         warnings.warn(f"recording: no drawing for surface {type(surface).__name__}; skipped", stacklevel=3)
 
 
-def _log_plane(rec: rr.RecordingStream, point: np.ndarray, normal: np.ndarray, path_points: np.ndarray) -> None:
-    """A square patch of the plane around the path (projected), with a line grid and the inward normal."""
+def _span(paths: Sequence[np.ndarray], direction) -> tuple[float, float] | None:
+    """Least and greatest projection of the paths' points on ``direction`` (None without a point), computed axis
+    by axis: no (N, 3) temporary."""
+    spans = []
+    for points in paths:
+        if len(points):
+            along = points[:, 0] * direction[0] + points[:, 1] * direction[1] + points[:, 2] * direction[2]
+            spans.append((float(along.min()), float(along.max())))
+    if not spans:
+        return None
+    return min(lo for lo, _ in spans), max(hi for _, hi in spans)
+
+
+def _log_plane(rec: rr.RecordingStream, point: np.ndarray, normal: np.ndarray, paths: Sequence[np.ndarray]) -> None:
+    """A square patch of the plane around the paths (projected), with a line grid and the inward normal."""
     normal = normal / np.linalg.norm(normal)
     helper = np.eye(3)[np.argmin(np.abs(normal))]
     u = np.cross(normal, helper)
     u /= np.linalg.norm(u)
     v = np.cross(normal, u)
-    if len(path_points):
-        along_u, along_v = (path_points - point) @ u, (path_points - point) @ v
-        centre = point + u * (along_u.min() + along_u.max()) / 2 + v * (along_v.min() + along_v.max()) / 2
-        half = max(np.ptp(along_u), np.ptp(along_v)) / 2
+    span_u, span_v = _span(paths, u), _span(paths, v)
+    if span_u is not None:
+        (u_lo, u_hi), (v_lo, v_hi) = (np.subtract(span_u, point @ u), np.subtract(span_v, point @ v))
+        centre = point + u * (u_lo + u_hi) / 2 + v * (v_lo + v_hi) / 2
+        half = max(u_hi - u_lo, v_hi - v_lo) / 2
     else:
         centre, half = point, 0.0
     half = max(1.3 * half, 0.05)  # margin around the path, at least a 10 cm patch
@@ -351,16 +407,16 @@ def _log_plane(rec: rr.RecordingStream, point: np.ndarray, normal: np.ndarray, p
             static=True)
 
 
-def _log_elliptic_cylinder(rec: rr.RecordingStream, surface, path_points: np.ndarray,
+def _log_elliptic_cylinder(rec: rr.RecordingStream, surface, paths: Sequence[np.ndarray],
                            n_segments: int = 96, n_verticals: int = 8) -> None:
     """Ellipses at the bottom and top of the cylinder and a few vertical edges."""
     z_lo, z_hi = surface.z_range
     if not (np.isfinite(z_lo) and np.isfinite(z_hi)):
-        # An unbounded cylinder: draw it over the height the path spans, plus a margin.
-        z_path = path_points[:, 2] if len(path_points) else np.zeros(1)
-        margin = max(0.05, 0.2 * float(np.ptp(z_path)))
-        z_lo = max(z_lo, float(z_path.min()) - margin)
-        z_hi = min(z_hi, float(z_path.max()) + margin)
+        # An unbounded cylinder: draw it over the height the paths span, plus a margin.
+        path_lo, path_hi = _span(paths, (0.0, 0.0, 1.0)) or (0.0, 0.0)
+        margin = max(0.05, 0.2 * (path_hi - path_lo))
+        z_lo = max(z_lo, path_lo - margin)
+        z_hi = min(z_hi, path_hi + margin)
     angle = float(getattr(surface, "angle", 0.0))
     cos, sin = np.cos(angle), np.sin(angle)
 
@@ -377,7 +433,7 @@ def _log_elliptic_cylinder(rec: rr.RecordingStream, surface, path_points: np.nda
 
 
 # ---------------------------------------------------------------------------------------------- blueprint
-def default_blueprint(columns: Mapping[str, np.ndarray] | pd.DataFrame) -> rrb.Blueprint:
+def default_blueprint(columns: Mapping[str, np.ndarray]) -> rrb.Blueprint:
     """Plots of force, position error and torque beside the 3D scene; other groups as tabs below it.
 
     ``columns`` (names are enough) decides which optional tabs exist.

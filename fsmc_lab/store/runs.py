@@ -290,22 +290,36 @@ def _errno_in(text: str) -> int | None:
     return int(found.group(1)) if found else None
 
 
-def write_results(run_dir: Path, result, *, recording=None) -> dict:
-    """Time series, recording (``recording(path)`` callback, optional), then metrics.json last.
+def decimated(columns: Mapping[str, np.ndarray], every: int) -> dict[str, np.ndarray]:
+    """Every ``every``-th row of each column, the first included (views, no copy): what a run with
+    ``decimate=every`` writes to ``timeseries.parquet`` and ``recording.rrd``."""
+    if every < 1 or int(every) != every:
+        raise ValueError(f"decimate={every}: must be an integer >= 1")
+    return dict(columns) if every == 1 else {name: values[::every] for name, values in columns.items()}
+
+
+def write_results(run_dir: Path, result, *, recording=None, decimate: int = 1) -> dict:
+    """Time series, recording (``recording(path, columns)`` callback, optional), then metrics.json last.
 
     The time series goes from the result's columns (:attr:`fsmc_lab.core.sim.Result.timeseries_columns`) through
-    :func:`write_timeseries`, without pandas; a result made from a DataFrame is written by pandas.
+    :func:`write_timeseries`, without pandas; a result made from a DataFrame is written by pandas. ``decimate``:
+    the files keep every ``decimate``-th control sample, the first included (:func:`decimated`); the metrics
+    were computed by the run on every sample. The callback gets the columns written (a DataFrame for a result
+    made from one).
     """
     run_dir = Path(run_dir)
     columns = getattr(result, "timeseries_columns", None)
     with naming_the_file(run_dir / TIMESERIES_FILE):
         if columns is not None:
-            write_timeseries(run_dir / TIMESERIES_FILE, columns)
+            written = decimated(columns, decimate)
+            write_timeseries(run_dir / TIMESERIES_FILE, written)
         else:
-            result.timeseries.to_parquet(run_dir / TIMESERIES_FILE, index=False)
+            written = result.timeseries.iloc[::decimate].reset_index(drop=True)
+            written.to_parquet(run_dir / TIMESERIES_FILE, index=False)
     if recording is not None:
         with naming_the_file(run_dir / RECORDING_FILE):
-            recording(run_dir / RECORDING_FILE)
+            recording(run_dir / RECORDING_FILE, written)
+    del written  # views of the log: nothing of the run is held past here but the result itself
     backends = {key: result.info[key] for key in ("law_backend", "reference_backend", "dynamics")
                 if key in result.info}
     if backends and (run_dir / RUN_FILE).is_file():  # which code ran the law and the reference, known now
@@ -317,26 +331,35 @@ def write_results(run_dir: Path, result, *, recording=None) -> dict:
     return metrics
 
 
-def write_timeseries(path: Path, columns: Mapping[str, np.ndarray]) -> None:
-    """``timeseries.parquet`` from named 1-D numeric columns, with pyarrow alone (importing pandas costs ≈ 0.2 s).
+#: Rows per Parquet row group: the writer copies one group's rows at a time (a column of the log is a strided
+#: view, Arrow needs it contiguous), ≈ 20 MB for 40 columns, not the whole run (≈ 330 MB for 10 simulated minutes
+#: at 2 kHz). A table of at most this many rows is one row group, as pandas writes it.
+ROW_GROUP_ROWS = 65536
+
+
+def write_timeseries(path: Path, columns: Mapping[str, np.ndarray], *, row_group_rows: int = ROW_GROUP_ROWS) -> None:
+    """``timeseries.parquet`` from named 1-D numeric columns, with pyarrow alone (importing pandas costs ≈ 0.2 s),
+    streamed in row groups of ``row_group_rows`` rows.
 
     path : Path
         The file written.
     columns : mapping of str to 1-D ndarray
-        Column name to values, in table order, all of one length; integer or floating dtypes.
+        Column name to values, in table order, all of one length; integer or floating dtypes; strided views
+        are fine (each row group is copied contiguous on its own).
+    row_group_rows : int
+        Rows per Parquet row group, and so per copy.
 
     Writes what ``pandas.DataFrame(columns).to_parquet(path, index=False)`` writes: the same Arrow schema and
     ``pandas`` schema metadata (no index column, so :func:`pandas.read_parquet` gives back that DataFrame with
-    a RangeIndex), NaN stored as null as pandas' conversion stores it, Parquet's default options
-    (``tests/test_timeseries_io.py`` compares the two files).
+    a RangeIndex), NaN stored as null as pandas' conversion stores it, Parquet's default options; the very same
+    bytes for a table of at most ``row_group_rows`` rows (``tests/test_timeseries_io.py`` compares the two
+    files), the same table in more row groups for a longer one (pandas' row groups hold 1 Mi rows).
     """
     import pyarrow as pa
 
-    # pa.array(ndarray) consults pandas (and imports it) to recognise pandas inputs: build the arrays from
-    # their buffers instead, with the validity bitmap pandas' conversion would make (NaN is null).
-    arrays, described, rows = [], [], None
+    columns = {name: np.asarray(values) for name, values in columns.items()}
+    rows = None
     for name, values in columns.items():
-        values = np.ascontiguousarray(values)
         if values.ndim != 1 or values.dtype.kind not in "iuf" or not values.dtype.isnative:
             raise TypeError(f"timeseries column {name!r}: a 1-D array of native integers or floats is needed, "
                             f"got {values.ndim}-D {values.dtype}")
@@ -344,50 +367,73 @@ def write_timeseries(path: Path, columns: Mapping[str, np.ndarray]) -> None:
             rows = len(values)
         elif len(values) != rows:
             raise ValueError(f"timeseries column {name!r}: {len(values)} rows, the columns before it {rows}")
-        validity, nulls = None, 0
-        if values.dtype.kind == "f":
-            present = ~np.isnan(values)
-            nulls = len(values) - int(np.count_nonzero(present))
-            if nulls:
-                validity = pa.py_buffer(np.packbits(present, bitorder="little"))
-        arrays.append(pa.Array.from_buffers(pa.from_numpy_dtype(values.dtype), len(values),
-                                            [validity, pa.py_buffer(values)], null_count=nulls))
-        described.append({"name": name, "field_name": name, "pandas_type": values.dtype.name,
-                          "numpy_type": values.dtype.name, "metadata": None})
+    rows = rows or 0
+    described = [{"name": name, "field_name": name, "pandas_type": values.dtype.name,
+                  "numpy_type": values.dtype.name, "metadata": None} for name, values in columns.items()]
     pandas_metadata = {"index_columns": [], "column_indexes": [], "columns": described, "attributes": {},
                        "creator": {"library": "pyarrow", "version": pa.__version__}}
     try:
         pandas_metadata["pandas_version"] = metadata.version("pandas")
     except metadata.PackageNotFoundError:  # pragma: no cover - pandas is a dependency
         pass
-    table = pa.Table.from_arrays(arrays, names=list(columns))
-    _write_parquet(table.replace_schema_metadata({b"pandas": json.dumps(pandas_metadata).encode()}), path)
+    schema = pa.schema([(name, pa.from_numpy_dtype(values.dtype)) for name, values in columns.items()],
+                       metadata={b"pandas": json.dumps(pandas_metadata).encode()})
+
+    def row_groups():
+        for start in range(0, max(rows, 1), row_group_rows):  # an empty table is one empty group, as pandas writes
+            stop = min(rows, start + row_group_rows)
+            arrays = [_arrow_column(values[start:stop]) for values in columns.values()]
+            yield pa.Table.from_arrays(arrays, schema=schema)
+
+    _write_parquet(schema, row_groups(), path)
 
 
-def _write_parquet(table, path: Path) -> None:
-    """``pyarrow.parquet.write_table(table, path)`` on its defaults, without importing ``pyarrow.parquet``.
+def _arrow_column(values: np.ndarray):
+    """One column's rows as an Arrow array, NaN as null (pandas' conversion), from the numpy buffer itself.
+
+    ``pa.array(ndarray)`` consults pandas (and imports it) to recognise pandas inputs: the array is built from its
+    buffers instead, with the validity bitmap pandas' conversion would make.
+    """
+    import pyarrow as pa
+
+    values = np.ascontiguousarray(values)
+    validity, nulls = None, 0
+    if values.dtype.kind == "f":
+        present = ~np.isnan(values)
+        nulls = len(values) - int(np.count_nonzero(present))
+        if nulls:
+            validity = pa.py_buffer(np.packbits(present, bitorder="little"))
+    return pa.Array.from_buffers(pa.from_numpy_dtype(values.dtype), len(values), [validity, pa.py_buffer(values)],
+                                 null_count=nulls)
+
+
+def _write_parquet(schema, tables, path: Path) -> None:
+    """``pyarrow.parquet.ParquetWriter(path, schema)`` on its defaults, one row group per table of ``tables``,
+    without importing ``pyarrow.parquet``.
 
     That module imports ``pyarrow.fs``, which imports ``ssl``: ≈ 0.1 s of a run's start, spent linking OpenSSL
     into a process that already holds numba's LLVM. The writer underneath, given a local file, writes the same
     bytes (``tests/test_timeseries_io.py``); if this pyarrow's private writer takes other arguments, the public
-    function is used.
+    one is used.
     """
     import pyarrow as pa
 
     try:
-        from pyarrow import _parquet
-
         with pa.OSFile(str(path), "wb") as sink:
-            writer = _parquet.ParquetWriter(
-                sink, table.schema, version="2.6", use_dictionary=True, compression="snappy",
-                write_statistics=True, use_deprecated_int96_timestamps=False, writer_engine_version="V2",
-                data_page_version="1.0", use_compliant_nested_type=True, store_schema=True)
-            writer.write_table(table, row_group_size=None)
-            writer.close()
-    except TypeError:  # pragma: no cover - another pyarrow's private signature
-        import pyarrow.parquet as pq
+            try:
+                from pyarrow import _parquet
 
-        pq.write_table(table, path)
+                writer = _parquet.ParquetWriter(
+                    sink, schema, version="2.6", use_dictionary=True, compression="snappy",
+                    write_statistics=True, use_deprecated_int96_timestamps=False, writer_engine_version="V2",
+                    data_page_version="1.0", use_compliant_nested_type=True, store_schema=True)
+            except TypeError:  # pragma: no cover - another pyarrow's private signature
+                import pyarrow.parquet as pq
+
+                writer = pq.ParquetWriter(sink, schema)
+            for table in tables:
+                writer.write_table(table, row_group_size=None)
+            writer.close()
     except BaseException:
         Path(path).unlink(missing_ok=True)  # no half-written file, as write_table leaves none
         raise
@@ -433,7 +479,8 @@ def reproduce_run(run_dir: Path) -> dict:
     """Rebuild a run from its saved config (and seed), rerun it and compare with what is stored.
 
     Returns ``{"identical": bool, "metric_diffs": [(key, stored, now)], "timeseries_diff": str | None,
-    "provenance_notes": [str]}``. Raises ``FileNotFoundError`` for an incomplete run directory.
+    "provenance_notes": [str]}``. Raises ``FileNotFoundError`` for an incomplete run directory. A run written with
+    ``decimate=K`` is compared on the rows it kept (every K-th sample of the rerun), its metrics on all of them.
     """
     import pandas as pd
     from omegaconf import OmegaConf
@@ -462,7 +509,9 @@ def reproduce_run(run_dir: Path) -> dict:
     stored_cmp, now_cmp = comparable_metrics(stored), comparable_metrics(now)
     diffs = [(key, stored_cmp.get(key), now_cmp.get(key)) for key in sorted(set(stored_cmp) | set(now_cmp))
              if _differs(stored_cmp.get(key), now_cmp.get(key))]
-    timeseries_diff = timeseries_difference(pd.read_parquet(run_dir / TIMESERIES_FILE), result.timeseries)
+    every = OmegaConf.select(cfg, "decimate", default=None) or 1  # runs from before decimate kept every sample
+    now_table = pd.DataFrame(decimated(result.timeseries_columns, every))
+    timeseries_diff = timeseries_difference(pd.read_parquet(run_dir / TIMESERIES_FILE), now_table)
     notes = provenance_notes(run_dir)
     return {"identical": not diffs and timeseries_diff is None, "metric_diffs": diffs,
             "timeseries_diff": timeseries_diff, "provenance_notes": notes}
