@@ -200,3 +200,61 @@ def test_drawn_elliptic_cylinder_lies_on_the_contact_surface(run, tmp_path):
     assert set(np.round(points[:, 2], 6)) == {0.2, 0.5}
     np.testing.assert_allclose(surface.distance_to_contour(points[:, :2]), 0.0, atol=1e-6)
     assert len(_strips(path, "/world/laps")[0][1]) == 2
+
+
+def _points(path, entity: str) -> tuple[np.ndarray, np.ndarray]:
+    """(times in ns, positions (N, 3)) of every timed row of a Points3D entity, sorted by time."""
+    from rerun.chunk import RrdReader
+
+    times, positions = [], []
+    for chunk in RrdReader(path).stream().to_chunks():
+        if chunk.entity_path != entity or chunk.is_static:
+            continue
+        batch = chunk.to_record_batch()
+        times += batch.column("sim_time").cast("int64").to_pylist()
+        positions += [row[0] for row in batch.column("Points3D:positions").to_pylist()]
+    order = np.argsort(times, kind="stable")
+    return np.asarray(times)[order], np.asarray(positions)[order]
+
+
+def test_a_recording_streamed_in_small_chunks_holds_what_one_chunk_holds(run, recording, tmp_path):
+    """The series go to the file chunk by chunk (rerun holds only what has not reached it): cutting them at 100 rows
+    changes neither a value nor a time of the scalar series or of the tool's points, and the scene's paths are the
+    same strips."""
+    from rerun.chunk import RrdReader
+
+    robot, task, frame = run
+    chunked = tmp_path / "chunked.rrd"
+    write_recording(chunked, frame, recording_id="test-run", robot=robot, surface=task.surface,
+                    extra_paths={"laps/lap_0": frame[["x_x", "x_y", "x_z"]].to_numpy()}, chunk_rows=100)
+    whole, parts = read_scalar_columns(recording), read_scalar_columns(chunked)
+    assert parts.keys() == whole.keys() and len(whole) >= 20
+    for entity, (t, values) in whole.items():
+        np.testing.assert_array_equal(parts[entity][0], t)
+        np.testing.assert_array_equal(parts[entity][1], values)
+    pieces = [c for c in RrdReader(chunked).stream().to_chunks() if c.entity_path == "/force/normal" and not c.is_static]
+    assert len(pieces) == len(range(0, len(frame), 100)) == 7  # streamed: one chunk per 100 rows
+    for entity in ("/world/tool", "/world/desired"):
+        times, positions = _points(chunked, entity)
+        np.testing.assert_array_equal(times, _points(recording, entity)[0])
+        np.testing.assert_array_equal(positions, _points(recording, entity)[1])
+        assert len(times) == len(frame)
+    for entity in ("/world/tool_path", "/world/surface/grid", "/world/robot/links"):
+        a, b = _strips(recording, entity), _strips(chunked, entity)
+        assert len(a) == len(b) > 0
+        for (time_a, strips_a), (time_b, strips_b) in zip(a, b, strict=True):
+            assert time_a == time_b
+            for strip_a, strip_b in zip(strips_a, strips_b, strict=True):
+                np.testing.assert_array_equal(strip_a, strip_b)
+
+
+def test_a_recording_from_plain_columns_equals_the_one_from_their_dataframe(run, tmp_path):
+    """:attr:`Result.timeseries_columns` (what a run hands over) records as its DataFrame does."""
+    _, _, frame = run
+    from_columns, from_frame = tmp_path / "columns.rrd", tmp_path / "frame.rrd"
+    write_recording(from_columns, {name: frame[name].to_numpy() for name in frame.columns}, recording_id="c")
+    write_recording(from_frame, frame, recording_id="c")
+    a, b = read_scalar_columns(from_columns), read_scalar_columns(from_frame)
+    assert a.keys() == b.keys()
+    for entity in a:
+        np.testing.assert_array_equal(a[entity][1], b[entity][1])

@@ -101,6 +101,22 @@ def test_nan_infinities_signed_zeros_integers_and_strided_columns_round_trip(tmp
     assert back.dtypes.astype(str).tolist() == ["float64"] * 4 + ["int64", "float32"]
 
 
+def test_a_table_longer_than_a_row_group_is_written_group_by_group_and_reads_back_as_pandas_wrote_it(tmp_path):
+    """The writer copies one row group at a time (the log's columns are strided views): 1000 rows in groups of
+    256 give four groups and the same table, NaN (null) in the same places, as pandas' one-group file."""
+    rng = np.random.default_rng(3)
+    block = rng.normal(size=(1000, 3))
+    block[[0, 255, 256, 999], 1] = np.nan  # on both sides of a group boundary
+    columns = {"t": block[:, 0], "f_n": block[:, 1], "count": np.arange(1000, dtype=np.int64)}
+    old, new = tmp_path / "old.parquet", tmp_path / "new.parquet"
+    pd.DataFrame(columns).to_parquet(old, index=False)
+    runs.write_timeseries(new, columns, row_group_rows=256)
+    assert pq.ParquetFile(new).metadata.num_row_groups == 4 and pq.ParquetFile(old).metadata.num_row_groups == 1
+    assert [pq.ParquetFile(new).metadata.row_group(i).num_rows for i in range(4)] == [256, 256, 256, 232]
+    assert_same_file_contents(old, new)
+    assert pq.read_table(new).column("f_n").null_count == 4
+
+
 def test_an_empty_time_series_round_trips(tmp_path):
     old, new = old_and_new(tmp_path, {"t": np.zeros(0), "f_n": np.zeros(0)})
     assert_same_file_contents(old, new)
