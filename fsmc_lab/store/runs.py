@@ -386,6 +386,9 @@ def write_timeseries(path: Path, columns: Mapping[str, np.ndarray], *, row_group
             yield pa.Table.from_arrays(arrays, schema=schema)
 
     _write_parquet(schema, row_groups(), path)
+    # Arrow's allocator keeps the freed row groups' pages for reuse (≈ 60 MB after 10 simulated minutes): give them
+    # back, the recording written next is then not on top of them.
+    pa.default_memory_pool().release_unused()
 
 
 def _arrow_column(values: np.ndarray):
