@@ -232,7 +232,8 @@ def test_a_recording_streamed_in_small_chunks_holds_what_one_chunk_holds(run, re
     for entity, (t, values) in whole.items():
         np.testing.assert_array_equal(parts[entity][0], t)
         np.testing.assert_array_equal(parts[entity][1], values)
-    pieces = [c for c in RrdReader(chunked).stream().to_chunks() if c.entity_path == "/force/normal" and not c.is_static]
+    pieces = [c for c in RrdReader(chunked).stream().to_chunks()
+              if c.entity_path == "/force/normal" and not c.is_static]
     assert len(pieces) == len(range(0, len(frame), 100)) == 7  # streamed: one chunk per 100 rows
     for entity in ("/world/tool", "/world/desired"):
         times, positions = _points(chunked, entity)

@@ -6,8 +6,9 @@ changes every minor release (see ``shared/STACK.md``).
 
 Every scalar series goes out in columns (``send_columns`` on the ``sim_time`` duration timeline), not sample by
 sample, :data:`CHUNK_ROWS` rows at a time, each chunk flushed to the file before the next is made: rerun holds
-in memory what has not reached the file yet, so a long run is streamed rather than copied whole. Joint angles and rates are not plotted (the 3D scene shows the pose, and they are in
-``Result.timeseries``): every series costs about 22 bytes a sample in the file.
+in memory what has not reached the file yet, so a long run is streamed rather than copied whole. Joint angles
+and rates are not plotted (the 3D scene shows the pose, and they are in ``Result.timeseries``): every series
+costs about 22 bytes a sample in the file.
 
 Entity paths (leading ``/``, values in SI units):
 
