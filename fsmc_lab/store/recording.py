@@ -75,7 +75,7 @@ TIMELINE = "sim_time"
 #: Upper bound on the number of robot poses in the 3D scene (keeps files small; plots use every sample).
 MAX_SCENE_FRAMES = 300
 #: Rows of the time series sent per chunk (every series' slice of these rows, then a flush to the file): rerun's
-#: buffers stay ≈ 80 MB whatever the run's length (a 10-minute run at 2 kHz sent whole took ≈ 1.2 GB).
+#: buffers stay ≈ 80–110 MB whatever the run's length (a 10-minute run at 2 kHz sent whole held ≈ 0.75 GB).
 CHUNK_ROWS = 16384
 #: Column name of the values of an ``rr.Scalars`` entity in a chunk's record batch.
 SCALARS_COLUMN = "Scalars:scalars"
