@@ -1,4 +1,5 @@
-"""benchmarks/bench_sim.py: its --cases, and the MuJoCo model of its `mujoco` row (benchmarks/models/).
+"""benchmarks/bench_sim.py: its --cases, its instructions-per-step arithmetic and callgrind's counting window,
+and the MuJoCo model of its `mujoco` row (benchmarks/models/).
 
 The MuJoCo tests need the optional extra ``bench`` (``pip install -e ".[bench]"``) and are skipped without it.
 They check that ``puma3_contact.xml`` is the plane task's arm (kinematics, mass matrix, gravity, armature and
@@ -8,6 +9,7 @@ viscous friction against the Pinocchio model) and that its one contact carries t
 from __future__ import annotations
 
 import importlib.util
+import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -68,6 +70,44 @@ def test_cases_accept_every_controller_task_pair_the_builders_accept():
         bench_sim.parse_cases(["smc/cube"])
     with pytest.raises(ValueError, match=r"'afhc/plane'.*arm5dof"):  # the builder's own refusal
         bench_sim.parse_cases(["afhc/plane"])
+
+
+def test_instructions_per_step_is_the_difference_of_two_lengths_per_extra_step(tmp_path):
+    """Two dumps per mode (N/2 then N steps): a fixed cost F cancels, the cost per step c is what remains."""
+    assert bench_sim.callgrind_lengths(400) == (200, 400)
+    for bad in (0, 1, 401):
+        with pytest.raises(ValueError, match=rf"--callgrind-steps {bad}: must be an even number"):
+            bench_sim.callgrind_lengths(bad)
+    fixed, per_step = {"bare": 9_000_000, "fast": 31_000_000}, {"bare": 148_000, "fast": 141_500}
+    totals = [fixed[m] + n * per_step[m] for m in ("bare", "fast") for n in (200, 400)]
+    assert bench_sim.per_step_counts(totals, ("bare", "fast"), 200, 400) == per_step
+    with pytest.raises(ValueError, match="3 callgrind dumps for 2 modes, expected 4"):
+        bench_sim.per_step_counts(totals[:3], ("bare", "fast"), 200, 400)
+    # the dumps are read in their numeric order (.10 after .9); the file without a number is not a dump
+    for number, total in [(1, 5), (2, 7), (9, 11), (10, 13)]:
+        (tmp_path / f"callgrind.out.{number}").write_text(f"# callgrind format\nevents: Ir\ntotals: {total}\n")
+    (tmp_path / "callgrind.out").write_text("events: Ir\ntotals: 999\n")
+    assert bench_sim.callgrind_totals(tmp_path) == [5, 7, 11, 13]
+
+
+@pytest.mark.slow
+@pytest.mark.skipif(shutil.which("valgrind") is None, reason="needs valgrind")
+def test_callgrind_counts_only_inside_call_tracing_and_in_proportion_to_the_work(tmp_path):
+    """The harness's flags on a loop of n = 1000, 2000, 3000 iterations, each in sys.call_tracing, with an exec
+    inside (libraries exec at import and at class creation: it must not split or stop the count): three dumps,
+    the two increments equal (so the count is linear in the work and the fixed part cancels)."""
+    script = tmp_path / "loop.py"
+    script.write_text("import sys\n\ndef loop(n):\n    s = 0\n    for i in range(n):\n        s = (s + i) & 1023\n"
+                      "    exec('x = 1')\n    return s\n\nfor n in (1000, 2000, 3000):\n"
+                      "    sys.call_tracing(loop, (n,))\n")
+    subprocess.run(["valgrind", "-q", *bench_sim.CALLGRIND_FLAGS, f"--callgrind-out-file={tmp_path / 'callgrind.out'}",
+                    sys.executable, str(script)], check=True, capture_output=True, timeout=300,
+                   stdin=subprocess.DEVNULL)
+    first, second, third = bench_sim.callgrind_totals(tmp_path)
+    per_iteration = (second - first) / 1000
+    assert 50 < per_iteration < 5000  # a few bytecodes of CPython's loop
+    assert (third - second) / 1000 == pytest.approx(per_iteration, rel=0.01)
+    assert first > 1000 * per_iteration  # the call's own fixed cost (the exec) is counted, then cancels
 
 
 @pytest.mark.slow
