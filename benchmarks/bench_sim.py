@@ -10,7 +10,7 @@ simulation step (``time.process_time``) of
   bare C++ ``aba`` calls that Python can time (each call still pays the binding's argument conversion);
 - ``bare``: the bare plant loop, fixed-step RK4 with four ``pinocchio.aba`` calls per step and nothing else;
 - the whole ``fsmc_lab.simulate`` call (set-up, loop, logging, metrics) with ``sim.backend=python`` (the
-  readable reference), ``sim.backend=fast sim.dynamics=pinocchio`` (column ``before``: the plant's kernels
+  readable reference), ``sim.backend=fast sim.dynamics=pinocchio`` (column ``fast_pin``: the plant's kernels
   with Pinocchio's ``aba`` called from Python at every RK4 stage) and ``sim.backend=fast`` (column ``fast``:
   the default, whatever ``simulate`` compiles; column ``law`` says whether the law ran compiled).
 The modes run interleaved — every round runs every case in every mode, in one process — and the table gives
@@ -78,9 +78,9 @@ from fsmc_lab.core.uncertainty import make_uncertainty
 
 CASES = (("smc", "plane"), ("fsmc1", "plane"), ("fsmc2", "plane"), ("afhc", "circle"), ("afcf", "ellipse"),
          ("fsmhic", "tilted_plane"), ("hybrid_pi", "plane"), ("impedance", "plane"))
-MODES = ("aba4", "bare", "python", "before", "fast")
+MODES = ("aba4", "bare", "python", "fast_pin", "fast")
 #: simulate()'s settings per closed-loop mode.
-SIM_MODES = {"python": {"backend": "python"}, "before": {"backend": "fast", "dynamics": "pinocchio"},
+SIM_MODES = {"python": {"backend": "python"}, "fast_pin": {"backend": "fast", "dynamics": "pinocchio"},
              "fast": {"backend": "fast", "dynamics": "compiled"}}
 
 #: The MuJoCo row: the plane task's arm pressing a tool sphere on a plane (see the file's header).
@@ -352,14 +352,14 @@ def _print_cpu_table(cases, repeat: float, duration: float, mujoco: str | None) 
 
     print(f"{duration} s per run, {repeat} interleaved rounds; CPU µs per step, median over rounds "
           "(median of the per-round ratios to aba4 | to bare)")
-    print(f"{'controller / task':<22} {'law':<9} {'aba4':>6} {'bare':>6} {'python':>22} {'before':>22} {'fast':>22} "
-          f"{'fast/before':>11}" + (f" {'fast/mujoco':>11}" if mujoco else ""))
+    print(f"{'controller / task':<22} {'law':<9} {'aba4':>6} {'bare':>6} {'python':>22} {'fast_pin':>22} {'fast':>22} "
+          f"{'fast/fast_pin':>13}" + (f" {'fast/mujoco':>11}" if mujoco else ""))
     for case in cases:
         runs = per_step[case]
         line = (f"{case[0] + ' / ' + case[1]:<22} {law[case]:<9} {statistics.median(runs['aba4']):>6.1f} "
                 f"{statistics.median(runs['bare']):>6.1f}"
-                + "".join(cell(runs, m) for m in ("python", "before", "fast"))
-                + f" {ratio(runs['fast'], runs['before']):>11.2f}")
+                + "".join(cell(runs, m) for m in ("python", "fast_pin", "fast"))
+                + f" {ratio(runs['fast'], runs['fast_pin']):>13.2f}")
         if mujoco and _on_mujoco_arm(case):
             line += f" {ratio(runs['fast'], per_step[MUJOCO_CASE]['mujoco']):>11.2f}"
         print(line, flush=True)
@@ -376,11 +376,7 @@ def _on_mujoco_arm(case: tuple[str, str]) -> bool:
     return make_task(case[1]).default_robot == MUJOCO_ROBOT and task_dt(case[1]) == task_dt(MUJOCO_CASE[1])
 
 
-def _print_instruction_table(cases, n_steps: int, mujoco: str | None) -> None:
-    valgrind = shutil.which("valgrind")
-    if valgrind is None:
-        print("\ninstruction counts skipped: valgrind is not on PATH")
-        return
+def _print_instruction_table(cases, n_steps: int, mujoco: str | None, valgrind: str) -> None:
     env, cpu_name, warm = valgrind_numba_env(valgrind)
     short, long = callgrind_lengths(n_steps)
     print(f"\nthousand instructions per step (callgrind: runs of {long} and {short} steps, the difference per step; "
@@ -398,12 +394,12 @@ def _print_instruction_table(cases, n_steps: int, mujoco: str | None) -> None:
 
     if mujoco:  # first: the closed-loop rows on its arm get their ratio to it
         on_mujoco, mujoco_seconds = counted(MUJOCO_CASE, MUJOCO_MODES)
-    print(f"{'controller / task':<22} {'aba4':>7} {'bare':>7} {'python':>24} {'before':>24} {'fast':>24} "
+    print(f"{'controller / task':<22} {'aba4':>7} {'bare':>7} {'python':>24} {'fast_pin':>24} {'fast':>24} "
           f"{'s':>4}" + (f" {'fast/mujoco':>11}" if mujoco else ""), flush=True)
     for case in cases:
         counts, seconds = counted(case, MODES)
         line = (f"{case[0] + ' / ' + case[1]:<22} {counts['aba4'] / 1e3:>7.1f} {counts['bare'] / 1e3:>7.1f}"
-                + "".join(cell(counts, m) for m in ("python", "before", "fast")) + f" {seconds:>4.0f}")
+                + "".join(cell(counts, m) for m in ("python", "fast_pin", "fast")) + f" {seconds:>4.0f}")
         if mujoco and _on_mujoco_arm(case):
             line += f" {counts['fast'] / on_mujoco['mujoco']:>11.2f}"
         print(line, flush=True)
@@ -428,13 +424,18 @@ def main() -> None:
         cases = parse_cases(args.cases)
     except ValueError as exc:
         _exit_2(f"error: {exc}")
+    counting = args.instructions or args.instructions_only
+    valgrind = shutil.which("valgrind")
+    if counting and valgrind is None:
+        flag = "--instructions-only" if args.instructions_only else "--instructions"
+        _exit_2(f"error: {flag}: valgrind is not on PATH (callgrind counts the instructions)")
     mujoco = None if args.no_mujoco else mujoco_version()
     if not args.no_mujoco and mujoco is None:
         print("MuJoCo row skipped: mujoco is not importable (pip install -e \".[bench]\")")
     if not args.instructions_only:
         _print_cpu_table(cases, args.repeat, args.duration, mujoco)
-    if args.instructions or args.instructions_only:
-        _print_instruction_table(cases, args.callgrind_steps, mujoco)
+    if counting:
+        _print_instruction_table(cases, args.callgrind_steps, mujoco, valgrind)
 
 
 if __name__ == "__main__":
