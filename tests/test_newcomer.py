@@ -303,10 +303,10 @@ def test_warmup_reports_each_case_n_of_m_before_it_runs(monkeypatch):
     monkeypatch.setattr(warmup, "CASES", (("smc", "plane"), ("fsmc1", "plane")))
     seen = []
     lines = warmup.run_all(lambda n, total, label: seen.append((n, total, label)))
-    # the two cases, then the fast plant on Pinocchio's aba (sim.dynamics=pinocchio), then the end
-    assert seen == [(0, 3, "smc on plane"), (1, 3, "fsmc1 on plane"), (2, 3, "smc on plane (Pinocchio's aba)"),
-                    (3, 3, "done")]
-    assert len(lines) == 3
+    # the two cases, the fast plant on Pinocchio's aba (sim.dynamics=pinocchio), a batch of draws, then the end
+    assert seen == [(0, 4, "smc on plane"), (1, 4, "fsmc1 on plane"), (2, 4, "smc on plane (Pinocchio's aba)"),
+                    (3, 4, "fsmc2 on plane (a batch of draws)"), (4, 4, "done")]
+    assert len(lines) == 4 and "loop compiled" in lines[0] and "loop python" in lines[2]
 
 
 def test_recording_is_named_by_its_overrides(tmp_path):
