@@ -11,8 +11,10 @@ simulation step (``time.process_time``) of
 - ``bare``: the bare plant loop, fixed-step RK4 with four ``pinocchio.aba`` calls per step and nothing else;
 - the whole ``fsmc_lab.simulate`` call (set-up, loop, logging, metrics) with ``sim.backend=python`` (the
   readable reference), ``sim.backend=fast sim.dynamics=pinocchio`` (column ``fast_pin``: the plant's kernels
-  with Pinocchio's ``aba`` called from Python at every RK4 stage) and ``sim.backend=fast`` (column ``fast``:
-  the default, whatever ``simulate`` compiles; column ``law`` says whether the law ran compiled).
+  with Pinocchio's ``aba`` called from Python at every RK4 stage), ``sim.loop=python`` (column ``fast_steps``:
+  the loop in Python, each RK4 step and each sample one compiled call) and ``sim.backend=fast`` (column
+  ``fast``: the default, whatever ``simulate`` compiles; column ``loop`` says whether the whole loop ran
+  compiled).
 The modes run interleaved — every round runs every case in every mode, in one process — and the table gives
 the median over ``--repeat`` rounds of the CPU time per step and of each round's ratios to ``aba4`` and to
 ``bare`` (ratios measured side by side, so slow drifts of the machine's load cancel).
@@ -78,9 +80,10 @@ from fsmc_lab.core.uncertainty import make_uncertainty
 
 CASES = (("smc", "plane"), ("fsmc1", "plane"), ("fsmc2", "plane"), ("afhc", "circle"), ("afcf", "ellipse"),
          ("fsmhic", "tilted_plane"), ("hybrid_pi", "plane"), ("impedance", "plane"))
-MODES = ("aba4", "bare", "python", "fast_pin", "fast")
+MODES = ("aba4", "bare", "python", "fast_pin", "fast_steps", "fast")
 #: simulate()'s settings per closed-loop mode.
 SIM_MODES = {"python": {"backend": "python"}, "fast_pin": {"backend": "fast", "dynamics": "pinocchio"},
+             "fast_steps": {"backend": "fast", "dynamics": "compiled", "loop": "python"},
              "fast": {"backend": "fast", "dynamics": "compiled"}}
 
 #: The MuJoCo row: the plane task's arm pressing a tool sphere on a plane (see the file's header).
@@ -203,7 +206,7 @@ def run_mode(mode: str, controller: str, task_name: str, duration: float) -> tup
     result = simulate(robot, task, ctrl, uncertainty, SimConfig(**SIM_MODES[mode]))
     elapsed = time.process_time() - start
     steps = result.metrics["simulated_time"] / result.info["dt"]
-    return elapsed / steps * 1e6, result.info["law_backend"]
+    return elapsed / steps * 1e6, result.info["loop_backend"]
 
 
 # --- instruction counts (callgrind) ---------------------------------------------------------------------
@@ -352,14 +355,15 @@ def _print_cpu_table(cases, repeat: float, duration: float, mujoco: str | None) 
 
     print(f"{duration} s per run, {repeat} interleaved rounds; CPU µs per step, median over rounds "
           "(median of the per-round ratios to aba4 | to bare)")
-    print(f"{'controller / task':<22} {'law':<9} {'aba4':>6} {'bare':>6} {'python':>22} {'fast_pin':>22} {'fast':>22} "
-          f"{'fast/fast_pin':>13}" + (f" {'fast/mujoco':>11}" if mujoco else ""))
+    print(f"{'controller / task':<22} {'loop':<9} {'aba4':>6} {'bare':>6} {'python':>22} {'fast_pin':>22} "
+          f"{'fast_steps':>22} {'fast':>22} {'fast/fast_pin':>13} {'fast/fast_steps':>15}"
+          + (f" {'fast/mujoco':>11}" if mujoco else ""))
     for case in cases:
         runs = per_step[case]
         line = (f"{case[0] + ' / ' + case[1]:<22} {law[case]:<9} {statistics.median(runs['aba4']):>6.1f} "
                 f"{statistics.median(runs['bare']):>6.1f}"
-                + "".join(cell(runs, m) for m in ("python", "fast_pin", "fast"))
-                + f" {ratio(runs['fast'], runs['fast_pin']):>13.2f}")
+                + "".join(cell(runs, m) for m in ("python", "fast_pin", "fast_steps", "fast"))
+                + f" {ratio(runs['fast'], runs['fast_pin']):>13.2f} {ratio(runs['fast'], runs['fast_steps']):>15.2f}")
         if mujoco and _on_mujoco_arm(case):
             line += f" {ratio(runs['fast'], per_step[MUJOCO_CASE]['mujoco']):>11.2f}"
         print(line, flush=True)
@@ -394,12 +398,12 @@ def _print_instruction_table(cases, n_steps: int, mujoco: str | None, valgrind: 
 
     if mujoco:  # first: the closed-loop rows on its arm get their ratio to it
         on_mujoco, mujoco_seconds = counted(MUJOCO_CASE, MUJOCO_MODES)
-    print(f"{'controller / task':<22} {'aba4':>7} {'bare':>7} {'python':>24} {'fast_pin':>24} {'fast':>24} "
-          f"{'s':>4}" + (f" {'fast/mujoco':>11}" if mujoco else ""), flush=True)
+    print(f"{'controller / task':<22} {'aba4':>7} {'bare':>7} {'python':>24} {'fast_pin':>24} {'fast_steps':>24} "
+          f"{'fast':>24} {'s':>4}" + (f" {'fast/mujoco':>11}" if mujoco else ""), flush=True)
     for case in cases:
         counts, seconds = counted(case, MODES)
         line = (f"{case[0] + ' / ' + case[1]:<22} {counts['aba4'] / 1e3:>7.1f} {counts['bare'] / 1e3:>7.1f}"
-                + "".join(cell(counts, m) for m in ("python", "fast_pin", "fast")) + f" {seconds:>4.0f}")
+                + "".join(cell(counts, m) for m in ("python", "fast_pin", "fast_steps", "fast")) + f" {seconds:>4.0f}")
         if mujoco and _on_mujoco_arm(case):
             line += f" {counts['fast'] / on_mujoco['mujoco']:>11.2f}"
         print(line, flush=True)

@@ -50,6 +50,7 @@ def test_every_draw_equals_the_run_of_its_seed_alone():
                 assert stored == value or (np.isnan(stored) and (value is None or np.isnan(value))), name
         for i, value in enumerate(single.metrics["peak_torque_per_joint"]):  # a list metric, one column each
             assert table[f"peak_torque_per_joint[{i}]"][draw] == value
+        assert results[0].metrics["draws_warnings"].get(str(seed), []) == list(single.warnings)
         if draw == 0:  # the run's own time series is draw 0's, bit for bit
             for name, column in single.timeseries_columns.items():
                 assert np.array_equal(results[0].timeseries_columns[name], column), name
@@ -70,6 +71,19 @@ def test_the_summary_leaves_out_diverged_draws_and_names_their_seeds():
     assert summary["draws"] == 3 and summary["draws_diverged"] == 1 and summary["draws_diverged_seeds"] == [4]
     assert summary["force_sse_median"] == 20.0 and summary["force_sse_mean"] == 20.0
     assert set(DRAW_SUMMARY) - {"force_sse"} and "force_error_rms_median" not in summary  # only what the table has
+
+
+def test_the_report_gives_each_draw_its_own_warnings(tmp_path):
+    from fsmc_lab.report.load import _draw_rows
+
+    pd.DataFrame({"seed": [5, 6, 7], "diverged": [0, 0, 1], "diverged_at": [np.nan, np.nan, 0.2],
+                  "force_sse": [1.0, 2.0, np.nan]}).to_parquet(tmp_path / "draws.parquet", index=False)
+    row = {"run_dir": str(tmp_path), "status": "ok", "force_sse": 1.0, "warnings": ["sampling: near"],
+           "draws": 3, "draws_warnings": {"5": ["sampling: near"], "7": ["saturation: joint 1"]}}
+    rows = _draw_rows(tmp_path, row)
+    assert [r["warnings"] for r in rows] == [["sampling: near"], [], ["saturation: joint 1"]]
+    assert [r["status"] for r in rows] == ["ok", "ok", "diverged"] and rows[1]["force_sse"] == 2.0
+    assert "draws_warnings" not in rows[1] and rows[1]["run_dir"] == f"{tmp_path}#draw=1"
 
 
 @pytest.mark.parametrize(("overrides", "start"), [

@@ -137,7 +137,8 @@ def _load_one(run_dir: Path) -> tuple[dict, list, list, Mapping]:
 def _draw_rows(run_dir: Path, row: dict) -> list[dict]:
     """A Monte Carlo run (``draws.parquet``, ``draws`` > 1) as one row per draw, as a sweep over
     ``uncertainty.seed`` would give: draw 0 is the run's own row (its time series is the run's), draw i > 0 has
-    ``run_dir`` ``DIR#draw=i`` (no time series of its own), its seed, status and scalar metrics from the table;
+    ``run_dir`` ``DIR#draw=i`` (no time series of its own), its seed, status and scalar metrics from the table,
+    its warnings from ``draws_warnings``;
     the draws' summary (``draws``, ``*_median``, ...) stays on the run's metrics, not on the draws' rows."""
     path = Path(run_dir) / "draws.parquet"
     if row.get("status") == "incomplete" or not path.is_file():
@@ -150,7 +151,8 @@ def _draw_rows(run_dir: Path, row: dict) -> list[dict]:
         table = pq.read_table(path).to_pydict()
     except Exception:  # noqa: BLE001 - a damaged table: the run's own row only, as without it
         return [row]
-    summary = {"draws", "draws_diverged", "draws_diverged_seeds",
+    warned = row.get("draws_warnings") if isinstance(row.get("draws_warnings"), Mapping) else {}
+    summary = {"draws", "draws_diverged", "draws_diverged_seeds", "draws_warnings",
                *(f"{name}_{suffix}" for name in DRAW_SUMMARY for suffix in ("median", "p05", "p95", "mean"))}
     base = {key: value for key, value in row.items() if key not in summary}
     scalars = [name for name in table if name not in ("seed", "diverged", "diverged_at")]
@@ -163,7 +165,7 @@ def _draw_rows(run_dir: Path, row: dict) -> list[dict]:
         entry.update({"run_dir": f"{run_dir}#draw={draw}", "uncertainty.seed": int(seed),
                       "status": "diverged" if table["diverged"][draw] else "ok",
                       "reason": "diverged (draws.parquet)" if table["diverged"][draw] else None,
-                      "diverged_at": table["diverged_at"][draw]})
+                      "diverged_at": table["diverged_at"][draw], "warnings": list(warned.get(str(int(seed)), []))})
         lists: dict[str, list] = {}
         for name in scalars:
             value = table[name][draw]

@@ -212,7 +212,8 @@ def warnings_section(df: pd.DataFrame, group_keys: list[str]) -> str:
     for values, labels in group_rows(df, group_keys):
         kinds: dict[str, list] = {}
         for messages in df.loc[labels, "warnings"]:
-            messages = messages if isinstance(messages, (list, tuple)) else [messages] if messages else []
+            messages = (messages if isinstance(messages, (list, tuple))
+                        else [messages] if isinstance(messages, str) and messages else [])  # NaN: none stored
             seen = set()
             for message in map(str, messages):
                 kind = message.split(":", 1)[0]

@@ -489,7 +489,8 @@ def timeseries_difference(stored, now) -> str | None:
 def simulate_draws(cfg, first=None, progress=None) -> tuple[list, dict | None]:
     """The run of ``cfg``: one simulation, or with ``draws`` > 1 every draw as one batch
     (:func:`fsmc_lab.core.sim.simulate_batch`; only draw 0 keeps its time series). Returns (results, the draws'
-    table or None); draw 0's metrics get the draws' summary (:func:`fsmc_lab.core.metrics.draw_summary`).
+    table or None); draw 0's metrics get the draws' summary (:func:`fsmc_lab.core.metrics.draw_summary`) and
+    ``draws_warnings``, each warned draw's seed → its warnings.
     ``first``: draw 0's experiment, already built; ``progress``: simulate's callback, or simulate_batch's."""
     from fsmc_lab.config.build import build, build_draws, plain
     from fsmc_lab.core.metrics import draw_summary, draw_table
@@ -506,7 +507,9 @@ def simulate_draws(cfg, first=None, progress=None) -> tuple[list, dict | None]:
     results = simulate_batch(runs, first.sim, keep_timeseries=lambda i: i == 0, progress=progress)
     seed = int(data["uncertainty"]["seed"])
     table = draw_table(results, range(seed, seed + draws))
-    results[0].metrics.update(draw_summary(table), draws_wall_time_s=time.perf_counter() - start)
+    warned = {str(s): list(r.warnings) for s, r in zip(table["seed"].tolist(), results, strict=True) if r.warnings}
+    results[0].metrics.update(draw_summary(table), draws_warnings=warned,
+                              draws_wall_time_s=time.perf_counter() - start)
     return results, table
 
 
