@@ -193,11 +193,36 @@ def test_adaptive_whole_run_equals_the_per_sample_loop_to_rounding(controller, s
         np.testing.assert_allclose(a.compensator.slope_bounds(), b.compensator.slope_bounds(), rtol=1e-12)
 
 
-@pytest.mark.parametrize(("controller", "task_name", "uncertainty", "params"), [
-    ("fsmhic", "tilted_plane", "mass30", {}),              # its law still calls Pinocchio
+@pytest.mark.parametrize(("task_name", "params"), [
+    ("tilted_plane", {}),                          # the fuzzy reaching law, 6 DOF
+    ("tilted_plane", {"reaching": "sign"}),        # a relay: what rounding would amplify first
+    ("tilted_plane", {"robust_gain": 1.0}),        # the robust term: M̂(q), ĝ(q) every sample
+    ("plane", {}),                                 # 3 DOF
+    ("ellipse", {"task_params": {"period": 0.2}}),  # the ellipse's laps (5 DOF)
 ])
-def test_a_loop_part_without_a_whole_run_kernel_runs_the_python_loop(controller, task_name, uncertainty, params):
-    result = simulate(*_make(controller, task_name, uncertainty=uncertainty, **params), SimConfig(duration=0.01))
+def test_fsmhic_whole_run_equals_the_per_sample_loop_to_rounding(task_name, params):
+    # The compiled loop takes Ĉ(q̇ − q̇_eq), J̇ and rnea from the dynamics kernels, the per-sample path from
+    # Pinocchio (equal to ~1e-14, tests/test_kernels_dynamics.py): every series agrees to rounding.
+    params = dict(params)
+    task_params = params.pop("task_params", None)
+
+    def parts():
+        robot, task, _, unc = _make("fsmhic", task_name, duration=0.3, task_params=task_params)
+        return robot, task, make_controller("fsmhic", robot, unc, task=task, **params), unc
+
+    whole, python = simulate(*parts(), SimConfig()), simulate(*parts(), SimConfig(loop="python"))
+    assert whole.info["loop_backend"] == "compiled" and python.info["loop_backend"] == "python"
+    assert whole.status == python.status == "ok"
+    for name, values in whole.timeseries_columns.items():
+        other = python.timeseries_columns[name]
+        scale = max(float(np.abs(other).max()), 1e-300)
+        assert np.abs(values - other).max() <= 1e-9 * scale, name
+    assert whole.metrics["force_sse"] == pytest.approx(python.metrics["force_sse"], rel=1e-9)
+    assert np.abs(whole.timeseries_columns["ctrl_s_0"]).max() > 0  # the signals are logged from the kernel
+
+
+def test_per_stage_control_runs_the_python_loop():
+    result = simulate(*_make("smc", "plane"), SimConfig(duration=0.01, control_mode="per_stage"))
     assert result.info["loop_backend"] == "python" and result.status == "ok"
 
 
@@ -224,7 +249,7 @@ def test_a_batch_of_mixed_structures_runs_each_as_alone():
              simulate(*_make("fsmc2", "circle"), SimConfig()), simulate(*_make("smc", "plane", duration=0.02),
                                                                         SimConfig()),
              simulate(*_make("smc", "plane", seed=3), SimConfig())]
-    assert [r.info["loop_backend"] for r in batch] == ["compiled", "python", "compiled", "compiled", "compiled"]
+    assert [r.info["loop_backend"] for r in batch] == ["compiled"] * 5
     for result, single in zip(batch, alone, strict=True):
         _assert_same_run(result, single)
 

@@ -30,8 +30,8 @@ class CompiledLoop:
     """One run's arrays for :func:`fsmc_lab.kernels.run.run_zoh`. The plant's, the law's and the reference's
     own arrays are passed (so the objects see the run's final state); the log's arrays are the
     :class:`~fsmc_lab.core.sim.RunLog`'s. ``law`` is the adapter's ``loop_arrays()``: the law's arrays, and for
-    a law that keeps state on its controller a ``before(ref)`` (called here) and an ``after(samples)`` (called
-    by :meth:`finish`)."""
+    a law that keeps state on its controller a ``before(ref, q)`` (called here, with the first sample's q) and an
+    ``after(samples)`` (called by :meth:`finish`)."""
 
     def __init__(self, plant, law, reference_kind: int, ref_work: np.ndarray, ref, limits, settings: dict,
                  log, reference=None, sensor=None) -> None:
@@ -55,9 +55,13 @@ class CompiledLoop:
         # An adaptive law's compensator and its M(q), ĝ(q); placeholders of fixed rank for the others.
         self.adaptive = (law.get("theta", np.zeros((1, 1, 1))), law.get("tables", np.zeros((1, 1, 1))),
                          law.get("mass", np.zeros((n, n))), law.get("gravity", np.zeros(n)))
+        # fsmhic's gains, matrices, fuzzy system, J̇ and nominal model without gravity; placeholders for the others.
+        self.vsmrc = (law.get("gains", np.zeros((1, 1))), law.get("matrices", np.zeros((1, 1, 1))),
+                      law.get("fuzzy", np.zeros((1, 1))), law.get("djac", np.zeros((6, n))),
+                      law.get("model_without_gravity", np.zeros((1, 1))))
         self.after = law.get("after")
         if "before" in law:
-            law["before"](ref)
+            law["before"](ref, plant.work[kr.Q].copy())
         self.ref_object, self.reference, self.stops = ref, reference, ()
         self.records = np.zeros((1, 5))
         if reference_kind == kr.ELLIPSE:  # the task's recorded points, with a free row for every sample
@@ -85,7 +89,7 @@ class CompiledLoop:
     def arguments(self) -> tuple:
         """The per-run arguments of the run kernels, in their order (after k_start, k_end)."""
         return (self.settings, self.limits, *self.plant, *self.law, self.pose, self.acc6, self.ref, self.ref_motion,
-                *self.adaptive, self.records, self.sensor, self.noise, self.tau, self.demanded, self.log.scalars,
+                *self.adaptive, *self.vsmrc, self.records, self.sensor, self.noise, self.tau, self.demanded, self.log.scalars,
                 self.log.vectors)
 
     def advance(self, k_start: int, k_end: int) -> None:
@@ -126,9 +130,9 @@ def outcome_of(outcome: np.ndarray, dt: float, max_speed: float, max_penetration
 
 
 def compiled_loop(plant, law_step, update_reference, ref, sensor, limits, settings: dict, log) -> CompiledLoop | None:
-    """The run kernel's arrays for this run, or None when some part has no kernel of the whole loop (a law with
-    a Python part per sample (fsmhic), a task without a reference kernel, Pinocchio's dynamics): the loop then
-    runs in Python, each sample on the kernels it has."""
+    """The run kernel's arrays for this run, or None when some part has no kernel of the whole loop (a law
+    without one, a task without a reference kernel, Pinocchio's dynamics): the loop then runs in Python, each
+    sample on the kernels it has."""
     if getattr(plant, "dynamics", None) != "compiled":
         return None
     adapter = getattr(law_step, "__self__", None)

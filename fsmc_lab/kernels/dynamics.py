@@ -538,6 +538,15 @@ def classical_acceleration(model, scratch, qd, out):
 
 
 @njit(cache=True)
+def tool_rotation_into(scratch, n, rotation):
+    """The tool frame's rotation of the last :func:`kinematics` call into ``rotation`` (3×3, any layout)."""
+    tail = n * _PER_JOINT
+    for r in range(3):
+        for c in range(3):
+            rotation[r, c] = scratch[tail + _TOOL_R + 3 * r + c]
+
+
+@njit(cache=True)
 def _tool_pose_into(scratch, n, position, rotation):
     tail = n * _PER_JOINT
     for r in range(3):
@@ -556,3 +565,70 @@ def frame_kinematics(model, scratch, q, qd, position, rotation, acc):
     _tool_pose_into(scratch, n, position, rotation)
     if qd.shape[0] == n:
         classical_acceleration(model, scratch, qd, acc)
+
+
+@njit(cache=True)
+def jacobian_time_variation(model, scratch, qd, djac):
+    """dJ/dt of the world-aligned tool Jacobian into ``djac`` (6×n), from the placements of the last
+    :func:`kinematics` call (``pinocchio.getFrameJacobianTimeVariation(…, LOCAL_WORLD_ALIGNED)``).
+
+    Column j of J is [z_j × (p − o_j); z_j]; its derivative is [ż_j × (p − o_j) + z_j × (ṗ − ȯ_j); ż_j] with
+    ż_j = ω_j × z_j, ȯ_j = ȯ_{j−1} + ω_{j−1} × (o_j − o_{j−1}) (a joint's origin lies on its axis, so it
+    moves with the parent body) and ṗ = ȯ_J + ω_J × (p − o_J) at the tool's joint J."""
+    n = qd.shape[0]
+    joint = int(model[n, FRAME_JOINT])
+    tail = n * _PER_JOINT
+    p = scratch[tail + _TOOL_P:tail + _TOOL_P + 3]
+    tmp = np.empty((6, n))  # ȯ_j (rows 0–2), ż_j (rows 3–5)
+    w0 = w1 = w2 = 0.0
+    v0 = v1 = v2 = 0.0
+    prev0 = prev1 = prev2 = 0.0
+    for j in range(joint + 1):
+        b = j * _PER_JOINT
+        o_r, o_t = scratch[b + _O_R:b + _O_R + 9], scratch[b + _O_T:b + _O_T + 3]
+        if j > 0:
+            r0, r1, r2 = o_t[0] - prev0, o_t[1] - prev1, o_t[2] - prev2
+            v0 += w1 * r2 - w2 * r1
+            v1 += w2 * r0 - w0 * r2
+            v2 += w0 * r1 - w1 * r0
+        prev0, prev1, prev2 = o_t[0], o_t[1], o_t[2]
+        ax, ay, az = model[j, AXIS], model[j, AXIS + 1], model[j, AXIS + 2]
+        z0 = o_r[0] * ax + o_r[1] * ay + o_r[2] * az
+        z1 = o_r[3] * ax + o_r[4] * ay + o_r[5] * az
+        z2 = o_r[6] * ax + o_r[7] * ay + o_r[8] * az
+        tmp[0, j], tmp[1, j], tmp[2, j] = v0, v1, v2
+        tmp[3, j], tmp[4, j], tmp[5, j] = w1 * z2 - w2 * z1, w2 * z0 - w0 * z2, w0 * z1 - w1 * z0
+        w0, w1, w2 = w0 + z0 * qd[j], w1 + z1 * qd[j], w2 + z2 * qd[j]
+    r0, r1, r2 = p[0] - prev0, p[1] - prev1, p[2] - prev2
+    pd0, pd1, pd2 = v0 + w1 * r2 - w2 * r1, v1 + w2 * r0 - w0 * r2, v2 + w0 * r1 - w1 * r0
+    jac = jacobian_view(scratch, n)
+    for j in range(n):
+        if j > joint:
+            for r in range(6):
+                djac[r, j] = 0.0
+            continue
+        b = j * _PER_JOINT
+        o_t = scratch[b + _O_T:b + _O_T + 3]
+        z0, z1, z2 = jac[3, j], jac[4, j], jac[5, j]
+        dz0, dz1, dz2 = tmp[3, j], tmp[4, j], tmp[5, j]
+        r0, r1, r2 = p[0] - o_t[0], p[1] - o_t[1], p[2] - o_t[2]
+        u0, u1, u2 = pd0 - tmp[0, j], pd1 - tmp[1, j], pd2 - tmp[2, j]
+        djac[0, j] = dz1 * r2 - dz2 * r1 + z1 * u2 - z2 * u1
+        djac[1, j] = dz2 * r0 - dz0 * r2 + z2 * u0 - z0 * u2
+        djac[2, j] = dz0 * r1 - dz1 * r0 + z0 * u1 - z1 * u0
+        djac[3, j], djac[4, j], djac[5, j] = dz0, dz1, dz2
+
+
+@njit(cache=True)
+def coriolis_times(model_without_gravity, scratch, q, qd, y, out):
+    """C(q, q̇) y into ``out``, C the Christoffel-consistent Coriolis matrix (``pinocchio.computeCoriolisMatrix``):
+    with c(x) = C(q, x) x, the symmetric bilinear form C(q, x) y = (c(x + y) − c(x − y)) / 4, c from two
+    :func:`rnea` calls at q̈ = 0 on the model with its gravity set to zero."""
+    n = q.shape[0]
+    plus, minus, zeros, c_minus = np.empty(n), np.empty(n), np.zeros(n), np.empty(n)
+    for j in range(n):
+        plus[j], minus[j] = qd[j] + y[j], qd[j] - y[j]
+    rnea(model_without_gravity, scratch, q, plus, zeros, out)
+    rnea(model_without_gravity, scratch, q, minus, zeros, c_minus)
+    for j in range(n):
+        out[j] = 0.25 * (out[j] - c_minus[j])

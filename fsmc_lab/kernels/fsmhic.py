@@ -39,6 +39,15 @@ import math
 import numpy as np
 from numba import njit
 
+from fsmc_lab.kernels.dynamics import (
+    coriolis_times,
+    crba,
+    jacobian_time_variation,
+    jacobian_view,
+    kinematics,
+    rnea,
+    tool_rotation_into,
+)
 from fsmc_lab.kernels.laws import fuzzy2
 from fsmc_lab.kernels.task_space import (
     BIAS,
@@ -285,11 +294,12 @@ def jacobian_condition(jac):
 
 
 @njit(cache=True)
-def vsmrc_command(ts, law, gains, matrices, fuzzy, jac6, djac6, coriolis, qd, p, rot, x_d, v_d, a_d, frame, rot_d,
+def vsmrc_command(ts, law, gains, matrices, fuzzy, jac6, djac6, qd, p, rot, x_d, v_d, a_d, frame, rot_d,
                   w_d, wd_d, force, f_d):
     """One sample of FsmhicController.step up to its rnea call: the task coordinates into ``ts``
     (:mod:`fsmc_lab.kernels.task_space`), J eqs. (18)–(20), (24)–(27), the reaching law and robust term into
-    ``law``, q̈_eq into ts[JOINT_ACC], Ĉ(q̇ − q̇_eq) into row CORIOLIS_DELTA, z ← z + T ż and the signals."""
+    ``law``, q̈_eq into ts[JOINT_ACC], q̇ − q̇_eq into row DELTA_QD, z ← z + T ż and the signals. Ĉ(q̇ − q̇_eq)
+    goes into row CORIOLIS_DELTA after it (:func:`coriolis_delta` or :func:`fsmhic_sample`)."""
     m, n = ts.shape[1], qd.shape[0]
     acc6 = np.empty(6)  # J̇q̇ (world-aligned): the frame's classical acceleration at q̈ = 0
     for r in range(6):
@@ -329,8 +339,6 @@ def vsmrc_command(ts, law, gains, matrices, fuzzy, jac6, djac6, coriolis, qd, p,
     for r in range(m):
         world[r] = (world[r] - ts[BIAS, r]) + djac_delta[r]
     solve_small(jac, world, ts[JOINT_ACC])
-    for j in range(n):
-        law[CORIOLIS_DELTA, j] = _row_dot(coriolis, j, law[DELTA_QD])
     robust_gain = gains[ROBUST, 0]
     if robust_gain > 0.0:
         bound = np.empty(m)
@@ -344,6 +352,35 @@ def vsmrc_command(ts, law, gains, matrices, fuzzy, jac6, djac6, coriolis, qd, p,
         law[Z, i] = law[Z, i] + period * law[ZDOT, i]
     law[COND, 0] = jacobian_condition(jac)
     law[FLAGS, 0] = 1.0
+
+
+@njit(cache=True)
+def coriolis_delta(law, coriolis):
+    """Ĉ(q̇ − q̇_eq) into row CORIOLIS_DELTA of ``law`` from the matrix Ĉ(q, q̇) (Pinocchio's)."""
+    for j in range(coriolis.shape[0]):
+        law[CORIOLIS_DELTA, j] = _row_dot(coriolis, j, law[DELTA_QD])
+
+
+@njit(cache=True)
+def fsmhic_sample(law, ts, gains, matrices, fuzzy, model, model_without_gravity, scratch, djac, q, qd, p, rot,
+                  x_d, v_d, a_d, frame, rot_d, w_d, wd_d, force, f_d, tau):
+    """One whole sample of the law into ``tau`` on the dynamics kernels alone (the run kernel's; the
+    per-sample path calls Pinocchio for the same figures): the tool pose, J and J̇, M̂(q) and ĝ(q) for the
+    robust term, :func:`vsmrc_command`, rnea(q, q̇, q̈_eq), Ĉ(q̇ − q̇_eq) (:func:`~fsmc_lab.kernels.dynamics.
+    coriolis_times`) and :func:`vsmrc_torque`."""
+    n, m = q.shape[0], law.shape[1]
+    kinematics(model, scratch, q, p)
+    tool_rotation_into(scratch, n, rot)
+    jacobian_time_variation(model, scratch, qd, djac)
+    if gains[ROBUST, 0] > 0.0:
+        zeros = np.zeros(n)
+        crba(model, scratch, q, law[MASS:MASS + m])
+        rnea(model, scratch, q, zeros, zeros, law[MASS + m])  # neither touches the placements J̇ and J read
+    vsmrc_command(ts, law, gains, matrices, fuzzy, jacobian_view(scratch, n), djac, qd, p, rot, x_d, v_d, a_d,
+                  frame, rot_d, w_d, wd_d, force, f_d)
+    rnea(model, scratch, q, qd, ts[JOINT_ACC], tau)
+    coriolis_times(model_without_gravity, scratch, q, qd, law[DELTA_QD], law[CORIOLIS_DELTA])
+    vsmrc_torque(tau, ts, law, force)
 
 
 @njit(cache=True)

@@ -4,8 +4,8 @@ compiled code from the first step to the last.
 The compiled twin of the loop of :func:`fsmc_lab.core.sim.simulate` (the reference; ``docs/sampling.md``) for
 the laws and tasks that have kernels of one call per sample: the sliding-mode family
 (:func:`~fsmc_lab.kernels.laws.sliding_mode_sample`), the baselines
-(:func:`~fsmc_lab.kernels.baselines.baseline_sample`) and the adaptive laws (afhc, afcf,
-:mod:`~fsmc_lab.kernels.adaptive`) on every task (the references of t alone, and the ellipse's, whose next
+(:func:`~fsmc_lab.kernels.baselines.baseline_sample`), the adaptive laws (afhc, afcf,
+:mod:`~fsmc_lab.kernels.adaptive`) and fsmhic (:func:`~fsmc_lab.kernels.fsmhic.fsmhic_sample`) on every task (the references of t alone, and the ellipse's, whose next
 lap's contour is fitted in Python between two calls), with the force sensor's bias, noise (drawn beforehand),
 delay and filter, on the dynamics kernels. Every control sample it measures
 the force (−F_env), updates the reference, steps the law, clips the torque at the actuator limits, writes the
@@ -30,6 +30,7 @@ from fsmc_lab.kernels import adaptive as ka
 from fsmc_lab.kernels.adaptive import afcf_sample, afhc_sample
 from fsmc_lab.kernels.baselines import baseline_sample
 from fsmc_lab.kernels.dynamics import crba, frame_kinematics, jacobian_view, rnea
+from fsmc_lab.kernels.fsmhic import fsmhic_sample
 from fsmc_lab.kernels.laws import sliding_mode_sample
 from fsmc_lab.kernels.plant import DEPTH, F_N, FORCE, POSITION, QD, SCALARS, Q, rk4_advance
 from fsmc_lab.kernels.references import (
@@ -47,13 +48,13 @@ from fsmc_lab.kernels.references import SETTINGS as REF_SETTINGS
 from fsmc_lab.kernels.task_space import E
 
 #: Law kinds (the law's own packed array says which member of its family).
-SLIDING_MODE, BASELINE, AFHC, AFCF = 0, 1, 2, 3
+SLIDING_MODE, BASELINE, AFHC, AFCF, FSMHIC = 0, 1, 2, 3, 4
 #: Reference kinds: the time-only reference kernels, and the ellipse's (it reads the tool point and the measured
 #: force and records the contact points; its next lap's contour is fitted in Python between calls).
 PLANE, CIRCLE, TILTED_PLANE, ELLIPSE = 0, 1, 2, 3
 #: Entries of the settings array.
-#: The controller's signals (what the log's ``ctrl_*`` columns read) are the first SIGNAL_COUNT entries of row
-#: SIGNAL_ROW of the law's array.
+#: The controller's signals (what the log's ``ctrl_*`` columns read) are the SIGNAL_COUNT entries of the law's
+#: array from the start of its row SIGNAL_ROW on (in row order: fsmhic's span several rows).
 #: THETA_STRIDE: the adaptive laws' samples between two of their 10 ms figures (M(q), the slope bounds).
 (DT, RATIO, N_STEPS, MAX_SPEED, MAX_PENETRATION, KE_NOMINAL, HAS_LIMITS, LAW_KIND, REFERENCE_KIND, SIGNAL_ROW,
  SIGNAL_COUNT, THETA_STRIDE) = range(12)
@@ -118,12 +119,17 @@ def measure(sensor, noise, sample, f):
 
 @njit(cache=True)
 def law_sample(kind, law, ts, model, scratch, q, qd, p, rot, acc6, ref, rot_d, w_d, wd_d, force, f_d, f_d_rate,
-               ke_nominal, adaptive, stride, tau):
+               ke_nominal, adaptive, vsmrc, stride, tau):
     """One sample of the law into ``tau`` from the reference block ``ref``. ``adaptive``: the afhc/afcf arrays
-    (Θ, the tables, M(q), ĝ(q)); ``stride``: an adaptive law's 10 ms sample."""
+    (Θ, the tables, M(q), ĝ(q)); ``vsmrc``: fsmhic's (gains, matrices, fuzzy system, J̇, the nominal model
+    without gravity); ``stride``: an adaptive law's 10 ms sample."""
     frame = ref[FRAME:REF_POSITION].reshape((3, 3))
     x_d, v_d, a_d = ref[REF_POSITION:VELOCITY], ref[VELOCITY:ACCELERATION], ref[ACCELERATION:SURFACE_POINT]
-    if kind == SLIDING_MODE:
+    if kind == FSMHIC:
+        gains, matrices, fuzzy, djac, model_without_gravity = vsmrc
+        fsmhic_sample(law, ts, gains, matrices, fuzzy, model, model_without_gravity, scratch, djac, q, qd, p, rot,
+                      x_d, v_d, a_d, frame, rot_d, w_d, wd_d, force, f_d, tau)
+    elif kind == SLIDING_MODE:
         sliding_mode_sample(law, ts, model, scratch, q, qd, p, rot, acc6, x_d, v_d, a_d, frame, rot_d, w_d, wd_d,
                             force, tau)
     elif kind == BASELINE:
@@ -153,8 +159,9 @@ def law_sample(kind, law, ts, model, scratch, q, qd, p, rot, acc6, ref, rot_d, w
 
 @njit(cache=True)
 def run_zoh(k_start, k_end, settings, limits, work, scratch, model, surface, friction, law, ts, law_model,
-            law_scratch, pose, acc6, ref, ref_motion, theta, tables, mass, gravity, records, sensor, noise, tau,
-            demanded, scalars_log, vectors_log, offsets, outcome):
+            law_scratch, pose, acc6, ref, ref_motion, theta, tables, mass, gravity, vsmrc_gains, vsmrc_matrices,
+            vsmrc_fuzzy, vsmrc_djac, vsmrc_model, records, sensor, noise, tau, demanded, scalars_log, vectors_log,
+            offsets, outcome):
     """Steps ``k_start ≤ k < k_end`` of a zero-order-hold run (the loop of :func:`fsmc_lab.core.sim.simulate`).
 
     ``work``/``scratch``/``model``/``surface``/``friction``: the plant (:class:`fsmc_lab.core.plant.FastPlant`),
@@ -163,7 +170,8 @@ def run_zoh(k_start, k_end, settings, limits, work, scratch, model, surface, fri
     law's work arrays; ``ref``: the reference block
     (:class:`~fsmc_lab.core.tasks.references_compiled.PackedReference`); ``ref_motion`` (3 × 3 + 2 rows: R_d,
     ω_d, ω̇_d); ``theta``/``tables``/``mass``/``gravity``: an adaptive law's compensator and its M(q), ĝ(q)
-    (placeholders for the other laws); ``records``: the ellipse's recorded contact points (a free row for
+    (placeholders for the other laws); ``vsmrc_*``: fsmhic's gains, matrices, fuzzy system, J̇ and nominal model
+    without gravity (placeholders for the others); ``records``: the ellipse's recorded contact points (a free row for
     every sample left); ``sensor`` and ``noise`` (one row per sample, drawn beforehand from the sensor's
     generator): the force sensor (:func:`measure`); ``tau``: the held torque (kept between chunks); ``demanded``: scratch; the log's ``scalars_log``
     and ``vectors_log`` with the block starts ``offsets``; ``outcome`` (entries above) is updated."""
@@ -172,7 +180,8 @@ def run_zoh(k_start, k_end, settings, limits, work, scratch, model, surface, fri
     has_limits, law_kind, ref_kind = settings[HAS_LIMITS] != 0.0, int(settings[LAW_KIND]), int(settings[REFERENCE_KIND])
     n = work.shape[1]
     m = ts.shape[1]
-    signals = law[int(settings[SIGNAL_ROW]), :int(settings[SIGNAL_COUNT])]
+    signal_start = int(settings[SIGNAL_ROW]) * law.shape[1]
+    signals = law.reshape(-1)[signal_start:signal_start + int(settings[SIGNAL_COUNT])]
     n_signals = signals.shape[0]
     q, qd = work[Q], work[QD]
     p_nominal, rot = pose[0], pose[1:4]
@@ -181,6 +190,7 @@ def run_zoh(k_start, k_end, settings, limits, work, scratch, model, surface, fri
     row = int(outcome[ROWS])
     theta_stride = max(int(settings[THETA_STRIDE]), 1)
     adaptive = (theta, tables, mass, gravity)
+    vsmrc = (vsmrc_gains, vsmrc_matrices, vsmrc_fuzzy, vsmrc_djac, vsmrc_model)
     for k in range(k_start, k_end):
         t = k * dt
         if k % ratio == 0:
@@ -199,7 +209,7 @@ def run_zoh(k_start, k_end, settings, limits, work, scratch, model, surface, fri
                 f_d, rate, lap, phase = time_reference(ref_kind, ref, t, ke_nominal)
                 outcome[F_D], outcome[F_D_RATE], outcome[LAP], outcome[PHASE] = f_d, rate, lap, phase
             law_sample(law_kind, law, ts, law_model, law_scratch, q, qd, p_nominal, rot, acc6, ref, rot_d, w_d,
-                       wd_d, measured, f_d, rate, ke_nominal, adaptive, row % theta_stride == 0, demanded)
+                       wd_d, measured, f_d, rate, ke_nominal, adaptive, vsmrc, row % theta_stride == 0, demanded)
             beyond = False
             if has_limits:
                 for j in range(n):
@@ -253,13 +263,15 @@ def run_zoh(k_start, k_end, settings, limits, work, scratch, model, surface, fri
 
 @njit(cache=True, parallel=True)
 def run_zoh_batch(k_start, k_end, settings, limits, work, scratch, model, surface, friction, law, ts, law_model,
-                  law_scratch, pose, acc6, ref, ref_motion, theta, tables, mass, gravity, records, sensor, noise, tau,
-                  demanded, scalars_log, vectors_log, offsets, outcome):
+                  law_scratch, pose, acc6, ref, ref_motion, theta, tables, mass, gravity, vsmrc_gains, vsmrc_matrices,
+                  vsmrc_fuzzy, vsmrc_djac, vsmrc_model, records, sensor, noise, tau, demanded, scalars_log, vectors_log,
+                  offsets, outcome):
     """:func:`run_zoh` for runs stacked along the first axis of every argument but ``k_start``, ``k_end`` and
     ``offsets``, in parallel (a run that has ended is left as it is)."""
     for d in prange(work.shape[0]):
         if outcome[d, STATUS] == RUNNING:
             run_zoh(k_start, k_end, settings[d], limits[d], work[d], scratch[d], model[d], surface[d], friction[d],
                     law[d], ts[d], law_model[d], law_scratch[d], pose[d], acc6[d], ref[d], ref_motion[d], theta[d],
-                    tables[d], mass[d], gravity[d], records[d], sensor[d], noise[d], tau[d], demanded[d],
-                    scalars_log[d], vectors_log[d], offsets, outcome[d])
+                    tables[d], mass[d], gravity[d], vsmrc_gains[d], vsmrc_matrices[d], vsmrc_fuzzy[d], vsmrc_djac[d],
+                    vsmrc_model[d], records[d], sensor[d], noise[d], tau[d], demanded[d], scalars_log[d],
+                    vectors_log[d], offsets, outcome[d])

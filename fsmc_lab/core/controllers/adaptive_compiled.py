@@ -131,7 +131,7 @@ class CompiledAdaptiveLaw:
         self.stride = ctl.theta_stride
         self._loaded = False  # the controller's estimates and bounds are read at the first sample
 
-    def _load_state(self, ref) -> None:
+    def _load_state(self, ref, q=None) -> None:
         """After the controller's reset: k̂_e(0) (the task's when unset), ξ̂(0) and the slope bounds."""
         ctl = self.controller
         self._loaded = True

@@ -7,6 +7,8 @@ import numpy as np
 import pinocchio as pin
 
 from fsmc_lab.core.controllers.task_space import CompiledTaskSpace
+from fsmc_lab.kernels import dynamics as kd
+from fsmc_lab.kernels.run import FSMHIC
 from fsmc_lab.kernels.fsmhic import (
     BOUND,
     BOUNDARY_LAYER,
@@ -37,6 +39,7 @@ from fsmc_lab.kernels.fsmhic import (
     A,
     S,
     Z,
+    coriolis_delta,
     law_rows,
     vsmrc_command,
     vsmrc_torque,
@@ -98,6 +101,28 @@ class CompiledFsmhic:
         controller.task.e = self.task_space.e
         self.position, self.rotation = self.task_space.position, self.task_space.rotation
 
+    def loop_arrays(self) -> dict | None:
+        """What the run kernel (:mod:`fsmc_lab.kernels.run`) reads of this law, or None on Pinocchio's dynamics.
+        The compiled loop takes Ĉ(q, q̇)(q̇ − q̇_eq), J̇ and rnea from the dynamics kernels (:meth:`step` takes
+        them from Pinocchio: equal to rounding)."""
+        space = self.task_space
+        if space.dynamics != "compiled":
+            return None
+        without_gravity = space.packed.copy()
+        without_gravity[space.n, kd.GRAVITY:kd.GRAVITY + 3] = 0.0
+        return {"kind": FSMHIC, "law": self.law, "ts": self.ts, "model": space.packed, "scratch": space.scratch,
+                "signal_row": S, "signal_count": 3 * self.m + 1, "gains": self.gains, "matrices": self.matrices,
+                "fuzzy": self.fuzzy, "djac": np.zeros((6, space.n)), "model_without_gravity": without_gravity,
+                "before": self._before_loop, "after": self._after_loop}
+
+    def _before_loop(self, ref, q) -> None:
+        if not self.controller.started:
+            self._first_sample(q, ref)
+
+    def _after_loop(self, samples: int) -> None:
+        if samples:
+            self.controller.started = True
+
     def _first_sample(self, q, ref) -> None:
         controller = self.controller
         if controller.sliding_damping is None:
@@ -120,9 +145,10 @@ class CompiledFsmhic:
             m = self.m
             law[MASS:MASS + m] = self.nominal.mass_matrix(q)
             law[MASS + m] = self.nominal.gravity(q)
-        vsmrc_command(self.ts, law, self.gains, self.matrices, self.fuzzy, jac6, djac6, coriolis, qd,
+        vsmrc_command(self.ts, law, self.gains, self.matrices, self.fuzzy, jac6, djac6, qd,
                       self.position, self.rotation, ref.position, ref.velocity, ref.acceleration, ref.frame,
                       ref.rotation, ref.angular_velocity, ref.angular_acceleration, force, ref.force)
+        coriolis_delta(law, coriolis)
         tau = pin.rnea(model, data, q, qd, self.ts[JOINT_ACC])
         vsmrc_torque(tau, self.ts, law, force)
         controller.started = True
