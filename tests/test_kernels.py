@@ -107,6 +107,28 @@ def test_ellipse_closest_point_kernel_equals_reference_inside_and_outside():
             np.testing.assert_allclose(got, expected, rtol=0, atol=1e-15 * max(a, b))
 
 
+def test_contour_distances_on_the_kernel_equal_the_python_metric():
+    # The ellipse's metrics take every recorded contact point's distance to the contour from the kernel in a
+    # compiled loop: the same floats inside the ellipse; outside, the root's bracket (libm's hypot against
+    # Python's correctly rounded one) moves a distance by at most an ulp or so.
+    from fsmc_lab.core.tasks.references_compiled import CompiledContourDistance
+
+    rng = np.random.default_rng(5)
+    for (a, b), angle in (((0.06, 0.045), 0.0), ((0.055, 0.05), 0.3), ((0.05, 0.08), -1.0), ((0.1, 0.1), 0.2)):
+        surface = EllipticCylinder((0.5, 0.01), (a, b), (0.0, 1.0), angle_rad=angle)
+        theta, radius = rng.uniform(0.0, 2 * math.pi, 3000), 1.0 + rng.normal(0.0, 0.02, 3000)
+        rot = np.array([[math.cos(angle), -math.sin(angle)], [math.sin(angle), math.cos(angle)]])
+        local = np.c_[a * radius * np.cos(theta), b * radius * np.sin(theta)]
+        points = surface.center + local @ rot.T
+        far = surface.center + rng.uniform(-3 * a, 3 * a, (500, 2))
+        got, expected = CompiledContourDistance(surface)(points), surface.distance_to_contour(points)
+        inside = radius < 1.0
+        assert np.array_equal(got[inside], expected[inside])
+        assert np.abs(got - expected).max() <= 1e-15 * max(a, b)
+        got, expected = CompiledContourDistance(surface)(far[::2]), surface.distance_to_contour(far[::2])  # a strided view
+        assert np.abs(got - expected).max() <= 1e-15 * max(a, b) and expected.max() > a
+
+
 def test_elliptic_cylinder_contact_kernel_equals_contact_model():
     rng = np.random.default_rng(4)
     surface = EllipticCylinder((0.55, 0.1), (0.08, 0.05), (0.0, 0.3), angle_rad=0.4)

@@ -71,6 +71,7 @@ class CompiledLoop:
                 task._records = np.concatenate([task._records, np.empty((room - len(task._records), 5))])
             self.records = task._records
             self.stops = lap_starts(settings["dt"], settings["ratio"], settings["n_steps"], task.period)
+            task.compile_metrics()
         self.sensor, self.noise = pack_sensor(sensor, len(log.scalars), settings["control_period"])
         self.tau, self.demanded = np.zeros(n), np.zeros(n)
         self.log = log

@@ -156,3 +156,19 @@ def contact_force(surface, p, v, n1, force):
     else:
         depth = elliptic_cylinder_penetration(surface, p, n1)
     return penalty_force(surface, depth, n1, v, force), depth
+
+
+@njit(cache=True)
+def contour_offsets(surface, xy, out):
+    """Each horizontal point (x, y) of ``xy`` (N × 2) as its local offset (u − a cos t, v − b sin t) from its
+    closest ellipse point into ``out`` (N × 2): :meth:`fsmc_lab.core.contact.EllipticCylinder.distance_to_contour`
+    before its ``math.hypot`` (Python's is correctly rounded, libm's is not: the caller takes it, bit for bit)."""
+    g = GEOMETRY
+    cx, cy, a, b, cos, sin = surface[g], surface[g + 1], surface[g + 2], surface[g + 3], surface[g + 4], \
+        surface[g + 5]
+    for k in range(xy.shape[0]):
+        dx, dy = xy[k, 0] - cx, xy[k, 1] - cy
+        u, v = cos * dx + sin * dy, -sin * dx + cos * dy
+        px, py = ellipse_closest_point(a, b, u, v)
+        t = math.atan2(py / b, px / a)
+        out[k, 0], out[k, 1] = u - a * math.cos(t), v - b * math.sin(t)

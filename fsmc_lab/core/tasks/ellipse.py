@@ -305,6 +305,7 @@ class EllipseTask(core_fields(EllipseTaskConf, skip=CONFIG_ONLY_KEYS)):
         z_t = self.table_height
         self.surface = EllipticCylinder(self.center, self.semi_axes, (z_t, z_t + self.cylinder_height),
                                         math.radians(self.angle_deg))
+        self._distance_to_contour = self.surface.distance_to_contour  # the metrics' (compile_metrics)
         self.z0 = z_t + self.path_base
         self.omega = 2.0 * math.pi / self.period
         self.time_only = False  # the reference depends on the measured force and tool position
@@ -399,6 +400,16 @@ class EllipseTask(core_fields(EllipseTaskConf, skip=CONFIG_ONLY_KEYS)):
         self._n_records = 0
         self._phi_raw = 0.0
         self.contour_updates_skipped = 0
+        self._distance_to_contour = self.surface.distance_to_contour
+
+    def compile_metrics(self) -> None:
+        """Until the next :meth:`reset`, the metrics' distances to the contour on the kernel
+        (:class:`~fsmc_lab.core.tasks.references_compiled.CompiledContourDistance`, what the compiled loop uses:
+        the distance of every recorded contact point costs 0.3 µs instead of 15). Equal to the Python's but for
+        points outside the ellipse, where libm's hypot in the kernel's root bracket moves the distance by an ulp."""
+        from fsmc_lab.core.tasks.references_compiled import CompiledContourDistance
+
+        self._distance_to_contour = CompiledContourDistance(self.surface)
 
     @property
     def _record_t(self) -> np.ndarray:
@@ -625,7 +636,7 @@ class EllipseTask(core_fields(EllipseTaskConf, skip=CONFIG_ONLY_KEYS)):
         rms, peak, shapes = [], [], []
         for lap in range(n_laps):
             contour = self._contours[lap]
-            distance = self.surface.distance_to_contour(contour.points(theta))
+            distance = self._distance_to_contour(contour.points(theta))
             rms.append(float(np.sqrt(np.mean(distance**2))))
             peak.append(float(np.max(distance)))
             shapes.append(np.round(contour.points(plot_theta), 7).tolist())
@@ -636,7 +647,7 @@ class EllipseTask(core_fields(EllipseTaskConf, skip=CONFIG_ONLY_KEYS)):
         for lap in range(n_laps):
             mask = (times >= lap * self.period) & (times < (lap + 1) * self.period)
             if mask.any():
-                d = self.surface.distance_to_contour(points[mask, :2])
+                d = self._distance_to_contour(points[mask, :2])
                 on_surface.append(float(np.sqrt(np.mean(d**2))))
             else:
                 on_surface.append(float("nan"))

@@ -3,8 +3,11 @@ the array its kernel reads, and the Python side of a compiled reference."""
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
+from fsmc_lab.kernels.contact import GEOMETRY, SURFACE_WIDTH, contour_offsets
 from fsmc_lab.kernels.references import (
     ACCELERATION,
     CONTOUR,
@@ -114,3 +117,22 @@ def pack_contour(work: np.ndarray, contour) -> None:
     for k, s in enumerate(series):
         start = CONTOUR + k * SERIES_WIDTH
         settings[start:start + len(s.coefficients)] = s.coefficients
+
+
+class CompiledContourDistance:
+    """:meth:`fsmc_lab.core.contact.EllipticCylinder.distance_to_contour` of ``surface`` on the kernel
+    :func:`~fsmc_lab.kernels.contact.contour_offsets` (the closest points) and Python's ``math.hypot`` of the
+    offsets, some 50 times faster (the ellipse's metrics measure every recorded contact point). Equal to the
+    Python's inside the ellipse; outside, the root's bracket takes libm's hypot (the Python's is correctly
+    rounded), which moves a distance by up to an ulp."""
+
+    def __init__(self, surface) -> None:
+        self.packed = np.zeros(SURFACE_WIDTH)
+        self.packed[GEOMETRY:GEOMETRY + 6] = (surface.center[0], surface.center[1], surface.a, surface.b,
+                                              surface.cos_angle, surface.sin_angle)
+
+    def __call__(self, xy: np.ndarray) -> np.ndarray:
+        xy = np.ascontiguousarray(xy, dtype=float).reshape(-1, 2)
+        offsets = np.empty_like(xy)
+        contour_offsets(self.packed, xy, offsets)
+        return np.fromiter(map(math.hypot, offsets[:, 0].tolist(), offsets[:, 1].tolist()), float, len(xy))
