@@ -17,7 +17,7 @@ objects built directly, ``fsmc2`` on ``plane`` with ``mass30``): after each stag
 (:func:`fsmc_lab.store.recording.write_recording`) — the resident memory then and its peak within the stage
 (``VmRSS``, ``VmHWM`` of ``/proc/self/status``, the peak reset between stages through ``/proc/self/clear_refs``).
 
-Target (issue 25): a 10-minute simulated run (``sim.duration=600``, recording on) within 1 GB resident.
+Target: a 10-minute simulated run (``sim.duration=600``, recording on) within 1 GB resident.
 """
 
 from __future__ import annotations

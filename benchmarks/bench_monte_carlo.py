@@ -9,7 +9,7 @@ files), with the CPU time of the process (user + system, ``getrusage(RUSAGE_CHIL
 memory and the wall time of the draws alone (``draws_wall_time_s``); ``--threads`` sets ``NUMBA_NUM_THREADS``,
 the threads of the batch's parallel loop. The rounds interleave the thread counts, so each ratio is taken
 between runs a few seconds apart. ``--sweep`` also times the same draws as a sweep of one-draw jobs over
-``uncertainty.seed`` through the joblib launcher (two workers): what a Monte Carlo cost before ``draws``.
+``uncertainty.seed`` through the joblib launcher (two workers): the same Monte Carlo without ``draws``.
 Every figure comes with the load average before and after (2 shared cores: read them as such).
 """
 

@@ -172,38 +172,25 @@ def test_task_space_on_the_kernels_equals_it_on_pinocchio(name):
         CompiledTaskSpace(nominal, "mujoco")
 
 
-def test_jacobian_time_variation_and_coriolis_times_equal_pinocchio(chain):
-    """J̇ of the world-aligned tool Jacobian (``getFrameJacobianTimeVariation``) and C(q, q̇) y with Pinocchio's
-    Christoffel-consistent C (``computeCoriolisMatrix``): what fsmhic's compiled loop takes from the kernels."""
+def test_jacobian_time_variation_and_the_coriolis_offset_equal_pinocchio(chain):
+    """J̇ of the world-aligned tool Jacobian (``getFrameJacobianTimeVariation``), and fsmhic's
+    rnea(q, q̇, q̈) − C(q, q̇) y with Pinocchio's Christoffel-consistent C (``computeCoriolisMatrix``) as the
+    compiled loop takes it: rnea(q, q̇ − y/2, q̈) − c(y/2), c rnea's velocity product (q̈ = 0, no gravity)."""
     robot, packed, scratch = chain
     model, data, n = robot.model, robot.model.createData(), robot.n
     without_gravity = packed.copy()
     without_gravity[n, kd.GRAVITY:kd.GRAVITY + 3] = 0.0
-    position, djac, out = np.empty(3), np.empty((6, n)), np.empty(n)
-    for q, qd, y, _ in _states(n, 100, 3):
+    position, djac, tau, offset = np.empty(3), np.empty((6, n)), np.empty(n), np.empty(n)
+    for q, qd, y, qdd in _states(n, 100, 3):
         kd.kinematics(packed, scratch, q, position)
         kd.jacobian_time_variation(packed, scratch, qd, djac)
         pin.computeJointJacobiansTimeVariation(model, data, q, qd)
         pin.updateFramePlacement(model, data, robot.tool_frame)
         expected = pin.getFrameJacobianTimeVariation(model, data, robot.tool_frame, pin.LOCAL_WORLD_ALIGNED)
         assert _relative(djac, expected) <= RTOL
-        kd.coriolis_times(without_gravity, scratch, q, qd, y, out)
-        assert _relative(out, pin.computeCoriolisMatrix(model, data, q, qd) @ y) <= RTOL
-
-
-def test_coriolis_times_is_the_symmetric_form_of_the_velocity_product(chain):
-    """Independent of Pinocchio: C(q, q̇) q̇ is rnea's velocity product at q̈ = 0 without gravity, and C(q, x) y =
-    C(q, y) x (the Christoffel form is symmetric in its two velocities; other factorizations of the same
-    velocity product are not, and fsmhic's Ĉ(q̇ − q̇_eq) depends on which)."""
-    robot, packed, scratch = chain
-    n = robot.n
-    without_gravity = packed.copy()
-    without_gravity[n, kd.GRAVITY:kd.GRAVITY + 3] = 0.0
-    a, b, zeros = np.empty(n), np.empty(n), np.zeros(n)
-    for q, qd, y, _ in _states(n, 20, 4):
-        kd.coriolis_times(without_gravity, scratch, q, qd, y, a)
-        kd.coriolis_times(without_gravity, scratch, q, y, qd, b)
-        assert _relative(a, b) <= RTOL
-        kd.coriolis_times(without_gravity, scratch, q, qd, qd, a)
-        kd.rnea(without_gravity, scratch, q, qd, zeros, b)
-        assert _relative(a, b) <= RTOL
+        kd.rnea(packed, scratch, q, qd - y / 2, qdd, tau)
+        kd.rnea(without_gravity, scratch, q, y / 2, np.zeros(n), offset)
+        expected = pin.rnea(model, data, q, qd, qdd) - pin.computeCoriolisMatrix(model, data, q, qd) @ y
+        assert _relative(tau - offset, expected) <= RTOL
+        # the check tells factorizations apart: Cᵀ y (a plausible slip, Ṁ = C + Cᵀ) gives another torque
+        assert _relative(tau - offset, pin.rnea(model, data, q, qd, qdd) - pin.computeCoriolisMatrix(model, data, q, qd).T @ y) > 1e-6

@@ -618,17 +618,3 @@ def jacobian_time_variation(model, scratch, qd, djac):
         djac[2, j] = dz0 * r1 - dz1 * r0 + z0 * u1 - z1 * u0
         djac[3, j], djac[4, j], djac[5, j] = dz0, dz1, dz2
 
-
-@njit(cache=True)
-def coriolis_times(model_without_gravity, scratch, q, qd, y, out):
-    """C(q, q̇) y into ``out``, C the Christoffel-consistent Coriolis matrix (``pinocchio.computeCoriolisMatrix``):
-    with c(x) = C(q, x) x, the symmetric bilinear form C(q, x) y = (c(x + y) − c(x − y)) / 4, c from two
-    :func:`rnea` calls at q̈ = 0 on the model with its gravity set to zero."""
-    n = q.shape[0]
-    plus, minus, zeros, c_minus = np.empty(n), np.empty(n), np.zeros(n), np.empty(n)
-    for j in range(n):
-        plus[j], minus[j] = qd[j] + y[j], qd[j] - y[j]
-    rnea(model_without_gravity, scratch, q, plus, zeros, out)
-    rnea(model_without_gravity, scratch, q, minus, zeros, c_minus)
-    for j in range(n):
-        out[j] = 0.25 * (out[j] - c_minus[j])

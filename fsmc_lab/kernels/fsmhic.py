@@ -40,7 +40,6 @@ import numpy as np
 from numba import njit
 
 from fsmc_lab.kernels.dynamics import (
-    coriolis_times,
     crba,
     jacobian_time_variation,
     jacobian_view,
@@ -366,8 +365,8 @@ def fsmhic_sample(law, ts, gains, matrices, fuzzy, model, model_without_gravity,
                   x_d, v_d, a_d, frame, rot_d, w_d, wd_d, force, f_d, tau):
     """One whole sample of the law into ``tau`` on the dynamics kernels alone (the run kernel's; the
     per-sample path calls Pinocchio for the same figures): the tool pose, J and J̇, M̂(q) and ĝ(q) for the
-    robust term, :func:`vsmrc_command`, rnea(q, q̇, q̈_eq), Ĉ(q̇ − q̇_eq) (:func:`~fsmc_lab.kernels.dynamics.
-    coriolis_times`) and :func:`vsmrc_torque`."""
+    robust term, :func:`vsmrc_command`, rnea(q, q̇, q̈_eq) − Ĉ(q̇ − q̇_eq) (two rnea calls, below) and
+    :func:`vsmrc_torque`."""
     n, m = q.shape[0], law.shape[1]
     kinematics(model, scratch, q, p)
     tool_rotation_into(scratch, n, rot)
@@ -378,8 +377,15 @@ def fsmhic_sample(law, ts, gains, matrices, fuzzy, model, model_without_gravity,
         rnea(model, scratch, q, zeros, zeros, law[MASS + m])  # neither touches the placements J̇ and J read
     vsmrc_command(ts, law, gains, matrices, fuzzy, jacobian_view(scratch, n), djac, qd, p, rot, x_d, v_d, a_d,
                   frame, rot_d, w_d, wd_d, force, f_d)
-    rnea(model, scratch, q, qd, ts[JOINT_ACC], tau)
-    coriolis_times(model_without_gravity, scratch, q, qd, law[DELTA_QD], law[CORIOLIS_DELTA])
+    # rnea(q, q̇, q̈_eq) − Ĉ(q, q̇) δ with δ = q̇ − q̇_eq and Ĉ Pinocchio's (Christoffel-consistent) C, whose polar
+    # form is rnea's velocity product c(x) = C(q, x) x: c(q̇) − C(q, q̇) δ = c(q̇ − δ/2) − c(δ/2), so two rnea
+    # calls, the second without gravity, into tau and the row CORIOLIS_DELTA that vsmrc_torque subtracts.
+    half, reduced, zeros = np.empty(n), np.empty(n), np.zeros(n)
+    for j in range(n):
+        half[j] = 0.5 * law[DELTA_QD, j]
+        reduced[j] = qd[j] - half[j]
+    rnea(model, scratch, q, reduced, ts[JOINT_ACC], tau)
+    rnea(model_without_gravity, scratch, q, half, zeros, law[CORIOLIS_DELTA])
     vsmrc_torque(tau, ts, law, force)
 
 
