@@ -109,8 +109,9 @@ def test_ellipse_closest_point_kernel_equals_reference_inside_and_outside():
 
 def test_contour_distances_on_the_kernel_equal_the_python_metric():
     # The ellipse's metrics take every recorded contact point's distance to the contour from the kernel in a
-    # compiled loop: the same floats inside the ellipse; outside, the root's bracket (libm's hypot against
-    # Python's correctly rounded one) moves a distance by at most an ulp or so.
+    # compiled loop: the same floats inside the ellipse (the same operations, no contraction, one libm in the
+    # process); outside, the root's bracket takes libm's hypot (Python's is correctly rounded), and both roots
+    # stop within 2e-16 relative of the true one, so the closest points agree to ≈ 4e-16 e_0: 1e-15 max(a, b).
     from fsmc_lab.core.tasks.references_compiled import CompiledContourDistance
 
     rng = np.random.default_rng(5)

@@ -145,6 +145,18 @@ def test_a_batch_on_the_ellipse_fits_each_draws_contours_as_alone():
         _assert_same_run(result, simulate(*_make("fsmc2", "ellipse", seed=seed, **params), SimConfig()))
 
 
+def _assert_same_to_rounding(whole, python):
+    """A compiled run against the loop in Python where the two take some figures from other code (the dynamics
+    kernels, Pinocchio; equal to ~1e-14): both ran to the end, and every series agrees within 1e-9 of its
+    largest value, five decades above where they start apart and below any modelling difference."""
+    assert whole.info["loop_backend"] == "compiled" and python.info["loop_backend"] == "python"
+    assert whole.status == python.status == "ok"
+    for name, values in whole.timeseries_columns.items():
+        other = python.timeseries_columns[name]
+        scale = max(float(np.abs(other).max()), 1e-300)
+        assert np.abs(values - other).max() <= 1e-9 * scale, name
+
+
 @pytest.mark.parametrize("sensor", [
     {"uncertainty": "sensor"},                                                      # the preset
     {"sensor_noise": 0.3, "sensor_bias": [0.5, -0.2, 0.1], "sensor_delay": 3, "sensor_filter": 0.002},
@@ -175,12 +187,7 @@ def test_adaptive_whole_run_equals_the_per_sample_loop_to_rounding(controller, s
     whole_parts, python_parts = parts(), parts()
     whole = simulate(*whole_parts, SimConfig())
     python = simulate(*python_parts, SimConfig(loop="python"))
-    assert whole.info["loop_backend"] == "compiled" and python.info["loop_backend"] == "python"
-    assert whole.status == python.status == "ok"
-    for name, values in whole.timeseries_columns.items():
-        other = python.timeseries_columns[name]
-        scale = max(float(np.abs(other).max()), 1e-300)
-        assert np.abs(values - other).max() <= 1e-9 * scale, name
+    _assert_same_to_rounding(whole, python)
     assert np.array_equal(whole.timeseries_columns["f_n"] != 0, python.timeseries_columns["f_n"] != 0)
     # what the Python loop leaves on the controller, the compiled one leaves too
     a, b = whole_parts[2], python_parts[2]
@@ -211,12 +218,7 @@ def test_fsmhic_whole_run_equals_the_per_sample_loop_to_rounding(task_name, para
         return robot, task, make_controller("fsmhic", robot, unc, task=task, **params), unc
 
     whole, python = simulate(*parts(), SimConfig()), simulate(*parts(), SimConfig(loop="python"))
-    assert whole.info["loop_backend"] == "compiled" and python.info["loop_backend"] == "python"
-    assert whole.status == python.status == "ok"
-    for name, values in whole.timeseries_columns.items():
-        other = python.timeseries_columns[name]
-        scale = max(float(np.abs(other).max()), 1e-300)
-        assert np.abs(values - other).max() <= 1e-9 * scale, name
+    _assert_same_to_rounding(whole, python)
     assert whole.metrics["force_sse"] == pytest.approx(python.metrics["force_sse"], rel=1e-9)
     assert np.abs(whole.timeseries_columns["ctrl_s_0"]).max() > 0  # the signals are logged from the kernel
 

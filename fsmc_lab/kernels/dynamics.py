@@ -551,8 +551,7 @@ def _tool_pose_into(scratch, n, position, rotation):
     tail = n * _PER_JOINT
     for r in range(3):
         position[r] = scratch[tail + _TOOL_P + r]
-        for c in range(3):
-            rotation[r, c] = scratch[tail + _TOOL_R + 3 * r + c]
+    tool_rotation_into(scratch, n, rotation)
 
 
 @njit(cache=True)

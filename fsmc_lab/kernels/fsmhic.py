@@ -368,11 +368,11 @@ def fsmhic_sample(law, ts, gains, matrices, fuzzy, model, model_without_gravity,
     robust term, :func:`vsmrc_command`, rnea(q, q̇, q̈_eq) − Ĉ(q̇ − q̇_eq) (two rnea calls, below) and
     :func:`vsmrc_torque`."""
     n, m = q.shape[0], law.shape[1]
+    zeros = np.zeros(n)
     kinematics(model, scratch, q, p)
     tool_rotation_into(scratch, n, rot)
     jacobian_time_variation(model, scratch, qd, djac)
     if gains[ROBUST, 0] > 0.0:
-        zeros = np.zeros(n)
         crba(model, scratch, q, law[MASS:MASS + m])
         rnea(model, scratch, q, zeros, zeros, law[MASS + m])  # neither touches the placements J̇ and J read
     vsmrc_command(ts, law, gains, matrices, fuzzy, jacobian_view(scratch, n), djac, qd, p, rot, x_d, v_d, a_d,
@@ -380,7 +380,7 @@ def fsmhic_sample(law, ts, gains, matrices, fuzzy, model, model_without_gravity,
     # rnea(q, q̇, q̈_eq) − Ĉ(q, q̇) δ with δ = q̇ − q̇_eq and Ĉ Pinocchio's (Christoffel-consistent) C, whose polar
     # form is rnea's velocity product c(x) = C(q, x) x: c(q̇) − C(q, q̇) δ = c(q̇ − δ/2) − c(δ/2), so two rnea
     # calls, the second without gravity, into tau and the row CORIOLIS_DELTA that vsmrc_torque subtracts.
-    half, reduced, zeros = np.empty(n), np.empty(n), np.zeros(n)
+    half, reduced = np.empty(n), np.empty(n)
     for j in range(n):
         half[j] = 0.5 * law[DELTA_QD, j]
         reduced[j] = qd[j] - half[j]

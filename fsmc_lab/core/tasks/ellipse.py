@@ -305,7 +305,6 @@ class EllipseTask(core_fields(EllipseTaskConf, skip=CONFIG_ONLY_KEYS)):
         z_t = self.table_height
         self.surface = EllipticCylinder(self.center, self.semi_axes, (z_t, z_t + self.cylinder_height),
                                         math.radians(self.angle_deg))
-        self._distance_to_contour = self.surface.distance_to_contour  # the metrics' (compile_metrics)
         self.z0 = z_t + self.path_base
         self.omega = 2.0 * math.pi / self.period
         self.time_only = False  # the reference depends on the measured force and tool position
