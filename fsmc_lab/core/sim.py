@@ -70,8 +70,8 @@ class SimConfig:
         The fast backend's loop: ``compiled`` (:mod:`fsmc_lab.kernels.run`, the whole run in compiled calls when
         every part of it has a kernel, else the Python loop) or ``python`` (the loop in Python over the
         per-sample kernels, as every fast run did before this option existed: ``reproduce`` reruns those with
-        it). The two are bit for bit the same but for the adaptive laws, whose compiled loop takes M(q) and
-        g(q) from the dynamics kernels instead of Pinocchio (equal to rounding).
+        it). The two are bit for bit the same but for afhc, afcf and fsmhic, whose compiled loop takes M(q),
+        g(q), J̇ and the Coriolis term from the dynamics kernels instead of Pinocchio (equal to rounding).
     """
 
     dt: float | None = None
@@ -450,8 +450,7 @@ def simulate(robot, task, controller, uncertainty, sim: SimConfig | None = None,
         from fsmc_lab.core.sim_compiled import run_chunks
 
         run_chunks(prepared.loop, prepared.n_steps, progress, prepared.progress_stride, prepared.duration)
-        ended = prepared.loop.finish(prepared.ref, prepared.dt, prepared.sim.max_joint_speed,
-                                     prepared.sim.max_penetration)
+        ended = prepared.finish_loop()
     else:
         ended = prepared.python_loop()
     return prepared.result(*ended, time.perf_counter() - wall_start)
@@ -498,8 +497,7 @@ def simulate_batch(runs, sim: SimConfig | None = None, batch_size: int = 64, kee
             wall = (time.perf_counter() - start) / len(group)
             for i in group:
                 run = prepared[i]
-                done[i] = run.result(*run.loop.finish(run.ref, run.dt, run.sim.max_joint_speed,
-                                                      run.sim.max_penetration), wall)
+                done[i] = run.result(*run.finish_loop(), wall)
         for i, result in enumerate(done):
             if keep_timeseries is not None and not keep_timeseries(len(results)):
                 result.timeseries_columns, result._table = {}, None
@@ -526,7 +524,8 @@ class _Prepared:
 
 def _prepare(robot, task, controller, uncertainty, sim: SimConfig | None, progress) -> _Prepared:
     """Everything of :func:`simulate` before its loop: the plant, the law, the reference and the log, the loop in
-    Python (``python_loop``) and, when every part has a kernel, on the run kernels (``loop``), and ``result``."""
+    Python (``python_loop``) and, when every part has a kernel, on the run kernels (``loop``, then
+    ``finish_loop``), and ``result``."""
     sim = sim or SimConfig()
     dt, control_period, duration, ratio = _timing(task, sim)
     per_stage = sim.control_mode == "per_stage"
@@ -641,12 +640,16 @@ def _prepare(robot, task, controller, uncertainty, sim: SimConfig | None, progre
                 return k, "diverged", f"joint speed {speed:.3g} rad/s > {sim.max_joint_speed}", t + dt
         return n_steps, "ok", None, None  # pragma: no cover (the last step returns)
 
+    def finish_loop():
+        """After the compiled loop's last call: (k, status, reason, diverged_at), as :func:`python_loop` returns."""
+        return loop.finish(ref, dt, sim.max_joint_speed, sim.max_penetration)
+
     def result(k, status, reason, diverged_at, wall) -> Result:
         return _result(k, status, reason, diverged_at, wall, log, task, controller, sim, info, warnings, limits, dt,
                        duration)
 
-    return _Prepared(loop=loop, python_loop=python_loop, result=result, n_steps=n_steps, dt=dt, duration=duration,
-                     progress_stride=progress_stride, ref=ref, sim=sim)
+    return _Prepared(loop=loop, python_loop=python_loop, finish_loop=finish_loop, result=result, n_steps=n_steps,
+                     duration=duration, progress_stride=progress_stride)
 
 
 def _result(k, status, reason, diverged_at, wall, log, task, controller, sim, info, warnings, limits, dt,
