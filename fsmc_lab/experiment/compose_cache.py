@@ -12,12 +12,17 @@ does. :func:`install` replaces the method with :func:`load_configuration_impl`, 
 (``tests/test_compose_cache.py`` compares the two on group, value, list, dict, addition, deletion, hydra and
 sweep overrides, and on refusals). hydra-core is pinned below 1.4 for this internal.
 
-The key holds the config sources (so the validation's Hydra instance and the launch's share it) and the run
-mode; a RUN-mode structure also serves MULTIRUN, whose only difference is to skip a ``???`` group default,
-which a RUN composition cannot have had. :func:`install` empties the cache: at the start of each ``fsmc-lab
-run -m`` and, in a launcher's worker, of each launch (the shared arguments are unpickled once per launch,
-:func:`fsmc_lab.experiment.sweeps.share_job_arguments`). Within one, the config files are read once per structure, as the
-code the workers imported is not read again either.
+The key holds the config sources (so the validation's Hydra instance and the launch's share it), the run
+mode and the group choices as Hydra reads them (in any order: :func:`structure_key`); a RUN-mode structure also
+serves MULTIRUN, whose only difference is to skip a ``???`` group default, which a RUN composition cannot have
+had. :func:`install` empties the cache: at the start of each ``fsmc-lab run -m`` and, in a launcher's worker, of
+each launch, where the main process's structures arrive with the launch's shared arguments
+(:func:`fsmc_lab.experiment.sweeps.share_job_arguments`, :func:`snapshot`, :func:`seed`): the validation composed
+every structure of the sweep, so no worker composes one again.
+
+Below the structures, every config file a composition loads is kept for the process while it does not change
+on disk (:func:`load_config_result`; Hydra reads each again for every composition), and Hydra's repository is
+not deep-copied for a composition that keeps its search path (:func:`_repository_class`).
 """
 
 from __future__ import annotations
@@ -46,10 +51,110 @@ def structure_key(config_name, run_mode, parsed_overrides, repo) -> tuple:
     """What the defaults tree and the merged files depend on: the config name, the run mode, the group choices
     and sweeps (``Overrides`` skips sweeps; kept in the key all the same) and ``hydra.searchpath`` (the one value
     that moves where the files are found). Other values, ``hydra.*`` included (``hydra.mode``, the sweep
-    directory), are applied after the merge."""
-    lines = tuple(o.input_line for o in parsed_overrides
-                  if not _is_config_override(o, repo) or o.key_or_group.lstrip("+~").startswith("hydra.searchpath"))
-    return _sources(repo), config_name, run_mode, lines
+    directory), are applied after the merge.
+
+    The group choices are keyed as Hydra reads them (``defaults_list.Overrides``): a choice of a group in the
+    defaults (``controller=fsmc2``) by its group, the last one winning, in any order — so the validation's
+    ``controller=smc +experiment=X hydra/launcher=joblib`` and the launch's ``hydra/launcher=joblib controller=smc
+    +experiment=X`` are one structure; additions (``+group=x``, appended in their order), deletions, sweeps and
+    the search path in their order."""
+    choices: dict[str, str] = {}
+    ordered = []
+    for o in parsed_overrides:
+        searchpath = o.key_or_group.lstrip("+~").startswith("hydra.searchpath")
+        if _is_config_override(o, repo) and not searchpath:
+            continue
+        if searchpath or o.is_sweep_override() or o.is_add() or o.is_delete():
+            ordered.append(o.input_line)
+        else:
+            choices[o.get_key_element()] = o.input_line
+    return _sources(repo), config_name, run_mode, tuple(ordered), tuple(sorted(choices.values()))
+
+
+#: Every config file loaded in this process: (source, config path) → (stamp, Hydra's ConfigResult); see
+#: :func:`load_config_result`.
+_LOADED: dict = {}
+
+
+def _stamp(source, config_path: str):
+    """What tells a loaded config from a changed one: a file's (mtime, size, inode); a stored structured
+    config's ConfigNode (``ConfigStore.store`` replaces it); None for anything else (loaded afresh)."""
+    scheme = source.scheme()
+    if scheme == "file":
+        try:
+            stat = os.stat(os.path.join(source.path, source._normalize_file_name(config_path)))  # noqa: SLF001
+        except OSError:
+            return None
+        return "file", stat.st_mtime_ns, stat.st_size, stat.st_ino
+    if scheme == "pkg":  # an installed package's configs (Hydra's own, hydra/output/default, ...)
+        return ("pkg",)
+    if scheme == "structured":
+        node = source.store._load(source._normalize_file_name(config_path))  # noqa: SLF001
+        return "structured", id(node), node  # the node itself is held so that its id cannot be reused
+    return None
+
+
+def load_config_result(delegate, config_path: str):
+    """``ConfigRepository.load_config`` through a process-wide table: a config file is read and parsed once
+    per process while it does not change (≈ 8 ms each; a composition loads 25–30). Hydra's own caching
+    repository keeps them for one composition only. Each caller gets its own copy of the config: Hydra merges
+    a loaded config's nodes into the composition without copying them (``no_deepcopy_set_nodes``), so the
+    later merges edit them in place."""
+    from hydra.core.object_type import ObjectType
+
+    source = delegate._find_object_source(config_path=config_path, object_type=ObjectType.CONFIG)  # noqa: SLF001
+    stamp = _stamp(source, config_path) if source is not None else None
+    if stamp is None:
+        return delegate.load_config(config_path=config_path)
+    key = (source.provider, source.scheme(), source.path, config_path)
+    known = _LOADED.get(key)
+    if known is None or known[0] != stamp:
+        known = _LOADED[key] = (stamp, delegate.load_config(config_path=config_path))
+    result = copy.copy(known[1])
+    result.config = copy.deepcopy(result.config)
+    return result
+
+
+_REPOSITORY_CLASS: list = []
+
+
+def _repository_class():
+    """Hydra's ``CachingConfigRepository`` reading through :func:`load_config_result`, and copying the
+    repository it wraps only when the composition changes its search path (``hydra.searchpath``): Hydra copies
+    it for every composition (≈ 20 ms)."""
+    if not _REPOSITORY_CLASS:
+        from fsmc_lab.experiment.hydra_private import CachingConfigRepository
+
+        class SharedLoadsRepository(CachingConfigRepository):
+            def __init__(self, delegate) -> None:  # noqa: D107 — no deep copy of the delegate until needed
+                self.delegate = delegate
+                self.cache = {}
+                self.copied = False
+
+            def initialize_sources(self, config_search_path) -> None:
+                if not self.copied:
+                    self.delegate = copy.deepcopy(self.delegate)
+                    self.copied = True
+                self.delegate.initialize_sources(config_search_path)
+
+            def load_config(self, config_path: str):
+                key = f"config_path={config_path}"
+                if key not in self.cache:
+                    self.cache[key] = load_config_result(self.delegate, config_path)
+                return self.cache[key]
+
+        _REPOSITORY_CLASS.append(SharedLoadsRepository)
+    return _REPOSITORY_CLASS[0]
+
+
+def parse_overrides_and_create_repository(loader, config_name, overrides):
+    """``ConfigLoaderImpl._parse_overrides_and_create_caching_repo`` with :func:`_repository_class`'s repository."""
+    from hydra.core.override_parser.overrides_parser import OverridesParser
+
+    parsed_overrides = OverridesParser.create().parse_overrides(overrides=overrides)
+    caching_repo = _repository_class()(loader.repository)
+    loader._process_config_searchpath(config_name, parsed_overrides, caching_repo)  # noqa: SLF001
+    return parsed_overrides, caching_repo
 
 
 def load_configuration_impl(self, config_name, overrides, run_mode, from_shell=True,
@@ -65,7 +170,7 @@ def load_configuration_impl(self, config_name, overrides, run_mode, from_shell=T
     from fsmc_lab.experiment.hydra_private import create_defaults_list, get_overrides_dirname
 
     self.ensure_main_config_source_available()
-    parsed_overrides, caching_repo = self._parse_overrides_and_create_caching_repo(config_name, overrides)
+    parsed_overrides, caching_repo = parse_overrides_and_create_repository(self, config_name, overrides)
     if validate_sweep_overrides:
         self.validate_sweep_overrides_legal(overrides=parsed_overrides, run_mode=run_mode, from_shell=from_shell)
 
@@ -85,7 +190,7 @@ def load_configuration_impl(self, config_name, overrides, run_mode, from_shell=T
         known_choices = dict(defaults_list.overrides.known_choices)
         cache[key] = (known_choices, merged)
         if run_mode == RunMode.RUN:  # no '???' group default was met: the MULTIRUN tree is the same
-            cache[(*key[:2], RunMode.MULTIRUN, key[3])] = cache[key]
+            cache[(*key[:2], RunMode.MULTIRUN, *key[3:])] = cache[key]
         while len(cache) > MAX_STRUCTURES:
             cache.popitem(last=False)
     cfg = copy.deepcopy(merged)
@@ -120,6 +225,19 @@ def load_configuration_impl(self, config_name, overrides, run_mode, from_shell=T
         exclude_keys=cfg.hydra.job.config.override_dirname.exclude_keys)
     cfg.hydra.job.config_name = config_name
     return cfg
+
+
+def snapshot() -> list:
+    """The structures composed in this process, for a launcher's workers (:func:`seed`)."""
+    return list(_CACHE.items())
+
+
+def seed(entries: list) -> None:
+    """Take the structures another process composed (its :func:`snapshot`) as composed here."""
+    for key, value in entries:
+        _CACHE[key] = value
+    while len(_CACHE) > MAX_STRUCTURES:
+        _CACHE.popitem(last=False)
 
 
 def install() -> None:

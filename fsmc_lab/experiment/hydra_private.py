@@ -5,8 +5,8 @@ Hydra's public API (``hydra.main``, ``compose``, callbacks, plugins) cannot
 - compose a run's config once and launch that same config (``Hydra.run`` composes it twice more): the single
   run (:class:`fsmc_lab.experiment.launch.SingleRun`) uses ``Hydra``, the search path helpers, ``Callbacks`` and
   ``run_and_report``, as ``hydra._internal.utils._run_hydra`` does;
-- keep a composition per structure (:mod:`fsmc_lab.experiment.compose_cache`): ``ConfigLoaderImpl``,
-  ``create_defaults_list``, ``get_overrides_dirname``;
+- keep a composition per structure and each config file loaded once (:mod:`fsmc_lab.experiment.compose_cache`):
+  ``ConfigLoaderImpl``, ``CachingConfigRepository``, ``create_defaults_list``, ``get_overrides_dirname``;
 - sweep without composing each job once more (the validated sweeper): ``BasicSweeper`` is not public;
 - send a launch's shared job arguments once, or run its jobs on forked workers (:mod:`~fsmc_lab.experiment.sweeps`,
   :mod:`~fsmc_lab.experiment.workers`): the joblib launcher's ``_core`` module.
@@ -34,6 +34,7 @@ _PRIVATE = {
     "run_and_report": ("hydra._internal.utils", "run_and_report"),
     "Callbacks": ("hydra._internal.callbacks", "Callbacks"),
     "ConfigLoaderImpl": ("hydra._internal.config_loader_impl", "ConfigLoaderImpl"),
+    "CachingConfigRepository": ("hydra._internal.config_repository", "CachingConfigRepository"),
     "get_overrides_dirname": ("hydra._internal.config_loader_impl", "get_overrides_dirname"),
     "create_defaults_list": ("hydra._internal.defaults_list", "create_defaults_list"),
     "BasicSweeper": ("hydra._internal.core_plugins.basic_sweeper", "BasicSweeper"),

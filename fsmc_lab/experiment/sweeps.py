@@ -258,8 +258,9 @@ class SharedArguments:
     job (≈ 10 ms of the main process's CPU, which competes with the two workers) and each worker unpickles
     again (≈ 6 ms). Here they are pickled once per launch; a worker unpickles them once (:func:`_received`)
     and runs its later jobs of the launch on the same objects, as a sweep run in the main process (basic
-    launcher, one joblib worker) runs all its jobs on the main process's objects. The worker's config loader
-    then keeps its compositions (:mod:`fsmc_lab.experiment.compose_cache`) from job to job.
+    launcher, one joblib worker) runs all its jobs on the main process's objects. With them go the main
+    process's compositions (:mod:`fsmc_lab.experiment.compose_cache`: the validation composed every structure of
+    the sweep), so that a worker composes none again (≈ 0.1 s each, for each worker, in each launch).
     """
 
     def __init__(self, values: tuple) -> None:
@@ -273,7 +274,9 @@ class SharedArguments:
         if self._payload is None:
             import cloudpickle  # loky's pickler: OmegaConf's resolvers in the singletons' state are closures
 
-            self._payload = cloudpickle.dumps(self.values)
+            from fsmc_lab.experiment import compose_cache
+
+            self._payload = cloudpickle.dumps((self.values, compose_cache.snapshot()))
         return _received, (self.token, self._payload)
 
 
@@ -281,12 +284,18 @@ _RECEIVED: dict[str, tuple] = {}
 
 
 def _received(token: str, payload: bytes) -> tuple:
-    """In a worker: the shared arguments of launch ``token``, unpickled at its first job (one launch kept)."""
+    """In a worker: the shared arguments of launch ``token``, unpickled at its first job (one launch kept), and
+    the main process's compositions put in this process's cache (unpickling the arguments emptied it:
+    :meth:`SweepOutcome.__setstate__`)."""
     if token not in _RECEIVED:
         import pickle
 
+        from fsmc_lab.experiment import compose_cache
+
         _RECEIVED.clear()
-        _RECEIVED[token] = pickle.loads(payload)  # noqa: S301 — our own main process's bytes
+        values, compositions = pickle.loads(payload)  # noqa: S301 — our own main process's bytes
+        compose_cache.seed(compositions)
+        _RECEIVED[token] = values
     return _RECEIVED[token]
 
 
