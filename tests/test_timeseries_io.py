@@ -81,7 +81,12 @@ def test_a_result_made_from_a_dataframe_keeps_it_and_is_written_by_pandas(smc_pl
 def test_a_run_written_by_pyarrow_reads_back_as_the_file_pandas_wrote(smc_plane, tmp_path):
     old, new = old_and_new(tmp_path, smc_plane.timeseries_columns)
     assert_same_file_contents(old, new)
-    assert new.read_bytes() == old.read_bytes()  # same pyarrow, same options: the very same file
+    # The one option that differs: plain pages, no dictionary (pandas' file has one per column).
+    encodings = {e for group in range(pq.ParquetFile(new).metadata.num_row_groups)
+                 for c in range(pq.ParquetFile(new).metadata.num_columns)
+                 for e in pq.ParquetFile(new).metadata.row_group(group).column(c).encodings}
+    assert not any("DICTIONARY" in e for e in encodings), encodings
+    assert any("DICTIONARY" in e for e in pq.ParquetFile(old).metadata.row_group(0).column(1).encodings)
 
 
 def test_nan_infinities_signed_zeros_integers_and_strided_columns_round_trip(tmp_path):
@@ -179,7 +184,7 @@ def test_reproduce_of_a_new_run_is_bit_for_bit(new_run):
     assert proc.returncode == 0 and "identical" in proc.stdout, proc.stdout + proc.stderr
 
 
-def test_a_run_directory_written_by_pandas_still_reproduces_and_holds_the_same_file(new_run, tmp_path):
+def test_a_run_directory_written_by_pandas_still_reproduces_and_holds_the_same_table(new_run, tmp_path):
     run_dir, _ = new_run
     old_dir = tmp_path / "old"
     subprocess.run(["cp", "-r", str(run_dir), str(old_dir)], check=True)
@@ -193,7 +198,7 @@ def test_a_run_directory_written_by_pandas_still_reproduces_and_holds_the_same_f
     result = simulate(experiment.robot, experiment.task, experiment.controller, experiment.uncertainty,
                       experiment.sim)
     result.timeseries.to_parquet(old_dir / runs.TIMESERIES_FILE, index=False)
-    assert (old_dir / runs.TIMESERIES_FILE).read_bytes() == (run_dir / runs.TIMESERIES_FILE).read_bytes()
+    assert_same_file_contents(old_dir / runs.TIMESERIES_FILE, run_dir / runs.TIMESERIES_FILE)
     outcome = runs.reproduce_run(old_dir)
     assert outcome["identical"] and outcome["timeseries_diff"] is None, outcome
 

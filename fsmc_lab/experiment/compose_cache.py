@@ -97,9 +97,10 @@ def _stamp(source, config_path: str):
 def load_config_result(delegate, config_path: str):
     """``ConfigRepository.load_config`` through a process-wide table: a config file is read and parsed once
     per process while it does not change (≈ 8 ms each; a composition loads 25–30). Hydra's own caching
-    repository keeps them for one composition only. Each caller gets its own copy of the config: Hydra merges
-    a loaded config's nodes into the composition without copying them (``no_deepcopy_set_nodes``), so the
-    later merges edit them in place."""
+    repository keeps them for one composition only. Each caller gets its own copy of the config, made when it
+    first reads it (the defaults tree reads only the header and the defaults list): Hydra merges a loaded
+    config's nodes into the composition without copying them (``no_deepcopy_set_nodes``), so the later merges
+    edit them in place."""
     from hydra.core.object_type import ObjectType
 
     source = delegate._find_object_source(config_path=config_path, object_type=ObjectType.CONFIG)  # noqa: SLF001
@@ -110,19 +111,42 @@ def load_config_result(delegate, config_path: str):
     known = _LOADED.get(key)
     if known is None or known[0] != stamp:
         known = _LOADED[key] = (stamp, delegate.load_config(config_path=config_path))
-    result = copy.copy(known[1])
-    result.config = copy.deepcopy(result.config)
-    return result
+    return _config_result_class()(known[1])
 
 
-_REPOSITORY_CLASS: list = []
+_CLASSES: dict = {}
+
+
+def _config_result_class():
+    """Hydra's ``ConfigResult`` of a loaded config file whose ``config`` is a deep copy of the one loaded,
+    made on first read."""
+    if "result" not in _CLASSES:
+        from hydra.plugins.config_source import ConfigResult
+
+        class CopiedOnRead(ConfigResult):
+            def __init__(self, loaded) -> None:  # noqa: D107 — the loaded result's fields, its config kept aside
+                fields = dict(vars(loaded))
+                self.__dict__.update(fields, _loaded_config=fields.pop("config"), _config=None)
+
+            @property
+            def config(self):
+                if self._config is None:
+                    self._config = copy.deepcopy(self._loaded_config)
+                return self._config
+
+            @config.setter
+            def config(self, value) -> None:
+                self._config = value
+
+        _CLASSES["result"] = CopiedOnRead
+    return _CLASSES["result"]
 
 
 def _repository_class():
     """Hydra's ``CachingConfigRepository`` reading through :func:`load_config_result`, and copying the
     repository it wraps only when the composition changes its search path (``hydra.searchpath``): Hydra copies
     it for every composition (≈ 20 ms)."""
-    if not _REPOSITORY_CLASS:
+    if "repository" not in _CLASSES:
         from fsmc_lab.experiment.hydra_private import CachingConfigRepository
 
         class SharedLoadsRepository(CachingConfigRepository):
@@ -143,8 +167,8 @@ def _repository_class():
                     self.cache[key] = load_config_result(self.delegate, config_path)
                 return self.cache[key]
 
-        _REPOSITORY_CLASS.append(SharedLoadsRepository)
-    return _REPOSITORY_CLASS[0]
+        _CLASSES["repository"] = SharedLoadsRepository
+    return _CLASSES["repository"]
 
 
 def parse_overrides_and_create_repository(loader, config_name, overrides):

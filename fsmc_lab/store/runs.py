@@ -357,11 +357,11 @@ def write_timeseries(path: Path, columns: Mapping[str, np.ndarray], *, row_group
     row_group_rows : int
         Rows per Parquet row group, and so per copy.
 
-    Writes what ``pandas.DataFrame(columns).to_parquet(path, index=False)`` writes: the same Arrow schema and
-    ``pandas`` schema metadata (no index column, so :func:`pandas.read_parquet` gives back that DataFrame with
-    a RangeIndex), NaN stored as null as pandas' conversion stores it, Parquet's default options; the very same
-    bytes for a table of at most ``row_group_rows`` rows (``tests/test_timeseries_io.py`` compares the two
-    files), the same table in more row groups for a longer one (pandas' row groups hold 1 Mi rows).
+    Writes the table ``pandas.DataFrame(columns).to_parquet(path, index=False)`` writes: the same Arrow schema
+    and ``pandas`` schema metadata (no index column, so :func:`pandas.read_parquet` gives back that DataFrame
+    with a RangeIndex), NaN stored as null as pandas' conversion stores it, in row groups of ``row_group_rows``
+    rows (pandas' hold 1 Mi rows); ``tests/test_timeseries_io.py`` compares the two tables. Parquet's default
+    options but one: no dictionary encoding (:func:`_write_parquet`).
     """
     import pyarrow as pa
 
@@ -419,13 +419,15 @@ def _arrow_column(values: np.ndarray):
 
 
 def _write_parquet(schema, tables, path: Path) -> None:
-    """``pyarrow.parquet.ParquetWriter(path, schema)`` on its defaults, one row group per table of ``tables``,
-    without importing ``pyarrow.parquet``.
+    """``pyarrow.parquet.ParquetWriter(path, schema, use_dictionary=False)``, one row group per table of
+    ``tables``, without importing ``pyarrow.parquet``.
 
     That module imports ``pyarrow.fs``, which imports ``ssl``: ≈ 0.1 s of a run's start, spent linking OpenSSL
     into a process that already holds numba's LLVM. The writer underneath, given a local file, writes the same
     bytes (``tests/test_timeseries_io.py``); if this pyarrow's private writer takes other arguments, the public
-    one is used.
+    one is used. No dictionary encoding: a simulated signal seldom repeats a value, and Parquet's default tries
+    a dictionary on every column before it falls back to plain pages, two thirds of the write (66 → 24 ms for a
+    run of 20 000 rows and 63 columns; the file 8 % smaller).
     """
     import pyarrow as pa
 
@@ -435,13 +437,13 @@ def _write_parquet(schema, tables, path: Path) -> None:
                 from pyarrow import _parquet
 
                 writer = _parquet.ParquetWriter(
-                    sink, schema, version="2.6", use_dictionary=True, compression="snappy",
+                    sink, schema, version="2.6", use_dictionary=False, compression="snappy",
                     write_statistics=True, use_deprecated_int96_timestamps=False, writer_engine_version="V2",
                     data_page_version="1.0", use_compliant_nested_type=True, store_schema=True)
             except TypeError:  # pragma: no cover - another pyarrow's private signature
                 import pyarrow.parquet as pq
 
-                writer = pq.ParquetWriter(sink, schema)
+                writer = pq.ParquetWriter(sink, schema, use_dictionary=False)
             for table in tables:
                 writer.write_table(table, row_group_size=None)
             writer.close()
