@@ -132,6 +132,80 @@ def test_only_rewrites_the_selected_paper_and_keeps_every_other_section_as_commi
             assert glance and "\n".join(glance).rstrip() in text
 
 
+# ------------------------------------------------------------------------------- sweeps and reports at a time
+def _timed_sweep(arguments: list[str]) -> int:
+    """An `invoke` (module-level: the suite's processes get it by name) that makes a sweep of two job
+    directories, noting when and in which process; ``+experiment=bad`` fails."""
+    import time
+
+    experiment = arguments[3].removeprefix("+experiment=")
+    sweep_dir = Path(arguments[-1].split("=", 1)[1].strip("'"))
+    started = time.time()
+    time.sleep(0.05 if experiment == "bad" else 0.3)
+    for job in ("0", "1"):
+        (sweep_dir / job).mkdir(parents=True, exist_ok=True)
+    (sweep_dir / "multirun.yaml").write_text("{}\n")
+    (sweep_dir / "swept.json").write_text(json.dumps({"pid": os.getpid(), "start": started, "end": time.time(),
+                                                      "argv": sys.argv}))
+    return 1 if experiment == "bad" else 0
+
+
+def _report_stub(entry, sweeps_root, reports_dir, out_dir):
+    """write_paper_report's stand-in: when it started, and what it found swept."""
+    import time
+
+    started = time.time()
+    found = {e: json.loads((sweeps_root / e / "swept.json").read_text()) for e in entry["experiments"]}
+    (out_dir / entry["report"]).write_text(json.dumps({"start": started, "pid": os.getpid(), "found": found}))
+    return [f"glance {entry['report']}"], [f"section {entry['report']}"]
+
+
+def _papers(*experiment_lists):
+    return [(f"p{i}", {"experiments": list(experiments), "report": f"p{i}.md"})
+            for i, experiments in enumerate(experiment_lists)]
+
+
+def test_each_report_starts_once_its_experiments_are_swept_two_tasks_at_a_time(tmp_path, monkeypatch):
+    monkeypatch.setattr(papers, "write_paper_report", _report_stub)  # the forked processes see it too
+    monkeypatch.setattr(papers, "sweep_size", {"a": 4, "b": 1, "c": 3, "d": 2}.get)
+    monkeypatch.setattr(sys, "argv", ["fsmc-lab", "reproduce-papers", "--jobs", "2"])
+    selected = _papers(["a", "b"], ["b", "c"], ["d"])
+    lines: list[str] = []
+    rows, written = papers.sweep_and_report(selected, tmp_path / "sweeps", tmp_path, tmp_path, _timed_sweep,
+                                            echo=lines.append, at_once=2)
+    assert [row["experiment"] for row in rows] == ["a", "b", "c", "d"]  # the papers' order, each once
+    assert all(row["jobs"] == 2 and row["code"] == 0 for row in rows)
+    swept = {e: json.loads((tmp_path / "sweeps" / e / "swept.json").read_text()) for e in "abcd"}
+    assert len({s["pid"] for s in swept.values()}) == 2 and os.getpid() not in {s["pid"] for s in swept.values()}
+    assert all(s["argv"] == ["fsmc-lab", "reproduce-papers", "--jobs", "2"] for s in swept.values())
+    for name, entry in selected:
+        report = json.loads((tmp_path / entry["report"]).read_text())
+        assert set(report["found"]) == set(entry["experiments"])
+        assert report["start"] >= max(swept[e]["end"] for e in entry["experiments"])
+        assert written[name] == ([f"glance {entry['report']}"], [f"section {entry['report']}"])
+    # p0 and p1 have the most runs (5 and 4): their experiments go first, largest first; p2's d last
+    assert sorted(swept, key=lambda e: swept[e]["start"])[-1] == "d"
+    assert sum(line.startswith("experiment ") for line in lines) == 4
+    assert sum(line.startswith("report ") for line in lines) == 3 and "4 experiments (8 jobs) and 3 reports" in lines[-1]
+
+
+def test_a_failed_experiment_stops_new_tasks_and_is_named(tmp_path, monkeypatch):
+    monkeypatch.setattr(papers, "write_paper_report", _report_stub)
+    monkeypatch.setattr(papers, "sweep_size", {"bad": 9, "a": 1, "b": 1, "c": 1}.get)
+    selected = _papers(["bad", "a"], ["b"], ["c"])
+    with pytest.raises(RuntimeError, match="experiment bad failed with exit code 1"):
+        papers.sweep_and_report(selected, tmp_path / "sweeps", tmp_path, tmp_path, _timed_sweep, at_once=2)
+    assert not (tmp_path / "p0.md").exists()  # its experiment failed: no report
+    # bad ran first and failed first: the task beside it (a) ends, nothing starts after the failure
+    assert [e for e in ("a", "b", "c") if (tmp_path / "sweeps" / e / "swept.json").exists()] == ["a"]
+
+
+def test_sweep_size_counts_an_experiments_runs_from_its_file():
+    assert papers.sweep_size("benchmark_plane") == 7 * 3  # controller: 7 values × uncertainty.seed: 0,1,2
+    assert papers.sweep_size("robustness") == 3 * 50  # three controllers, 50 draws each
+    assert papers.sweep_size("no_such_experiment") == 1
+
+
 # ------------------------------------------------------------------------------- in one process
 def test_in_process_invoke_returns_the_exit_code_and_restores_argv():
     import typer

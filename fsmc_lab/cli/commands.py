@@ -501,17 +501,33 @@ def _reproduce_one(run_dir: Path, reproduce_run) -> bool:
     return False
 
 
+#: reproduce-papers' experiments at a time: the CPUs, at most 4 (each process holds its sweep, ≈ 0.3–0.5 GB).
+SUITE_JOBS = max(1, min(4, os.cpu_count() or 1))
+
+
+def invoke_in_process(arguments: list[str]) -> int:
+    """``fsmc-lab ARGUMENTS`` in this process: reproduce-papers' sweeps (a module-level function, so that the
+    processes that sweep experiments at a time receive it by name)."""
+    from fsmc_lab.report.papers import in_process_invoke
+
+    return in_process_invoke(app)(arguments)
+
+
 @app.command("reproduce-papers")
 def reproduce_papers_command(
         only: list[str] | None = typer.Option(None, "--only", help="Paper key(s): file stems of reports/papers/."),
-        launcher: str = typer.Option("joblib", help="Hydra launcher for the sweeps."),
+        launcher: str = typer.Option("basic", help="Hydra launcher of each experiment's sweep. basic: --jobs "
+                                     "experiments at a time, each sweeping its jobs one after the other; joblib (or "
+                                     "another): one experiment at a time, its launcher running the jobs in parallel."),
+        jobs: int = typer.Option(SUITE_JOBS, "--jobs", "-j", min=1, help="Experiments swept at a time with the basic "
+                                 "launcher, each in a process of its own (default: the CPUs, at most 4)."),
         no_run: bool = typer.Option(False, "--no-run", help="Rewrite reports from existing sweeps only."),
         sweeps_dir: Path | None = typer.Option(None, "--sweeps-dir", help="Where the sweeps go, one directory "
                                                "per experiment (default: multirun/papers/)."),
         out_dir: Path | None = typer.Option(None, "--out-dir", help="Where the reports and the index are written "
                                             "(default: reports/, the committed ones).")) -> None:
     """Run every paper's experiments and regenerate every report in reports/ and the index reports/README.md."""
-    from fsmc_lab.report.papers import in_process_invoke, load_registry, reproduce_papers
+    from fsmc_lab.report.papers import load_registry, reproduce_papers
     from fsmc_lab.report.registry import REGISTRY_DIR
     from fsmc_lab.store.runs import PROJECT_ROOT
 
@@ -526,6 +542,14 @@ def reproduce_papers_command(
     for name in only or []:
         if name not in registry:
             fail(f"--only {name}: unknown paper; allowed: {', '.join(registry)}")
+    if not no_run:
+        from fsmc_lab.experiment.launch import check_launcher_name
+        from fsmc_lab.experiment.validation import UsageError
+
+        try:
+            check_launcher_name(launcher)
+        except UsageError as err:
+            fail(str(err))
     sweeps_root = sweeps_dir.resolve() if sweeps_dir else PROJECT_ROOT / "multirun" / "papers"
     if no_run:
         missing = [sweeps_root / experiment for name, entry in registry.items() if not only or name in only
@@ -547,8 +571,11 @@ def reproduce_papers_command(
                     fail(str(err))
     try:
         index = reproduce_papers(only=only, launcher=launcher, run=not no_run, sweeps_root=sweeps_root,
-                                 out_dir=out_dir.resolve() if out_dir else None, invoke=in_process_invoke(app),
-                                 echo=lambda line: typer.echo(line, err=True))
+                                 out_dir=out_dir.resolve() if out_dir else None, invoke=invoke_in_process,
+                                 echo=lambda line: typer.echo(line, err=True), at_once=jobs)
+    except KeyboardInterrupt:
+        fail("interrupted: the sweeps under way are left incomplete (`fsmc-lab resume SWEEP_DIR` finishes one); "
+             "the reports were not rewritten", code=130)
     except RuntimeError as err:  # an experiment's sweep failed (its own errors were printed above)
         fail(str(err).splitlines()[0], code=1)
     except (FileNotFoundError, ValueError) as err:

@@ -12,7 +12,7 @@ import pandas as pd
 
 from fsmc_lab.report.common import where_runs
 from fsmc_lab.report.load import read_timeseries, run_config
-from fsmc_lab.report.plots import MAX_LINES_PER_AXIS, line_keys, line_label, place_legend, save_figure
+from fsmc_lab.report.plots import MAX_LINES_PER_AXIS, line_keys, line_label, place_legend, plot_series, save_figure
 
 
 def contour_plot(df: pd.DataFrame, spec: Mapping, label_keys: list[str], plots_dir: Path) -> list[tuple]:
@@ -43,7 +43,7 @@ def contour_plot(df: pd.DataFrame, spec: Mapping, label_keys: list[str], plots_d
             ax_path.plot(xd[:, 0] * 1e3, xd[:, 1] * 1e3, "k--", lw=0.8, label="desired")
             extent.append(xd * 1e3)
             desired_drawn = True
-        ax_err.plot(ts["t"], np.hypot(ts["e_1"], ts["e_2"]) * 1e3, lw=0.8, label=label)
+        plot_series(ax_err, ts["t"], np.hypot(ts["e_1"], ts["e_2"]) * 1e3, lw=0.8, label=label)
     if not ax_path.get_lines():
         return []
     labels = spec.get("labels", ("axis 1", "axis 2"))

@@ -2,9 +2,9 @@
 
 The registry (``reports/papers/<paper>.yaml``, one file per paper, read by :mod:`fsmc_lab.report.registry`) lists
 per paper the experiments to sweep, the report to write, its notes and its claim rows. :func:`reproduce_papers`
-runs each experiment once as a Hydra multirun (through the joblib launcher, so jobs run in parallel; from the
-command line every sweep in one process, so the launcher's workers stay warm from one experiment to the next),
-writes each report with :func:`fsmc_lab.report.write_report`, and writes the index: per paper its claims, the published
+runs each experiment once as a Hydra multirun (from the command line: with the basic launcher, experiments
+several at a time, each in a process of its own kept for the suite; with the joblib launcher, one at a time on
+its workers, kept from one experiment to the next), writes each report with :func:`fsmc_lab.report.write_report`, and writes the index: per paper its claims, the published
 figure or behaviour, ours, and one verdict per row (:mod:`fsmc_lab.report.checks`).
 
 This module sits above both the registry and the report engine; neither imports it.
@@ -111,31 +111,164 @@ def run_experiments(experiments: list[str], sweeps_root: Path, launcher: str = "
                     invoke: Callable[[list[str]], int] = subprocess_invoke, echo=None) -> list[dict]:
     """Sweep ``experiments`` one after the other (:func:`run_experiment`); one timing row per experiment.
 
-    Each row: ``experiment``, ``jobs``, ``wall_s`` and ``cpu_s`` (this process and its workers, by
-    :func:`fsmc_lab.experiment.progress.tree_cpu_seconds`). Raises ``RuntimeError`` naming the first experiment that
-    failed, after printing its timing.
+    Each row: ``experiment``, ``jobs``, ``wall_s``, ``cpu_s`` (this process and its workers, by
+    :func:`fsmc_lab.experiment.progress.tree_cpu_seconds`) and the exit ``code``. Raises ``RuntimeError`` naming the
+    experiment that failed, after printing its timing; the ones after it are not swept.
     """
     import time
 
     from fsmc_lab.experiment.progress import tree_cpu_seconds
 
+    wall, cpu = time.perf_counter(), tree_cpu_seconds()
     rows = []
     for experiment in experiments:
-        sweep_dir = sweeps_root / experiment
-        wall, cpu = time.perf_counter(), tree_cpu_seconds()
-        code = run_experiment(experiment, sweep_dir, launcher, invoke)
-        row = {"experiment": experiment, "jobs": sum(1 for p in sweep_dir.glob("[0-9]*") if p.is_dir()),
-               "wall_s": time.perf_counter() - wall, "cpu_s": tree_cpu_seconds() - cpu}
-        rows.append(row)
-        if echo is not None:
-            echo(f"experiment {experiment}: {row['jobs']} jobs, {row['wall_s']:.1f} s wall, "
-                 f"{row['cpu_s']:.1f} s CPU (this process and its workers)")
-        if code != 0:
-            raise RuntimeError(f"experiment {experiment} failed with exit code {code}")
+        rows.append(sweep_experiment(experiment, sweeps_root, launcher, invoke))
+        _echo_row(echo, rows[-1])
+        if rows[-1]["code"] != 0:
+            raise RuntimeError(f"experiment {experiment} failed with exit code {rows[-1]['code']}")
     if echo is not None and len(rows) > 1:
-        echo(f"{len(rows)} experiments: {sum(r['jobs'] for r in rows)} jobs, "
-             f"{sum(r['wall_s'] for r in rows):.1f} s wall, {sum(r['cpu_s'] for r in rows):.1f} s CPU")
+        echo(f"{len(rows)} experiments: {sum(r['jobs'] for r in rows)} jobs, {time.perf_counter() - wall:.1f} s wall, "
+             f"{tree_cpu_seconds() - cpu:.1f} s CPU")
     return rows
+
+
+def sweep_and_report(selected: list[tuple[str, dict]], sweeps_root: Path, reports_dir: Path, out_dir: Path,
+                     invoke: Callable[[list[str]], int], echo=None, at_once: int = 2) -> tuple[list[dict], dict]:
+    """Sweep the ``selected`` papers' experiments with the basic launcher and write each paper's report as soon
+    as its experiments are swept, ``at_once`` of these tasks at a time on processes kept for the whole suite
+    (:func:`suite_processes`): (the experiments' timing rows, in order; each paper's :func:`write_paper_report` parts).
+
+    A suite of many small sweeps keeps every core busy that way: one sweep at a time on two workers leaves a
+    core idle while its main process validates and composes the jobs, and both at each sweep's end, and the
+    reports after all the sweeps leave one core idle behind the longest report. The papers with the most runs
+    (:func:`sweep_size`) are swept first, each paper's report before the experiments still waiting. Each sweep is still one
+    Hydra multirun (``fsmc-lab run -m``, through ``invoke``, which must pickle: a module-level function). An
+    experiment that fails stops the starting of new tasks; once those under way end, ``RuntimeError`` names it.
+    """
+    import time
+    from concurrent.futures import FIRST_COMPLETED, wait
+
+    from fsmc_lab.experiment.progress import tree_cpu_seconds
+
+    wall, cpu = time.perf_counter(), tree_cpu_seconds()
+    entries = dict(selected)
+    experiments = list(dict.fromkeys(e for _, entry in selected for e in entry["experiments"]))
+    waiting = {name: set(entry["experiments"]) for name, entry in selected}
+    size = {experiment: sweep_size(experiment) for experiment in experiments}
+    # The papers with the most runs first (their reports are the longest: started early, they overlap the other
+    # papers' sweeps), each paper's experiments largest first.
+    papers_first = sorted(selected, key=lambda item: -sum(size[e] for e in item[1]["experiments"]))
+    queue = list(dict.fromkeys(e for _, entry in papers_first for e in sorted(entry["experiments"], key=lambda e: -size[e])))
+    ready = [name for name, left in waiting.items() if not left]
+    rows: dict[str, dict] = {}
+    written: dict[str, tuple] = {}
+    failed: list[str] = []
+    running: dict = {}
+    argv = list(sys.argv)
+    executor = suite_processes(at_once)
+    try:
+        while running or (not failed and (queue or ready)):
+            while len(running) < at_once and not failed and (ready or queue):
+                if ready:
+                    name = ready.pop(0)
+                    future = executor.submit(write_paper_report, entries[name], sweeps_root, reports_dir, out_dir)
+                    running[future] = ("report", name, time.perf_counter())
+                else:
+                    experiment = queue.pop(0)
+                    future = executor.submit(sweep_experiment, experiment, sweeps_root, "basic", invoke, argv)
+                    running[future] = ("sweep", experiment, None)
+            done, _ = wait(running, return_when=FIRST_COMPLETED)
+            for future in done:
+                kind, name, started = running.pop(future)
+                if kind == "report":
+                    written[name] = future.result()
+                    if echo is not None:
+                        echo(f"report {entries[name]['report']}: {time.perf_counter() - started:.1f} s wall")
+                    continue
+                row = rows[name] = future.result()
+                _echo_row(echo, row)
+                if row["code"] != 0:
+                    failed.append(name)
+                    continue
+                for paper, left in waiting.items():
+                    if name in left:
+                        left.discard(name)
+                        if not left:
+                            ready.append(paper)
+    except BaseException:  # Ctrl-C, a process that died: the tasks under way end with their processes
+        for process in list(getattr(executor, "_processes", {}).values()):  # noqa: SLF001 — no public kill
+            process.kill()
+        executor.shutdown(wait=False, cancel_futures=True)
+        raise
+    executor.shutdown(wait=True)
+    ordered = [rows[e] for e in experiments if e in rows]
+    if echo is not None:
+        echo(f"{len(ordered)} experiments ({sum(r['jobs'] for r in ordered)} jobs) and {len(written)} reports: "
+             f"{time.perf_counter() - wall:.1f} s wall, {tree_cpu_seconds() - cpu:.1f} s CPU")
+    for experiment in experiments:
+        if experiment in failed:
+            raise RuntimeError(f"experiment {experiment} failed with exit code {rows[experiment]['code']}")
+    return ordered, written
+
+
+def suite_processes(workers: int):
+    """The processes :func:`sweep_and_report` runs its tasks on: a standard-library process pool, forked from
+    this process where that is safe (:func:`fsmc_lab.experiment.workers.why_not_fork`; Linux, no other thread),
+    spawned elsewhere or with ``FSMC_LAB_WORKERS=spawn``. Not loky's: it restarts a worker whose memory grew by
+    300 MB, which a process that has swept a few experiments (numba's kernels, Hydra's caches) does, and the new
+    one imports and loads everything again."""
+    import multiprocessing
+    from concurrent.futures import ProcessPoolExecutor
+
+    from fsmc_lab.experiment.workers import fork_wanted, why_not_fork
+
+    start = "fork" if fork_wanted() and why_not_fork() is None else "spawn"
+    return ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context(start))
+
+
+def _echo_row(echo, row: dict) -> None:
+    if echo is not None:
+        echo(f"experiment {row['experiment']}: {row['jobs']} jobs, {row['wall_s']:.1f} s wall, "
+             f"{row['cpu_s']:.1f} s CPU")
+
+
+def sweep_experiment(experiment: str, sweeps_root: Path, launcher: str, invoke: Callable[[list[str]], int],
+                     argv: list[str] | None = None) -> dict:
+    """:func:`run_experiment` into ``SWEEPS_ROOT/EXPERIMENT``, timed: its row of :func:`run_experiments` (with its
+    exit ``code``). ``argv``: the suite's command line, in a process that sweeps for it (the runs' ``run.json``
+    record it)."""
+    import time
+
+    from fsmc_lab.experiment.progress import tree_cpu_seconds
+
+    if argv is not None:
+        sys.argv = argv
+    sweep_dir = sweeps_root / experiment
+    wall, cpu = time.perf_counter(), tree_cpu_seconds()
+    code = run_experiment(experiment, sweep_dir, launcher, invoke)
+    return {"experiment": experiment, "jobs": sum(1 for p in sweep_dir.glob("[0-9]*") if p.is_dir()),
+            "wall_s": time.perf_counter() - wall, "cpu_s": tree_cpu_seconds() - cpu, "code": code}
+
+
+def sweep_size(experiment: str) -> int:
+    """The runs an experiment's sweep makes, from its file (the product of its sweep parameters' value counts,
+    times ``draws``): the order in which :func:`sweep_and_report` starts them, the largest first, so that no
+    long one comes last. 1 for a sweep it cannot count (the Optuna sweeper's trials are one parameter)."""
+    import yaml
+    from hydra.core.override_parser.overrides_parser import OverridesParser
+
+    from fsmc_lab.locations import EXPERIMENTS_DIR
+
+    try:
+        data = yaml.safe_load((EXPERIMENTS_DIR / f"{experiment}.yaml").read_text(encoding="utf-8")) or {}
+        params = ((data.get("hydra") or {}).get("sweeper") or {}).get("params") or {}
+        parser, size = OverridesParser.create(), 1
+        for key, value in params.items():
+            override = parser.parse_override(f"{key}={value}")
+            size *= len(list(override.sweep_string_iterator())) if override.is_sweep_override() else 1
+        return size * max(1, int(data.get("draws") or 1))
+    except Exception:  # noqa: BLE001 — an estimate for the order only; the sweep reports its own errors
+        return 1
 
 
 def _committed_section(name: str, entry: dict, index: Path) -> list[str]:
@@ -299,7 +432,7 @@ def write_paper_report(entry: dict, sweeps_root: Path, reports_dir: Path, out_di
 def reproduce_papers(only: list[str] | None = None, launcher: str = "joblib", sweeps_root: Path | None = None,
                      run: bool = True, reports_dir: Path = REPORTS_DIR, out_dir: Path | None = None,
                      invoke: Callable[[list[str]], int] = subprocess_invoke, echo=None,
-                     timings: list | None = None, report_jobs: int = 2) -> Path:
+                     timings: list | None = None, report_jobs: int = 2, at_once: int = 1) -> Path:
     """Run the registered experiments, rewrite their reports and the index; returns the index path.
 
     only : list of paper keys, optional
@@ -319,6 +452,10 @@ def reproduce_papers(only: list[str] | None = None, launcher: str = "joblib", sw
         :func:`in_process_invoke`, which keeps the launcher's workers warm across experiments (the CLI's).
     echo : callable, optional
         Called with one line per experiment swept (its jobs, wall and CPU time).
+    at_once : int
+        With the basic launcher: the experiments and reports run this many at a time (:func:`sweep_and_report`;
+        ``invoke`` is then called in joblib's processes and must pickle, a module-level function). Otherwise, or
+        with 1, the experiments one after the other, then the reports ``report_jobs`` at a time.
     timings : list, optional
         Receives the rows of :func:`run_experiments`.
     report_jobs : int
@@ -328,11 +465,18 @@ def reproduce_papers(only: list[str] | None = None, launcher: str = "joblib", sw
     sweeps_root = sweeps_root or PROJECT_ROOT / "multirun" / "papers"
     out_dir = out_dir or reports_dir
     committed_index = reports_dir / "README.md"
+    selected = [(name, entry) for name, entry in registry.items() if not only or name in only]
+    written = None
     if run:
-        from fsmc_lab.experiment.workers import kept_across_commands
+        experiments = selected_experiments(registry, only)
+        if at_once > 1 and launcher == "basic" and len(experiments) > 1:
+            rows, done = sweep_and_report(selected, sweeps_root, reports_dir, out_dir, invoke, echo, at_once)
+            written = [done[name] for name, _ in selected]
+        else:
+            from fsmc_lab.experiment.workers import kept_across_commands
 
-        with kept_across_commands():  # in-process sweeps: the launcher's workers are forked once per suite
-            rows = run_experiments(selected_experiments(registry, only), sweeps_root, launcher, invoke, echo)
+            with kept_across_commands():  # in-process sweeps: the launcher's workers are forked once per suite
+                rows = run_experiments(experiments, sweeps_root, launcher, invoke, echo)
         if timings is not None:
             timings.extend(rows)
     import time
@@ -340,18 +484,19 @@ def reproduce_papers(only: list[str] | None = None, launcher: str = "joblib", sw
     from fsmc_lab.experiment.progress import tree_cpu_seconds
 
     wall, cpu = time.perf_counter(), tree_cpu_seconds()
-    selected = [(name, entry) for name, entry in registry.items() if not only or name in only]
-    arguments = [(entry, sweeps_root, reports_dir, out_dir) for _, entry in selected]
-    if report_jobs > 1 and len(selected) > 1:
-        from joblib import Parallel, delayed
+    reported_with_sweeps = written is not None
+    if written is None:
+        arguments = [(entry, sweeps_root, reports_dir, out_dir) for _, entry in selected]
+        if report_jobs > 1 and len(selected) > 1:
+            from joblib import Parallel, delayed
 
-        # The papers' reports are independent: two at a time (each loads its runs, checks and plots), the
-        # largest first (by the size of their time series, which the plots read) so that no long one comes last.
-        order = sorted(range(len(selected)), key=lambda i: -_time_series_bytes(sweeps_root, selected[i][1]))
-        done = Parallel(n_jobs=report_jobs)(delayed(write_paper_report)(*arguments[i]) for i in order)
-        written = [section for _, section in sorted(zip(order, done, strict=True))]
-    else:
-        written = [write_paper_report(*args) for args in arguments]
+            # The papers' reports are independent: two at a time (each loads its runs, checks and plots), the
+            # largest first (by the size of their time series, which the plots read) so that no long one comes last.
+            order = sorted(range(len(selected)), key=lambda i: -_time_series_bytes(sweeps_root, selected[i][1]))
+            done = Parallel(n_jobs=report_jobs)(delayed(write_paper_report)(*arguments[i]) for i in order)
+            written = [section for _, section in sorted(zip(order, done, strict=True))]
+        else:
+            written = [write_paper_report(*args) for args in arguments]
     fresh = {name: parts for (name, _), parts in zip(selected, written, strict=True)}
     # a paper not asked for: its glance table and its section as committed
     parts = [fresh[name] if name in fresh else (_committed_glance(entry, committed_index),
@@ -375,5 +520,6 @@ def reproduce_papers(only: list[str] | None = None, launcher: str = "joblib", sw
              *(line for section in sections for line in section)]
     index.write_text("\n".join(lines).rstrip() + "\n", encoding="utf-8")
     if echo is not None:
-        echo(f"reports and index: {time.perf_counter() - wall:.1f} s wall, {tree_cpu_seconds() - cpu:.1f} s CPU")
+        what = "index" if reported_with_sweeps else "reports and index"
+        echo(f"{what}: {time.perf_counter() - wall:.1f} s wall, {tree_cpu_seconds() - cpu:.1f} s CPU")
     return index

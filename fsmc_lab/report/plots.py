@@ -36,6 +36,34 @@ LEGEND_INSIDE_LINES = 6
 LEGEND_INSIDE_CHARS = 40
 
 
+#: A time-series line keeps at most this many (min, max) pairs of its samples (:func:`envelope`): more than two
+#: per pixel column of a saved figure (8 in at 110 dpi: 880 px).
+ENVELOPE_BINS = 2000
+
+
+def envelope(t, y, bins: int = ENVELOPE_BINS) -> tuple[np.ndarray, np.ndarray]:
+    """The samples of a line ``(t, y)`` that a plot of it shows: in each of ``bins`` runs of consecutive samples,
+    its lowest and its highest one, in time order, and the first and last sample (all of them when there are
+    fewer than three per run). The drawn line has the same extremes and, at the figures' resolution, the same
+    ink — a chattering signal stays a band — while matplotlib lays out, draws and places legends around
+    4000 points instead of 20 000–60 000 (a 20 s run at 1–3 kHz)."""
+    t, y = np.asarray(t, dtype=float), np.asarray(y, dtype=float)
+    per_bin = len(y) // bins
+    if per_bin < 3:
+        return t, y
+    whole = len(y) // per_bin * per_bin
+    blocks = y[:whole].reshape(-1, per_bin)
+    starts = np.arange(0, whole, per_bin)
+    low, high = blocks.argmin(axis=1), blocks.argmax(axis=1)  # a run with a NaN: that NaN, a gap in the line
+    picked = np.unique(np.concatenate([[0], starts + low, starts + high, np.arange(whole, len(y)), [len(y) - 1]]))
+    return t[picked], y[picked]
+
+
+def plot_series(ax, t, y, *style, **kwargs):
+    """``ax.plot(t, y, ...)`` of a time series through :func:`envelope`."""
+    return ax.plot(*envelope(t, y), *style, **kwargs)
+
+
 def new_figure(n_axes: int, height_per_axis: float = 2.3):
     from matplotlib.figure import Figure
 
@@ -124,12 +152,12 @@ def trace_plots(df: pd.DataFrame, by: str | None, label_keys: list[str], plots_d
                 ts, row = series[label], runs.loc[label]
                 name_of_line = str(value) if overlay else line_label(row, keys)
                 if name == "force":
-                    ax.plot(ts["t"], ts["f_n"], lw=0.9, label=name_of_line)
+                    plot_series(ax, ts["t"], ts["f_n"], lw=0.9, label=name_of_line)
                     if "f_d" in ts.columns and (j == 0 and (not overlay or i == 0)):
-                        ax.plot(ts["t"], ts["f_d"], "k--", lw=0.9, label="f_d")
+                        plot_series(ax, ts["t"], ts["f_d"], "k--", lw=0.9, label="f_d")
                 else:
                     err = ts["f_err"] if "f_err" in ts.columns else ts["f_n"] - ts.get("f_d", 0.0)
-                    ax.plot(ts["t"], err, lw=0.9, label=name_of_line)
+                    plot_series(ax, ts["t"], err, lw=0.9, label=name_of_line)
             ax.set_ylabel("f_n [N]" if name == "force" else "f_n − f_d [N]")
             if not overlay and value is not None:
                 ax.set_title(f"{by} = {value}" + (f" (first {MAX_LINES_PER_AXIS} of {len(labels)} runs)"
@@ -229,7 +257,7 @@ def signal_plots(df: pd.DataFrame, signals, label_keys: list[str], plots_dir: Pa
             ts = read_timeseries(row["run_dir"], ["t", column])
             if ts is None or column not in ts.columns:
                 continue
-            ax.plot(ts["t"], ts[column], lw=0.9, label=line_label(row, keys))
+            plot_series(ax, ts["t"], ts[column], lw=0.9, label=line_label(row, keys))
         if not ax.get_lines():
             continue
         if scale == "symlog":
@@ -269,13 +297,13 @@ def selected_plot(df: pd.DataFrame, spec: Mapping, label_keys: list[str], plots_
         if t_range is not None:
             ts = ts[(ts["t"] >= t_range[0]) & (ts["t"] <= t_range[1])]
         if norm:
-            axes[0].plot(ts["t"], np.linalg.norm(ts[columns].to_numpy(), axis=1), lw=0.8,
+            plot_series(axes[0], ts["t"], np.linalg.norm(ts[columns].to_numpy(), axis=1), lw=0.8,
                          label=line_label(row, label_keys))
         else:
             for ax, column in zip(axes, columns, strict=True):
-                ax.plot(ts["t"], ts[column], lw=0.8, label=line_label(row, label_keys))
+                plot_series(ax, ts["t"], ts[column], lw=0.8, label=line_label(row, label_keys))
         if reference and reference in ts.columns and not drawn:
-            axes[0].plot(ts["t"], ts[reference], "k--", lw=0.8, label=reference)
+            plot_series(axes[0], ts["t"], ts[reference], "k--", lw=0.8, label=reference)
         drawn = True
     if not drawn:
         return []
