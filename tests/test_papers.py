@@ -106,7 +106,9 @@ def test_only_rewrites_the_selected_paper_and_keeps_every_other_section_as_commi
     written, swept = [], []
     monkeypatch.setattr(papers, "load_runs", lambda dirs: [Path(d).name for d in dirs])
     monkeypatch.setattr(papers, "write_report", lambda df, out, **kw: written.append(Path(out).name))
-    monkeypatch.setattr(papers, "paper_index", lambda entry, df: ([], [f"## [{entry['title']}](new)", "", "fresh", ""]))
+    monkeypatch.setattr(papers, "evaluate_rows", lambda df, rows: [])
+    monkeypatch.setattr(papers, "paper_index",
+                        lambda entry, df, results=None: ([], [f"## [{entry['title']}](new)", "", "fresh", ""]))
 
     def invoke(arguments):
         swept.append(arguments[3].removeprefix("+experiment="))

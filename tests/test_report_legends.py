@@ -119,3 +119,4 @@ def test_the_contour_panel_spans_the_path_not_the_other_panel(tmp_path: Path, fi
     path_axes = fig.axes[0]
     for low, high in (path_axes.get_xlim(), path_axes.get_ylim()):
         assert -60.0 < low < -50.0 and 50.0 < high < 60.0
+

@@ -399,10 +399,11 @@ def glance_table(entry: dict, results: list[dict]) -> list[str]:
     return [title, "", md_table(["claim", "verdict", "ours vs published", "control"], rows), ""]
 
 
-def paper_index(entry: dict, df) -> tuple[list[str], list[str]]:
-    """(the at-a-glance lines, the section) of one paper in the index, from its claim rows over ``df``."""
+def paper_index(entry: dict, df, results: list[dict] | None = None) -> tuple[list[str], list[str]]:
+    """(the at-a-glance lines, the section) of one paper in the index, from its claim rows over ``df`` (``results``:
+    those rows already evaluated)."""
     lines = [f"## [{entry['title']}]({Path(entry['report']).name})", ""]
-    results = evaluate_rows(df, entry.get("rows"))
+    results = evaluate_rows(df, entry.get("rows")) if results is None else results
     if results:
         lines += [verdict_summary(results), "", claims_table(results), ""]
     return (glance_table(entry, results) if results else []), lines
@@ -425,8 +426,10 @@ def write_paper_report(entry: dict, sweeps_root: Path, reports_dir: Path, out_di
     notes_file = reports_dir / entry["notes"] if entry.get("notes") else None
     notes = notes_file.read_text(encoding="utf-8") if notes_file and notes_file.exists() else None
     df = load_runs(sweep_dirs)
-    write_report(df, out_dir / entry["report"], title=entry["title"], paper=entry, notes=notes)
-    return paper_index(entry, df)
+    results = evaluate_rows(df, entry.get("rows"))  # once, for the report and the index
+    write_report(df, out_dir / entry["report"], title=entry["title"], paper=entry, notes=notes,
+                 claims=results if len(df) else None)
+    return paper_index(entry, df, results)
 
 
 def reproduce_papers(only: list[str] | None = None, launcher: str = "joblib", sweeps_root: Path | None = None,

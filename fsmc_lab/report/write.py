@@ -66,7 +66,8 @@ def _common_root(run_dirs: list[str]) -> Path | None:
 
 
 def write_report(df_or_paths, out: Path, *, title: str | None = None, experiment: str | None = None,
-                 paper: Mapping | str | None = None, notes: str | None = None) -> Path:
+                 paper: Mapping | str | None = None, notes: str | None = None,
+                 claims: list[dict] | None = None) -> Path:
     """Write a Markdown report of runs to ``out`` and its PNG plots to ``<out stem>_plots/`` beside it.
 
     df_or_paths : DataFrame or paths
@@ -83,6 +84,9 @@ def write_report(df_or_paths, out: Path, *, title: str | None = None, experiment
     notes : str, optional
         Markdown appended under ``## Notes``; its ``{{ ... }}`` placeholders are filled from the runs
         (:func:`~fsmc_lab.report.checks.fill_template`), one without a value gives ``—`` and a warning.
+    claims : list of dict, optional
+        The paper's claim rows already evaluated over these runs (:func:`~fsmc_lab.report.checks.evaluate_rows`);
+        evaluated here when not given.
 
     Returns ``out``. The text has no timestamps, so the same runs give the same report.
     """
@@ -140,7 +144,7 @@ def write_report(df_or_paths, out: Path, *, title: str | None = None, experiment
     if len(df) and presentation.get("matrix"):
         parts += ["", matrix_section(df, presentation["matrix"])]
     if len(df) and entry.get("rows"):
-        parts += ["", claims_section(evaluate_rows(df, entry["rows"]))]
+        parts += ["", claims_section(claims if claims is not None else evaluate_rows(df, entry["rows"]))]
     if len(df):
         failures = failures_section(df, [*([by] if by else []), *label_keys], root)
         if failures:
