@@ -101,11 +101,19 @@ def place_legend(fig, ax, fontsize: float = 7):
     legend = fig.legend([h for h, _ in entries],
                         [textwrap.fill(label, width, subsequent_indent="  ") for _, label in entries],
                         fontsize=fontsize, loc="outside lower center", ncol=1)
-    fig.draw_without_rendering()
-    height = legend.get_window_extent().height / fig.dpi + 0.15
+    # The legend's size is its text's: measured on a renderer, without laying out and drawing the whole figure.
+    height = legend.get_window_extent(_renderer(fig)).height / fig.dpi + 0.15
     fig.set_figheight(fig.get_figheight() - grown + height)
     fig._outside_legend_groups, fig._outside_legend, fig._outside_legend_height = groups, legend, height
     return legend
+
+
+def _renderer(fig):
+    """An Agg renderer of ``fig`` (its canvas becomes Agg's, as ``savefig`` to a PNG makes it)."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    canvas = fig.canvas if isinstance(fig.canvas, FigureCanvasAgg) else FigureCanvasAgg(fig)
+    return canvas.get_renderer()
 
 
 def line_keys(runs: pd.DataFrame, keys: list[str]) -> list[str]:
