@@ -1,7 +1,7 @@
 """Sweep throughput: runs per minute with 1 and 2 joblib workers, the parallel efficiency, and CPU time.
 
     python benchmarks/bench_sweep.py [--jobs 30] [--duration 3.0] [--controller smc] [--task plane]
-                                     [--repeat 3] [--record] [--spawn] [--suite]
+                                     [--repeat 3] [--record] [--spawn] [--suite | --suite-only]
 
 Each job is ``--controller`` on ``--task`` (default: SMC on the M99 plane, 3-link arm, RK4 0.5 ms, the default
 run) for ``--duration`` seconds of simulated time, recordings off unless ``--record``; the sweep is a real
@@ -30,7 +30,8 @@ workers, then :func:`fsmc_lab.experiment.workers.warm_worker` in each — the im
 before their first job), beside forking two from a process that has loaded everything.
 
 ``--suite`` also times ``fsmc-lab reproduce-papers`` (every paper's experiments; reports and sweeps go to
-a temporary directory, the committed ones are not touched).
+a temporary directory, the committed ones are not touched) both ways, the default (``--jobs 2``) and
+``--launcher joblib``; ``--suite-only`` times only that, ``--repeat`` rounds in alternating order.
 """
 
 from __future__ import annotations
@@ -122,8 +123,13 @@ def main() -> None:
     parser.add_argument("--repeat", type=int, default=5, help="rounds (each runs every configuration once)")
     parser.add_argument("--record", action="store_true", help="write each job's rerun recording")
     parser.add_argument("--spawn", action="store_true", help="also time loky's spawned workers")
-    parser.add_argument("--suite", action="store_true")
+    parser.add_argument("--suite", action="store_true", help="also time the paper suite, both ways")
+    parser.add_argument("--suite-only", action="store_true", help="time the paper suite only")
     args = parser.parse_args()
+    if args.suite_only:
+        print(f"load average (1/5/15 min) before: {load()} on {os.cpu_count()} CPUs")
+        time_suite(args.repeat)
+        return
     n = args.jobs
     starts = ["fork", "spawn"] if args.spawn else ["fork"]
     configs = [(jobs, w, s) for jobs in (n, 2 * n) for w, s in [(1, "fork"), *((2, s) for s in starts)]]
@@ -167,11 +173,25 @@ def main() -> None:
           f"CPU; imports and kernel loads {probe['warm'][0]:.2f} s wall, {probe['warm'][1]:.2f} s CPU; "
           f"forking 2 from a warm process: {probe['fork'][0]:.3f} s wall, {probe['fork'][1]:.3f} s CPU")
     if args.suite:
-        with tempfile.TemporaryDirectory() as tmp:
-            wall, cpu = timed([*CLI, "reproduce-papers", "--sweeps-dir", f"{tmp}/sweeps",
-                               "--out-dir", f"{tmp}/reports"])
-        print(f"full paper suite (fsmc-lab reproduce-papers): {wall:.1f} s wall, {cpu:.1f} s CPU; "
-              f"load average after: {load()}")
+        time_suite(1)
+
+
+#: The paper suite's two ways: the default (the basic launcher, experiments and reports two at a time) and one
+#: experiment at a time on the joblib launcher's two workers, then the reports two at a time.
+SUITE_WAYS = {"basic, --jobs 2": ["--jobs", "2"], "joblib, one experiment at a time": ["--launcher", "joblib"]}
+
+
+def time_suite(rounds: int) -> None:
+    """``fsmc-lab reproduce-papers`` into a temporary directory (the committed reports are not touched), each way of
+    :data:`SUITE_WAYS` once per round, their order alternating from round to round."""
+    for r in range(rounds):
+        ways = list(SUITE_WAYS.items())
+        for name, options in ways if r % 2 == 0 else ways[::-1]:
+            with tempfile.TemporaryDirectory() as tmp:
+                wall, cpu = timed([*CLI, "reproduce-papers", *options, "--sweeps-dir", f"{tmp}/sweeps",
+                                   "--out-dir", f"{tmp}/reports"])
+            print(f"round {r + 1}, paper suite ({name}): {wall:.1f} s wall, {cpu:.1f} s CPU; "
+                  f"load average after: {load()}", flush=True)
 
 
 if __name__ == "__main__":
