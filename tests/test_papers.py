@@ -202,6 +202,46 @@ def test_a_failed_experiment_stops_new_tasks_and_is_named(tmp_path, monkeypatch)
     assert [e for e in ("a", "b", "c") if (tmp_path / "sweeps" / e / "swept.json").exists()] == ["a"]
 
 
+@pytest.mark.slow
+def test_ctrl_c_of_the_suite_ends_every_process_with_one_line(tmp_path):
+    """Ctrl-C in a terminal (SIGINT to the process group) while experiments sweep two at a time: exit 130, one
+    `error: interrupted` line naming where the sweeps are, no traceback, no process left, no report written."""
+    import signal
+    import subprocess
+    import time
+
+    sweeps, out = tmp_path / "sweeps", tmp_path / "out"
+    environ = {k: v for k, v in os.environ.items() if k not in ("HYDRA_FULL_ERROR", "FSMC_LAB_WORKERS")}
+    proc = subprocess.Popen([sys.executable, "-m", "fsmc_lab.cli", "reproduce-papers", "--only", "marques1999",
+                             "--sweeps-dir", str(sweeps), "--out-dir", str(out)], cwd=papers.PROJECT_ROOT,
+                            env=environ, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True,
+                            stdin=subprocess.DEVNULL, start_new_session=True)
+
+    def group() -> list[str]:
+        return subprocess.run(["ps", "-g", str(proc.pid), "-o", "pid="], capture_output=True, text=True).stdout.split()
+
+    try:
+        deadline = time.monotonic() + 120
+        while len(list(sweeps.glob("*/*/run.json"))) < 2:  # jobs of the first two experiments under way
+            assert time.monotonic() < deadline and proc.poll() is None, "no job started"
+            time.sleep(0.05)
+        assert len(group()) >= 3  # the main process and its two sweeping processes
+        os.killpg(proc.pid, signal.SIGINT)
+        _, stderr = proc.communicate(timeout=60)
+        deadline = time.monotonic() + 5
+        while group() and time.monotonic() < deadline:
+            time.sleep(0.1)
+        left = group()
+    finally:
+        if proc.poll() is None or group():
+            os.killpg(proc.pid, signal.SIGKILL)
+    assert proc.returncode == 130, stderr[-2000:]
+    assert "Traceback" not in stderr
+    errors = [line for line in stderr.splitlines() if line.startswith("error:")]
+    assert len(errors) == 1 and "interrupted" in errors[0] and str(sweeps) in errors[0], errors
+    assert left == [] and not (out / "README.md").exists()
+
+
 def test_sweep_size_counts_an_experiments_runs_from_its_file():
     assert papers.sweep_size("benchmark_plane") == 7 * 3  # controller: 7 values × uncertainty.seed: 0,1,2
     assert papers.sweep_size("robustness") == 3 * 50  # three controllers, 50 draws each

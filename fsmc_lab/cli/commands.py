@@ -574,8 +574,8 @@ def reproduce_papers_command(
                                  out_dir=out_dir.resolve() if out_dir else None, invoke=invoke_in_process,
                                  echo=lambda line: typer.echo(line, err=True), at_once=jobs)
     except KeyboardInterrupt:
-        fail("interrupted: the sweeps under way are left incomplete (`fsmc-lab resume SWEEP_DIR` finishes one); "
-             "the reports were not rewritten", code=130)
+        fail(f"interrupted: the sweeps under way in {sweeps_root} are left incomplete (`fsmc-lab resume "
+             f"{sweeps_root}/EXPERIMENT` finishes one); the reports were not rewritten", code=130)
     except RuntimeError as err:  # an experiment's sweep failed (its own errors were printed above)
         fail(str(err).splitlines()[0], code=1)
     except (FileNotFoundError, ValueError) as err:
