@@ -227,8 +227,11 @@ def _pair(controller: str, task_name: str, **params):
 
 @pytest.mark.parametrize(("controller", "task_name", "params"), [
     ("afhc", "circle", {}), ("afhc", "circle", {"slope_bound": "none"}), ("afhc", "circle", {"fuzzy": False}),
-    ("afcf", "ellipse", {}), ("afcf", "ellipse", {"compensator_frame": "task", "slope_bound": "coupled"})],
-    ids=["afhc", "afhc_unbounded", "afhc_pd_only", "afcf", "afcf_task_frame"])
+    ("afcf", "ellipse", {}), ("afcf", "ellipse", {"compensator_frame": "task", "slope_bound": "coupled"}),
+    ("afcf", "plane", {}), ("afcf", "tilted_plane", {}),
+    ("afcf", "tilted_plane", {"compensator_frame": "task", "slope_bound": "coupled"})],
+    ids=["afhc", "afhc_unbounded", "afhc_pd_only", "afcf", "afcf_task_frame", "afcf_3dof", "afcf_6dof",
+         "afcf_6dof_task_frame"])
 def test_compiled_adaptive_step_equals_controller_step(controller, task_name, params):
     """45 samples at random states near the start pose: both 10 ms samples (slope bounds, loop figure) and
     the ones in between; torque, signals, Θ and k̂_e after each."""
@@ -240,9 +243,10 @@ def test_compiled_adaptive_step_equals_controller_step(controller, task_name, pa
     compiled.reset()
     ref = task.new_reference(uncertainty)
     q0, _ = task.initial_state(robot)
+    n = len(q0)
     for k in range(45):
         t = k * PERIOD
-        q, qd = q0 + rng.normal(0.0, 2e-3, 5), rng.normal(0.0, 0.05, 5)
+        q, qd = q0 + rng.normal(0.0, 2e-3, n), rng.normal(0.0, 0.05, n)
         force = np.array([rng.uniform(0.0, 30.0), *rng.normal(0.0, 2.0, 2)])
         task.update_reference(ref, t, robot.tool_pose(q)[0], force)
         expected = reference.step(t, q, qd, force, ref)
@@ -265,10 +269,11 @@ def test_compiled_adaptive_step_equals_controller_step(controller, task_name, pa
         assert np.abs(reference.compensator.theta).max() > 0.0  # it learned
 
 
-def test_no_kernel_for_a_robot_other_than_the_5dof_arm():
-    uncertainty = make_uncertainty("mass30")
-    controller = make_controller("afcf", load_robot("puma560"), uncertainty, task=make_task("ellipse"))
-    assert controller.m == 6 and controller.compiled_step() is None
+def test_afcf_has_a_kernel_on_every_arm():
+    uncertainty = make_uncertainty("mass30")  # (afhc builds on the 5-DOF arm only)
+    for robot, m in (("puma560", 6), ("puma560_3link", 3), ("arm5dof", 5)):
+        afcf = make_controller("afcf", load_robot(robot), uncertainty, task=make_task("plane"))
+        assert afcf.m == m and afcf.compiled_step() is not None
 
 
 def _run(controller: str, task_name: str, backend: str, duration: float = 0.25, **params):
@@ -283,9 +288,10 @@ def _close(got: np.ndarray, expected: np.ndarray, rel: float = 1e-9) -> bool:
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize(("controller", "task_name", "duration"),
-                         [("afhc", "circle", 0.25), ("afhc", "ellipse", 0.11), ("afcf", "ellipse", 0.25)])
-@pytest.mark.parametrize("slope_bound", ["default", "none"])
+@pytest.mark.parametrize(("controller", "task_name", "duration", "slope_bound"), [
+    *((c, t, d, b) for c, t, d in [("afhc", "circle", 0.25), ("afhc", "ellipse", 0.11), ("afcf", "ellipse", 0.25),
+                                   ("afcf", "tilted_plane", 0.25)] for b in ("default", "none")),
+    ("afcf", "plane", 0.25, "default")])  # unbounded on the 3-link plane it chatters (figure 5.5): ulps grow
 def test_fast_adaptive_run_equals_python_run(controller, task_name, duration, slope_bound):
     """Force and torque series, the learned Θ and (afhc) the stiffness estimate within 1e-9 relative (afhc on
     the ellipse: before k̂_e leaves its floor, module docstring)."""

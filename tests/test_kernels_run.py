@@ -174,12 +174,14 @@ def test_whole_run_with_a_sensor_model_equals_the_per_sample_loop(monkeypatch, s
     assert not np.array_equal(measured, exact)  # the sensor model is on
 
 
-@pytest.mark.parametrize(("controller", "slope_bound"), [("afhc", "none"), ("afhc", "axis"), ("afhc", "coupled"), ("afcf", "coupled")])
-def test_adaptive_whole_run_equals_the_per_sample_loop_to_rounding(controller, slope_bound):
+@pytest.mark.parametrize(("controller", "slope_bound", "task_name"), [
+    ("afhc", "none", "circle"), ("afhc", "axis", "circle"), ("afhc", "coupled", "circle"), ("afcf", "coupled", "circle"),
+    ("afcf", "axis", "plane"), ("afcf", "axis", "tilted_plane")])  # afcf on the 3- and 6-DOF arms
+def test_adaptive_whole_run_equals_the_per_sample_loop_to_rounding(controller, slope_bound, task_name):
     # The compiled loop takes the 10 ms M(q) and ĝ(q) from the dynamics kernels, the Python loop from Pinocchio
     # (equal to ~1e-15, tests/test_kernels_dynamics.py): the learned tables and every series agree to rounding.
     def parts():
-        task = make_task("circle", duration=0.2)
+        task = make_task(task_name, duration=0.2)
         unc = make_uncertainty("mass30")
         robot = load_robot(task.default_robot)
         return robot, task, make_controller(controller, robot, unc, task=task, slope_bound=slope_bound), unc
@@ -187,6 +189,7 @@ def test_adaptive_whole_run_equals_the_per_sample_loop_to_rounding(controller, s
     whole_parts, python_parts = parts(), parts()
     whole = simulate(*whole_parts, SimConfig())
     python = simulate(*python_parts, SimConfig(loop="python"))
+    assert whole.info["loop_backend"] == "compiled" and python.info["law_backend"] == "compiled"
     _assert_same_to_rounding(whole, python)
     assert np.array_equal(whole.timeseries_columns["f_n"] != 0, python.timeseries_columns["f_n"] != 0)
     # what the Python loop leaves on the controller, the compiled one leaves too

@@ -31,8 +31,9 @@ from fsmc_lab.store.runs import METRICS_FILE, RUN_FILE, TIMESERIES_FILE
 REPO = Path(__file__).resolve().parents[1]
 CLI = [sys.executable, "-m", "fsmc_lab.cli"]
 SHORT = ["sim.duration=0.05", "record=false"]
-#: Simulated time that keeps a job busy for many seconds of wall time (jobs are killed long before).
-LONG = ["sim.duration=60", "record=false"]
+#: A job busy for many seconds of wall time (jobs are killed long before): 60 s simulated on the Python
+#: reference (≈ 16 s; the compiled loop runs it in under a second).
+LONG = ["sim.duration=60", "record=false", "sim.backend=python"]
 
 
 # ------------------------------------------------------------------------------------------ helpers
@@ -500,6 +501,26 @@ def test_a_run_saved_before_sim_dynamics_existed_reproduces_on_pinocchios_dynami
         config.write_text(text.replace(f"  dynamics: {dynamics}\n", ""))
         codes[dynamics] = invoke("reproduce", str(run_dir))[0]
     assert codes == {"pinocchio": 0, "compiled": 1}
+
+
+def test_a_run_saved_before_sim_law_existed_reproduces_with_the_law_its_run_json_records(tmp_path):
+    """afcf on the 3-link plane ran its law in Python before that law had a kernel: a saved config without
+    ``sim.law`` reproduces with the law run.json records, bit for bit; the same run told it was compiled is
+    DIFFERENT (the two agree to rounding, not to the bit), so the check is not vacuous."""
+    run_dir = tmp_path / "afcf"
+    code, stderr = invoke("run", "controller=afcf", "task=plane", "sim.duration=0.1", "record=false",
+                          "sim.law=python", f"hydra.run.dir={run_dir}")
+    assert code == 0, stderr
+    config = run_dir / ".hydra" / "config.yaml"
+    text = config.read_text()
+    assert "  law: python\n" in text
+    config.write_text(text.replace("  law: python\n", ""))
+    run_json = run_dir / "run.json"
+    assert json.loads(run_json.read_text())["law_backend"] == "python"
+    assert invoke("reproduce", str(run_dir))[0] == 0
+    recorded = json.loads(run_json.read_text())
+    run_json.write_text(json.dumps({**recorded, "law_backend": "compiled"}))
+    assert invoke("reproduce", str(run_dir))[0] == 1
 
 
 @pytest.mark.slow

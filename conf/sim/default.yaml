@@ -12,3 +12,4 @@ sse_sample_period: 0.001     # s, force SSE sampling (M99: 1 ms)
 backend: fast                # fast: compiled kernels (numba, fsmc_lab/kernels) | python: the readable reference
 dynamics: compiled          # fast backend's dynamics: compiled (numba ABA, one call per RK4 step) | pinocchio (pin.aba per stage)
 loop: compiled               # fast backend's loop: compiled (one kernel from the first step to the last, where every part has one) | python (the loop in Python over the kernels)
+law: compiled                # fast backend's control law: compiled (the law's kernel, where it has one) | python (the controller's step in Python)

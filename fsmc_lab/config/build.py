@@ -95,6 +95,7 @@ class SimConf:
     backend: str = param("fast", choices=("fast", "python"))
     dynamics: str = param("compiled", choices=("compiled", "pinocchio"))
     loop: str = param("compiled", choices=("compiled", "python"))
+    law: str = param("compiled", choices=("compiled", "python"))
 
 
 @dataclass

@@ -72,6 +72,10 @@ class SimConfig:
         per-sample kernels, as every fast run did before this option existed: ``reproduce`` reruns those with
         it). The two are bit for bit the same but for afhc, afcf and fsmhic, whose compiled loop takes M(q),
         g(q), J̇ and the Coriolis term from the dynamics kernels instead of Pinocchio (equal to rounding).
+    law : str
+        The fast backend's control law: ``compiled`` (the law's kernel where it has one, ``compiled_step``) or
+        ``python`` (the controller's own ``step``; equal to rounding). ``reproduce`` reruns a run saved without
+        the key with the law its ``run.json`` records (afcf on the 3- and 6-DOF arms had no kernel then).
     """
 
     dt: float | None = None
@@ -84,6 +88,7 @@ class SimConfig:
     backend: str = "fast"
     dynamics: str = "compiled"
     loop: str = "compiled"
+    law: str = "compiled"
 
 
 class Result:
@@ -198,7 +203,7 @@ def rk4_step(accel, t: float, q: np.ndarray, qd: np.ndarray, a1: np.ndarray, dt:
 BACKENDS = ("fast", "python")
 #: ``sim.dynamics`` values (the fast plant's dynamics: :class:`fsmc_lab.core.plant.FastPlant`).
 DYNAMICS = ("compiled", "pinocchio")
-#: ``sim.loop`` values (the fast backend's loop: :mod:`fsmc_lab.core.sim_compiled`, or Python's).
+#: ``sim.loop`` values (the fast backend's loop: :mod:`fsmc_lab.core.sim_compiled`, or Python's); ``sim.law`` too.
 LOOPS = ("compiled", "python")
 
 #: Stability limit of the loop figure K_d T: zero-order hold, and the law evaluated per RK4 stage (dt = T).
@@ -320,6 +325,8 @@ def _timing(task, sim: SimConfig) -> tuple[float, float, float, int]:
         raise ValueError(f"sim.dynamics must be 'compiled' or 'pinocchio', got {sim.dynamics!r}")
     if sim.loop not in LOOPS:
         raise ValueError(f"sim.loop must be 'compiled' or 'python', got {sim.loop!r}")
+    if sim.law not in LOOPS:
+        raise ValueError(f"sim.law must be 'compiled' or 'python', got {sim.law!r}")
     return dt, control_period, duration, ratio
 
 
@@ -553,7 +560,8 @@ def _prepare(robot, task, controller, uncertainty, sim: SimConfig | None, progre
         from fsmc_lab.core.controllers.task_space import law_dynamics
 
         with law_dynamics(sim.dynamics):  # the compiled law's nominal model on the same dynamics as the plant
-            compiled = controller.compiled_step() if hasattr(controller, "compiled_step") else None
+            compiled = (controller.compiled_step() if sim.law == "compiled" and hasattr(controller, "compiled_step")
+                        else None)
         if hasattr(task, "compiled_update_reference"):
             update_reference = task.compiled_update_reference() or update_reference
         # A Python law gets copies: it may keep q, q̇ between samples.

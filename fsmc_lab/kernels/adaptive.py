@@ -238,7 +238,7 @@ def largest_mode(inverse_inertia, damping, vec):
 
 @njit(cache=True)
 def task_inertia_inverse(ts, mass, frame, out):
-    """Ĥ_t⁻¹ = R_tᵀ J M̂⁻¹ Jᵀ R_t (R_t on the position rows): the inverse of the task-frame inertia
+    """Ĥ_t⁻¹ = R_tᵀ J M̂⁻¹ Jᵀ R_t (R_t on the position rows, and on the angular ones at m = 6): the inverse of the task-frame inertia
     (AdaptiveFuzzyHybridController._sampling_inertia inverted) from crba's upper triangle and the task
     Jacobian in ``ts``, with M̂ = L Lᵀ and A = J L⁻ᵀ, Ĥ⁻¹ = A Aᵀ."""
     m, n = ts.shape[1], mass.shape[0]
@@ -259,6 +259,10 @@ def task_inertia_inverse(ts, mass, frame, out):
     for i in range(3):
         for j in range(n):
             b[i, j] = frame[0, i] * a[0, j] + frame[1, i] * a[1, j] + frame[2, i] * a[2, j]
+    if m == 6:  # the angular rows in the task frame too
+        for i in range(3):
+            for j in range(n):
+                b[3 + i, j] = frame[0, i] * a[3, j] + frame[1, i] * a[4, j] + frame[2, i] * a[5, j]
     for i in range(m):
         for k in range(m):
             acc = 0.0
@@ -287,12 +291,15 @@ def congruence(axes, a, transpose):
 
 @njit(cache=True)
 def compensator_axes(work, frame, m):
-    """P: task axes → compensator axes (afcf's world axes: R_t on the position block; else the identity)."""
+    """P: task axes → compensator axes (afcf's world axes: R_t on the position block, and on the angular block at
+    m = 6; else the identity)."""
     axes = np.eye(m)
     if work[SETTINGS, WORLD] != 0.0:
         for r in range(3):
             for c in range(3):
                 axes[r, c] = frame[r, c]
+                if m == 6:
+                    axes[3 + r, 3 + c] = frame[r, c]
     return axes
 
 
@@ -476,7 +483,8 @@ def afcf_sample(work, theta, tables, ts, jac6, p, rot, qd, x_d, v_d, frame, rot_
                 mass, f_d, ke_nominal, stride):
     """One afcf sample (AdaptiveFuzzyContourController.step between its Pinocchio calls and its 10 ms
     figure): s, F = K s + f_d n1 + (k̂_e/λ1) ė_1 n1 + f_s on the world (R f_s) or moving-frame axes, the
-    compensator update, τ = Jᵀ F (+ ĝ), the signals (HF96 eqs. 13–22). Tilt axes of the 5-DOF arm only.
+    compensator update, τ = Jᵀ F (+ ĝ), the signals (HF96 eqs. 13–22): position only (3 DOF), tilt axes (5 DOF),
+    or rotation-vector axes (6 DOF, in world axes with the world-frame compensator, as the position block).
     ``stride``: the 10 ms slope bounds and loop figure, as in :func:`afhc_sample`."""
     m, n = ts.shape[1], qd.shape[0]
     settings = work[SETTINGS]
@@ -504,9 +512,14 @@ def afcf_sample(work, theta, tables, ts, jac6, p, rot, qd, x_d, v_d, frame, rot_
             for r in range(3):
                 x_c[r] = frame[0, r] * d0 + frame[1, r] * d1 + frame[2, r] * d2
                 s_c[r] = s[r]
-        for j in range(3, m):
-            x_c[j] = e[j]  # −e_m, rad
-            s_c[j] = s[j]
+        if world and m == 6:  # 6 DOF: the rotation-vector axes in world axes too, R_t e_ω and R_t s_ω
+            for r in range(3):
+                x_c[3 + r] = frame[r, 0] * e[3] + frame[r, 1] * e[4] + frame[r, 2] * e[5]
+                s_c[3 + r] = frame[r, 0] * s[3] + frame[r, 1] * s[4] + frame[r, 2] * s[5]
+        else:
+            for j in range(3, m):
+                x_c[j] = e[j]  # −e_m, rad
+                s_c[j] = s[j]
         compensator_evaluate(theta, tables, x_c, s_c, work[LOCATED:LOCATED + 4], f_s)
         if world:
             for r in range(3):
@@ -514,8 +527,12 @@ def afcf_sample(work, theta, tables, ts, jac6, p, rot, qd, x_d, v_d, frame, rot_
         else:
             for r in range(3):
                 f[r] += f_s[r]
-        for j in range(3, m):
-            f[j] += f_s[j]
+        if world and m == 6:
+            for r in range(3):
+                f[3 + r] += frame[0, r] * f_s[3] + frame[1, r] * f_s[4] + frame[2, r] * f_s[5]
+        else:
+            for j in range(3, m):
+                f[j] += f_s[j]
         compensator_adapt(theta, tables, work[LOCATED:LOCATED + 4], s_c, settings[PERIOD])
     wrench_torque(work, ts, gravity, n)
 

@@ -452,6 +452,14 @@ def _write_parquet(schema, tables, path: Path) -> None:
         raise
 
 
+def _recorded_law_backend(run_dir: Path) -> str | None:
+    """The ``law_backend`` a run's ``run.json`` records (None: not recorded, or no readable run.json)."""
+    try:
+        return json.loads((Path(run_dir) / RUN_FILE).read_text()).get("law_backend")
+    except (OSError, ValueError, AttributeError):
+        return None
+
+
 def read_metrics(run_dir: Path) -> dict:
     return json.loads((Path(run_dir) / METRICS_FILE).read_text())
 
@@ -540,6 +548,10 @@ def reproduce_run(run_dir: Path) -> dict:
         cfg.sim.dynamics = "pinocchio"
     if OmegaConf.select(cfg, "sim") is not None and OmegaConf.select(cfg, "sim.loop") is None:
         cfg.sim.loop = "python"  # a run from before sim.loop existed ran its loop in Python (bit for bit so again)
+    if OmegaConf.select(cfg, "sim") is not None and OmegaConf.select(cfg, "sim.law") is None:
+        # A run from before sim.law existed ran the law its run.json records (a law gained a kernel since).
+        recorded = _recorded_law_backend(run_dir)
+        cfg.sim.law = recorded if recorded in ("compiled", "python") else "compiled"
     results, draws = simulate_draws(cfg, build(cfg))
     result = results[0]
     now = json.loads(json.dumps(_clean({**result.metrics, "status": result.status,

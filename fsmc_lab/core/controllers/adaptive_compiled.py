@@ -188,9 +188,11 @@ class CompiledAdaptiveLaw:
 
 
 def compiled_adaptive_law(controller):
-    """The compiled per-sample law of an ``afhc`` / ``afcf`` controller, or None when it has no kernel (a
-    robot other than the 5-DOF tool-axis arm, or compensator tables of different sizes)."""
-    if controller.m != 5 or controller.model.n != 5:
+    """The compiled per-sample law of an ``afhc`` / ``afcf`` controller, or None when it has no kernel: afhc on a
+    robot other than the 5-DOF tool-axis arm, afcf on one whose task vector is not its joint count (3, 5 or 6),
+    compensator tables of different sizes."""
+    m, n = controller.m, controller.model.n
+    if (controller.name == "afhc" and (m, n) != (5, 5)) or m not in (3, 5, 6) or n != m:
         return None
     comp = controller.compensator
     if comp is not None and comp.theta is None:
