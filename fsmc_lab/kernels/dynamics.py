@@ -502,16 +502,18 @@ def classical_acceleration(model, scratch, qd, out):
 
     World-axis recursion along the chain: a joint's origin lies on its axis, so it moves with the parent
     body; ω_i = ω_{i−1} + z_i q̇_i, ω̇_i = ω̇_{i−1} + ω_{i−1} × z_i q̇_i, and a point r away from a body's known
-    point accelerates by ω̇ × r + ω × (ω × r)."""
+    point accelerates by ω̇ × r + ω × (ω × r). The world axes z_i are the Jacobian's angular rows, which that
+    call stored."""
     n = qd.shape[0]
     joint = int(model[n, FRAME_JOINT])
+    jac = jacobian_view(scratch, n)
     w0 = w1 = w2 = 0.0
     al0 = al1 = al2 = 0.0
     a0 = a1 = a2 = 0.0
     prev0 = prev1 = prev2 = 0.0
     for i in range(joint + 1):
         b = i * _PER_JOINT
-        o_r, o_t = scratch[b + _O_R:b + _O_R + 9], scratch[b + _O_T:b + _O_T + 3]
+        o_t = scratch[b + _O_T:b + _O_T + 3]
         if i > 0:
             r0, r1, r2 = o_t[0] - prev0, o_t[1] - prev1, o_t[2] - prev2
             c0, c1, c2 = w1 * r2 - w2 * r1, w2 * r0 - w0 * r2, w0 * r1 - w1 * r0
@@ -519,10 +521,7 @@ def classical_acceleration(model, scratch, qd, out):
             a1 += al2 * r0 - al0 * r2 + w2 * c0 - w0 * c2
             a2 += al0 * r1 - al1 * r0 + w0 * c1 - w1 * c0
         prev0, prev1, prev2 = o_t[0], o_t[1], o_t[2]
-        ax, ay, az = model[i, AXIS], model[i, AXIS + 1], model[i, AXIS + 2]
-        z0 = (o_r[0] * ax + o_r[1] * ay + o_r[2] * az) * qd[i]
-        z1 = (o_r[3] * ax + o_r[4] * ay + o_r[5] * az) * qd[i]
-        z2 = (o_r[6] * ax + o_r[7] * ay + o_r[8] * az) * qd[i]
+        z0, z1, z2 = jac[3, i] * qd[i], jac[4, i] * qd[i], jac[5, i] * qd[i]
         al0 += w1 * z2 - w2 * z1
         al1 += w2 * z0 - w0 * z2
         al2 += w0 * z1 - w1 * z0
@@ -573,34 +572,31 @@ def jacobian_time_variation(model, scratch, qd, djac):
 
     Column j of J is [z_j × (p − o_j); z_j]; its derivative is [ż_j × (p − o_j) + z_j × (ṗ − ȯ_j); ż_j] with
     ż_j = ω_j × z_j, ȯ_j = ȯ_{j−1} + ω_{j−1} × (o_j − o_{j−1}) (a joint's origin lies on its axis, so it
-    moves with the parent body) and ṗ = ȯ_J + ω_J × (p − o_J) at the tool's joint J."""
+    moves with the parent body) and ṗ = ȯ_J + ω_J × (p − o_J) at the tool's joint J; z_j is the Jacobian's
+    angular row, which that call stored."""
     n = qd.shape[0]
     joint = int(model[n, FRAME_JOINT])
     tail = n * _PER_JOINT
     p = scratch[tail + _TOOL_P:tail + _TOOL_P + 3]
+    jac = jacobian_view(scratch, n)
     tmp = np.empty((6, n))  # ȯ_j (rows 0–2), ż_j (rows 3–5)
     w0 = w1 = w2 = 0.0
     v0 = v1 = v2 = 0.0
     prev0 = prev1 = prev2 = 0.0
     for j in range(joint + 1):
-        b = j * _PER_JOINT
-        o_r, o_t = scratch[b + _O_R:b + _O_R + 9], scratch[b + _O_T:b + _O_T + 3]
+        o_t = scratch[j * _PER_JOINT + _O_T:j * _PER_JOINT + _O_T + 3]
         if j > 0:
             r0, r1, r2 = o_t[0] - prev0, o_t[1] - prev1, o_t[2] - prev2
             v0 += w1 * r2 - w2 * r1
             v1 += w2 * r0 - w0 * r2
             v2 += w0 * r1 - w1 * r0
         prev0, prev1, prev2 = o_t[0], o_t[1], o_t[2]
-        ax, ay, az = model[j, AXIS], model[j, AXIS + 1], model[j, AXIS + 2]
-        z0 = o_r[0] * ax + o_r[1] * ay + o_r[2] * az
-        z1 = o_r[3] * ax + o_r[4] * ay + o_r[5] * az
-        z2 = o_r[6] * ax + o_r[7] * ay + o_r[8] * az
+        z0, z1, z2 = jac[3, j], jac[4, j], jac[5, j]
         tmp[0, j], tmp[1, j], tmp[2, j] = v0, v1, v2
         tmp[3, j], tmp[4, j], tmp[5, j] = w1 * z2 - w2 * z1, w2 * z0 - w0 * z2, w0 * z1 - w1 * z0
         w0, w1, w2 = w0 + z0 * qd[j], w1 + z1 * qd[j], w2 + z2 * qd[j]
     r0, r1, r2 = p[0] - prev0, p[1] - prev1, p[2] - prev2
     pd0, pd1, pd2 = v0 + w1 * r2 - w2 * r1, v1 + w2 * r0 - w0 * r2, v2 + w0 * r1 - w1 * r0
-    jac = jacobian_view(scratch, n)
     for j in range(n):
         if j > joint:
             for r in range(6):

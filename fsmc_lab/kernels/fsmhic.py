@@ -299,7 +299,7 @@ def vsmrc_command(ts, law, gains, matrices, fuzzy, jac6, djac6, qd, p, rot, x_d,
     (:mod:`fsmc_lab.kernels.task_space`), J eqs. (18)–(20), (24)–(27), the reaching law and robust term into
     ``law``, q̈_eq into ts[JOINT_ACC], q̇ − q̇_eq into row DELTA_QD, z ← z + T ż and the signals. Ĉ(q̇ − q̇_eq)
     goes into row CORIOLIS_DELTA after it (:func:`coriolis_delta` or :func:`fsmhic_sample`)."""
-    m, n = ts.shape[1], qd.shape[0]
+    m = ts.shape[1]
     acc6 = np.empty(6)  # J̇q̇ (world-aligned): the frame's classical acceleration at q̈ = 0
     for r in range(6):
         acc6[r] = _row_dot(djac6, r, qd)
