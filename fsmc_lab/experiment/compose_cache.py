@@ -97,10 +97,9 @@ def _stamp(source, config_path: str):
 def load_config_result(delegate, config_path: str):
     """``ConfigRepository.load_config`` through a process-wide table: a config file is read and parsed once
     per process while it does not change (≈ 8 ms each; a composition loads 25–30). Hydra's own caching
-    repository keeps them for one composition only. Each caller gets its own copy of the config, made when it
-    first reads it (the defaults tree reads only the header and the defaults list): Hydra merges a loaded
-    config's nodes into the composition without copying them (``no_deepcopy_set_nodes``), so the later merges
-    edit them in place."""
+    repository keeps them for one composition only. Each caller gets its own copy of the config: Hydra merges
+    a loaded config's nodes into the composition without copying them (``no_deepcopy_set_nodes``), so the
+    later merges edit them in place."""
     from hydra.core.object_type import ObjectType
 
     source = delegate._find_object_source(config_path=config_path, object_type=ObjectType.CONFIG)  # noqa: SLF001
@@ -111,35 +110,12 @@ def load_config_result(delegate, config_path: str):
     known = _LOADED.get(key)
     if known is None or known[0] != stamp:
         known = _LOADED[key] = (stamp, delegate.load_config(config_path=config_path))
-    return _config_result_class()(known[1])
+    result = copy.copy(known[1])
+    result.config = copy.deepcopy(result.config)
+    return result
 
 
 _CLASSES: dict = {}
-
-
-def _config_result_class():
-    """Hydra's ``ConfigResult`` of a loaded config file whose ``config`` is a deep copy of the one loaded,
-    made on first read."""
-    if "result" not in _CLASSES:
-        from hydra.plugins.config_source import ConfigResult
-
-        class CopiedOnRead(ConfigResult):
-            def __init__(self, loaded) -> None:  # noqa: D107 — the loaded result's fields, its config kept aside
-                fields = dict(vars(loaded))
-                self.__dict__.update(fields, _loaded_config=fields.pop("config"), _config=None)
-
-            @property
-            def config(self):
-                if self._config is None:
-                    self._config = copy.deepcopy(self._loaded_config)
-                return self._config
-
-            @config.setter
-            def config(self, value) -> None:
-                self._config = value
-
-        _CLASSES["result"] = CopiedOnRead
-    return _CLASSES["result"]
 
 
 def _repository_class():
@@ -215,8 +191,7 @@ def load_configuration_impl(self, config_name, overrides, run_mode, from_shell=T
         cache[key] = (known_choices, merged)
         if run_mode == RunMode.RUN:  # no '???' group default was met: the MULTIRUN tree is the same
             cache[(*key[:2], RunMode.MULTIRUN, *key[3:])] = cache[key]
-        while len(cache) > MAX_STRUCTURES:
-            cache.popitem(last=False)
+        _bound()
     cfg = copy.deepcopy(merged)
     config_overrides = [o for o in parsed_overrides if _is_config_override(o, caching_repo)]
 
@@ -258,8 +233,12 @@ def snapshot() -> list:
 
 def seed(entries: list) -> None:
     """Take the structures another process composed (its :func:`snapshot`) as composed here."""
-    for key, value in entries:
-        _CACHE[key] = value
+    _CACHE.update(entries)
+    _bound()
+
+
+def _bound() -> None:
+    """Keep the :data:`MAX_STRUCTURES` structures used last."""
     while len(_CACHE) > MAX_STRUCTURES:
         _CACHE.popitem(last=False)
 
