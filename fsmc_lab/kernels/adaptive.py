@@ -238,9 +238,9 @@ def largest_mode(inverse_inertia, damping, vec):
 
 @njit(cache=True)
 def task_inertia_inverse(ts, mass, frame, out):
-    """Ĥ_t⁻¹ = R_tᵀ J M̂⁻¹ Jᵀ R_t (R_t on the position rows, and on the angular ones at m = 6): the inverse of the task-frame inertia
-    (AdaptiveFuzzyHybridController._sampling_inertia inverted) from crba's upper triangle and the task
-    Jacobian in ``ts``, with M̂ = L Lᵀ and A = J L⁻ᵀ, Ĥ⁻¹ = A Aᵀ."""
+    """Ĥ_t⁻¹ = R_tᵀ J M̂⁻¹ Jᵀ R_t (R_t on the position rows, and on the angular ones at m = 6): the inverse of
+    the task-frame inertia (AdaptiveFuzzyHybridController._sampling_inertia inverted) from crba's upper triangle
+    and the task Jacobian in ``ts``, with M̂ = L Lᵀ and A = J L⁻ᵀ, Ĥ⁻¹ = A Aᵀ."""
     m, n = ts.shape[1], mass.shape[0]
     sym = np.empty((n, n))
     for i in range(n):

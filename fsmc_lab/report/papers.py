@@ -4,8 +4,9 @@ The registry (``reports/papers/<paper>.yaml``, one file per paper, read by :mod:
 per paper the experiments to sweep, the report to write, its notes and its claim rows. :func:`reproduce_papers`
 runs each experiment once as a Hydra multirun (from the command line: with the basic launcher, experiments
 several at a time, each in a process of its own kept for the suite; with the joblib launcher, one at a time on
-its workers, kept from one experiment to the next), writes each report with :func:`fsmc_lab.report.write_report`, and writes the index: per paper its claims, the published
-figure or behaviour, ours, and one verdict per row (:mod:`fsmc_lab.report.checks`).
+its workers, kept from one experiment to the next), writes each report with :func:`fsmc_lab.report.write_report`,
+and writes the index: per paper its claims, the published figure or behaviour, ours, and one verdict per row
+(:mod:`fsmc_lab.report.checks`).
 
 This module sits above both the registry and the report engine; neither imports it.
 """
@@ -141,9 +142,10 @@ def sweep_and_report(selected: list[tuple[str, dict]], sweeps_root: Path, report
     A suite of many small sweeps keeps every core busy that way: one sweep at a time on two workers leaves a
     core idle while its main process validates and composes the jobs, and both at each sweep's end, and the
     reports after all the sweeps leave one core idle behind the longest report. The papers with the most runs
-    (:func:`sweep_size`) are swept first, each paper's report before the experiments still waiting. Each sweep is still one
-    Hydra multirun (``fsmc-lab run -m``, through ``invoke``, which must pickle: a module-level function). An
-    experiment that fails stops the starting of new tasks; once those under way end, ``RuntimeError`` names it.
+    (:func:`sweep_size`) are swept first, each paper's report before the experiments still waiting. Each sweep
+    is still one Hydra multirun (``fsmc-lab run -m``, through ``invoke``, which must pickle: a module-level
+    function). An experiment that fails stops the starting of new tasks; once those under way end,
+    ``RuntimeError`` names it.
     """
     import time
     from concurrent.futures import FIRST_COMPLETED, wait
@@ -152,13 +154,14 @@ def sweep_and_report(selected: list[tuple[str, dict]], sweeps_root: Path, report
 
     wall, cpu = time.perf_counter(), tree_cpu_seconds()
     entries = dict(selected)
-    experiments = list(dict.fromkeys(e for _, entry in selected for e in entry["experiments"]))
+    experiments = selected_experiments(entries, None)
     waiting = {name: set(entry["experiments"]) for name, entry in selected}
     size = {experiment: sweep_size(experiment) for experiment in experiments}
     # The papers with the most runs first (their reports are the longest: started early, they overlap the other
     # papers' sweeps), each paper's experiments largest first.
     papers_first = sorted(selected, key=lambda item: -sum(size[e] for e in item[1]["experiments"]))
-    queue = list(dict.fromkeys(e for _, entry in papers_first for e in sorted(entry["experiments"], key=lambda e: -size[e])))
+    queue = list(dict.fromkeys(experiment for _, entry in papers_first
+                               for experiment in sorted(entry["experiments"], key=lambda e: -size[e])))
     ready = [name for name, left in waiting.items() if not left]
     rows: dict[str, dict] = {}
     written: dict[str, tuple] = {}
@@ -427,8 +430,7 @@ def write_paper_report(entry: dict, sweeps_root: Path, reports_dir: Path, out_di
     notes = notes_file.read_text(encoding="utf-8") if notes_file and notes_file.exists() else None
     df = load_runs(sweep_dirs)
     results = evaluate_rows(df, entry.get("rows"))  # once, for the report and the index
-    write_report(df, out_dir / entry["report"], title=entry["title"], paper=entry, notes=notes,
-                 claims=results if len(df) else None)
+    write_report(df, out_dir / entry["report"], title=entry["title"], paper=entry, notes=notes, claims=results)
     return paper_index(entry, df, results)
 
 
@@ -457,7 +459,7 @@ def reproduce_papers(only: list[str] | None = None, launcher: str = "joblib", sw
         Called with one line per experiment swept (its jobs, wall and CPU time).
     at_once : int
         With the basic launcher: the experiments and reports run this many at a time (:func:`sweep_and_report`;
-        ``invoke`` is then called in joblib's processes and must pickle, a module-level function). Otherwise, or
+        ``invoke`` is then called in the suite's processes and must pickle, a module-level function). Otherwise, or
         with 1, the experiments one after the other, then the reports ``report_jobs`` at a time.
     timings : list, optional
         Receives the rows of :func:`run_experiments`.
