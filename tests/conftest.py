@@ -40,3 +40,36 @@ def pytest_collection_modifyitems(config, items):
         module = item.module.__name__.rsplit(".", 1)[-1] if item.module is not None else ""
         if module in SLOW_MODULES or item.get_closest_marker("slow"):
             item.add_marker(pytest.mark.slow)
+
+
+class ProcessGroup:
+    """The processes of a CLI process started in a session of its own (``start_new_session=True``): its
+    workers included, whatever started them."""
+
+    @staticmethod
+    def pids(leader: int) -> list[str]:
+        """The pids of the process group ``leader`` leads (``ps -g``)."""
+        import subprocess
+
+        return subprocess.run(["ps", "-g", str(leader), "-o", "pid="], capture_output=True, text=True).stdout.split()
+
+    def left_after(self, leader: int, timeout: float = 5.0) -> list[str]:
+        """The group's pids once it is empty, or after ``timeout`` seconds."""
+        import time
+
+        deadline = time.monotonic() + timeout
+        while self.pids(leader) and time.monotonic() < deadline:
+            time.sleep(0.1)
+        return self.pids(leader)
+
+    def end(self, proc) -> None:
+        """SIGKILL what is left of ``proc``'s group (a test that failed leaves nothing running)."""
+        import signal
+
+        if proc.poll() is None or self.pids(proc.pid):
+            os.killpg(proc.pid, signal.SIGKILL)
+
+
+@pytest.fixture
+def process_group() -> ProcessGroup:
+    return ProcessGroup()

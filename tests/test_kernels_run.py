@@ -175,8 +175,8 @@ def test_whole_run_with_a_sensor_model_equals_the_per_sample_loop(monkeypatch, s
 
 
 @pytest.mark.parametrize(("controller", "slope_bound", "task_name"), [
-    ("afhc", "none", "circle"), ("afhc", "axis", "circle"), ("afhc", "coupled", "circle"), ("afcf", "coupled", "circle"),
-    ("afcf", "axis", "plane"), ("afcf", "axis", "tilted_plane")])  # afcf on the 3- and 6-DOF arms
+    ("afhc", "none", "circle"), ("afhc", "axis", "circle"), ("afhc", "coupled", "circle"),
+    ("afcf", "coupled", "circle"), ("afcf", "axis", "plane"), ("afcf", "axis", "tilted_plane")])  # 5, 3 and 6 DOF
 def test_adaptive_whole_run_equals_the_per_sample_loop_to_rounding(controller, slope_bound, task_name):
     # The compiled loop takes the 10 ms M(q) and ĝ(q) from the dynamics kernels, the Python loop from Pinocchio
     # (equal to ~1e-15, tests/test_kernels_dynamics.py): the learned tables and every series agree to rounding.
@@ -195,10 +195,12 @@ def test_adaptive_whole_run_equals_the_per_sample_loop_to_rounding(controller, s
     # what the Python loop leaves on the controller, the compiled one leaves too
     a, b = whole_parts[2], python_parts[2]
     assert a.sample_count == b.sample_count == len(whole.timeseries_columns["t"])
-    np.testing.assert_allclose(a.compensator.theta, b.compensator.theta, rtol=0, atol=1e-9 * np.abs(b.compensator.theta).max())
+    np.testing.assert_allclose(a.compensator.theta, b.compensator.theta, rtol=0,
+                               atol=1e-9 * np.abs(b.compensator.theta).max())
     assert np.abs(a.compensator.theta).max() > 0  # it learned
     if controller == "afhc":
-        assert a.ke_hat == pytest.approx(b.ke_hat, rel=1e-12) and a.xi_hat == pytest.approx(b.xi_hat, rel=1e-12, abs=1e-12)
+        assert a.ke_hat == pytest.approx(b.ke_hat, rel=1e-12)
+        assert a.xi_hat == pytest.approx(b.xi_hat, rel=1e-12, abs=1e-12)
     if slope_bound != "none":
         np.testing.assert_allclose(a.compensator.slope_bounds(), b.compensator.slope_bounds(), rtol=1e-12)
 

@@ -188,7 +188,8 @@ def test_each_report_starts_once_its_experiments_are_swept_two_tasks_at_a_time(t
     # p0 and p1 have the most runs (5 and 4): their experiments go first, largest first; p2's d last
     assert sorted(swept, key=lambda e: swept[e]["start"])[-1] == "d"
     assert sum(line.startswith("experiment ") for line in lines) == 4
-    assert sum(line.startswith("report ") for line in lines) == 3 and "4 experiments (8 jobs) and 3 reports" in lines[-1]
+    assert sum(line.startswith("report ") for line in lines) == 3
+    assert "4 experiments (8 jobs) and 3 reports" in lines[-1]
 
 
 def test_a_failed_experiment_stops_new_tasks_and_is_named(tmp_path, monkeypatch):
@@ -203,7 +204,7 @@ def test_a_failed_experiment_stops_new_tasks_and_is_named(tmp_path, monkeypatch)
 
 
 @pytest.mark.slow
-def test_ctrl_c_of_the_suite_ends_every_process_with_one_line(tmp_path):
+def test_ctrl_c_of_the_suite_ends_every_process_with_one_line(tmp_path, process_group):
     """Ctrl-C in a terminal (SIGINT to the process group) while experiments sweep two at a time: exit 130, one
     `error: interrupted` line naming where the sweeps are, no traceback, no process left, no report written."""
     import signal
@@ -217,24 +218,17 @@ def test_ctrl_c_of_the_suite_ends_every_process_with_one_line(tmp_path):
                             env=environ, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True,
                             stdin=subprocess.DEVNULL, start_new_session=True)
 
-    def group() -> list[str]:
-        return subprocess.run(["ps", "-g", str(proc.pid), "-o", "pid="], capture_output=True, text=True).stdout.split()
-
     try:
         deadline = time.monotonic() + 120
         while len(list(sweeps.glob("*/*/run.json"))) < 2:  # jobs of the first two experiments under way
             assert time.monotonic() < deadline and proc.poll() is None, "no job started"
             time.sleep(0.05)
-        assert len(group()) >= 3  # the main process and its two sweeping processes
+        assert len(process_group.pids(proc.pid)) >= 3  # the main process and its two sweeping processes
         os.killpg(proc.pid, signal.SIGINT)
         _, stderr = proc.communicate(timeout=60)
-        deadline = time.monotonic() + 5
-        while group() and time.monotonic() < deadline:
-            time.sleep(0.1)
-        left = group()
+        left = process_group.left_after(proc.pid)
     finally:
-        if proc.poll() is None or group():
-            os.killpg(proc.pid, signal.SIGKILL)
+        process_group.end(proc)
     assert proc.returncode == 130, stderr[-2000:]
     assert "Traceback" not in stderr
     errors = [line for line in stderr.splitlines() if line.startswith("error:")]

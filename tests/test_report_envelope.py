@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 
+
 def test_a_long_series_is_drawn_through_its_envelope_with_every_extreme_kept():
     from fsmc_lab.report.plots import ENVELOPE_BINS, envelope
 

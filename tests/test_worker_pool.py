@@ -143,7 +143,7 @@ def test_an_unknown_worker_start_is_refused_in_one_line(tmp_path):
 
 @pytest.mark.slow
 @pytest.mark.parametrize("to_group", [False, True], ids=["sigterm-to-main", "sigint-to-the-group"])
-def test_a_stopped_sweep_ends_its_forked_workers_and_releases_its_lock(tmp_path, to_group):
+def test_a_stopped_sweep_ends_its_forked_workers_and_releases_its_lock(tmp_path, to_group, process_group):
     import signal
     import time
 
@@ -156,28 +156,20 @@ def test_a_stopped_sweep_ends_its_forked_workers_and_releases_its_lock(tmp_path,
                              f"hydra.sweep.dir={sweep}"], cwd=tmp_path, env=environ, stdout=subprocess.DEVNULL,
                             stderr=subprocess.PIPE, text=True, stdin=subprocess.DEVNULL, start_new_session=True)
 
-    def group() -> list[str]:
-        out = subprocess.run(["ps", "-g", str(proc.pid), "-o", "pid="], capture_output=True, text=True).stdout
-        return out.split()
-
     try:
         deadline = time.monotonic() + 120
         while not all((sweep / str(i) / "run.json").exists() for i in range(2)):
             assert time.monotonic() < deadline and proc.poll() is None, "both jobs did not start"
             time.sleep(0.05)
-        assert len(group()) == 3  # the main process and its two forked workers
+        assert len(process_group.pids(proc.pid)) == 3  # the main process and its two forked workers
         if to_group:
             os.killpg(proc.pid, signal.SIGINT)  # Ctrl-C in a terminal
         else:
             os.kill(proc.pid, signal.SIGTERM)
         proc.wait(timeout=30)
-        deadline = time.monotonic() + 5
-        while group() and time.monotonic() < deadline:
-            time.sleep(0.1)
-        left = group()
+        left = process_group.left_after(proc.pid)
     finally:
-        if proc.poll() is None or group():
-            os.killpg(proc.pid, signal.SIGKILL)
+        process_group.end(proc)
     assert proc.returncode == 128 + (signal.SIGINT if to_group else signal.SIGTERM)
     assert left == [] and not (sweep / LOCK_FILE).exists()
     assert not any((sweep / str(i) / "metrics.json").exists() for i in range(2))
