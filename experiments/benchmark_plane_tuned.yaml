@@ -2,7 +2,8 @@
 # The benchmark on the plane task, tuned rows: hybrid_pi and impedance with the gains their Optuna
 # studies chose for this task (gain_set=tuned, conf/gains/tuned/), on the same draws and horizon as
 # benchmark_plane.yaml.
-# Evaluation draws uncertainty.seed = 0, 1, 2 of the 30 % mass/inertia error (the tuning used 1000, 1001).
+# Evaluation draws uncertainty.seed = 0, 1, 2 of the 30 % mass/inertia error (the tuning used 1000, 1001),
+# run as one batch per cell (draws=3: one run directory, every draw in its draws.parquet).
 #   fsmc-lab run -m +experiment=benchmark_plane_tuned hydra/launcher=joblib
 defaults:
   - override /task: plane
@@ -13,10 +14,10 @@ defaults:
 
 experiment: benchmark
 record: false
+draws: 3                       # uncertainty.seed 0, 1, 2
 
 hydra:
   sweeper:
     params:
       controller: hybrid_pi,impedance
       gain_set: tuned
-      uncertainty.seed: 0,1,2

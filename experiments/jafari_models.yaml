@@ -10,9 +10,11 @@ defaults:
 
 experiment: jafari
 record: false
+uncertainty:
+  seed: 1
+draws: 4                     # uncertainty.seed 1-4 as one batch per run (draws.parquet)
 
 hydra:
   sweeper:
     params:
       controller.reaching: fuzzy,sign
-      uncertainty.seed: 1,2,3,4

@@ -12,9 +12,9 @@ defaults:
   - override /controller: smc
 
 experiment: marques1999_boundary_layer
+draws: 5                     # uncertainty.seed 0-4 as one batch per run (draws.parquet)
 
 hydra:
   sweeper:
     params:
       controller.phi: "[0.005,0.005,0.005],[0.0045,0.0045,0.0045],[0.00334,0.00334,0.00334]"
-      uncertainty.seed: range(0,5)

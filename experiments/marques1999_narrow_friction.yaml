@@ -11,6 +11,7 @@ defaults:
   - override /controller: smc
 
 experiment: marques1999_narrow_friction
+draws: 5                     # uncertainty.seed 0-4 as one batch per run (draws.parquet)
 robot:
   coulomb_smoothing: 0.001
 
@@ -18,4 +19,3 @@ hydra:
   sweeper:
     params:
       controller: smc,fsmc1,fsmc2
-      uncertainty.seed: range(0,5)

@@ -11,9 +11,9 @@ defaults:
   - override /controller: smc
 
 experiment: marques1999_tables
+draws: 5                     # uncertainty.seed 0-4 as one batch per run (draws.parquet)
 
 hydra:
   sweeper:
     params:
       controller: smc,fsmc2,fsmc2_literal
-      uncertainty.seed: range(0,5)

@@ -237,7 +237,7 @@ def test_ctrl_c_of_the_suite_ends_every_process_with_one_line(tmp_path, process_
 
 
 def test_sweep_size_counts_an_experiments_runs_from_its_file():
-    assert papers.sweep_size("benchmark_plane") == 7 * 3  # controller: 7 values × uncertainty.seed: 0,1,2
+    assert papers.sweep_size("benchmark_plane") == 7 * 3  # controller: 7 values × draws=3
     assert papers.sweep_size("robustness") == 3 * 50  # three controllers, 50 draws each
     assert papers.sweep_size("no_such_experiment") == 1
 

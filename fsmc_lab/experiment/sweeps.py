@@ -87,8 +87,8 @@ def objects_frozen():
     """
     import gc
 
-    gc.collect()
-    gc.freeze()
+    gc.collect(1)  # the young garbage only: a full collection in a long-lived process (the paper suite's, which
+    gc.freeze()    # also writes reports) costs ≈ 0.2 s a sweep; the older garbage is freed after the block
     try:
         yield
     finally:
