@@ -143,7 +143,10 @@ def _timed_sweep(arguments: list[str]) -> int:
     experiment = arguments[3].removeprefix("+experiment=")
     sweep_dir = Path(arguments[-1].split("=", 1)[1].strip("'"))
     started = time.time()
-    time.sleep(0.05 if experiment == "bad" else 0.3)
+    print(f"job line of {experiment}", flush=True)  # what Hydra and the summary table print, on both streams
+    for step in range(3):
+        os.write(2, f"stderr line {step} of {experiment}\n".encode())
+        time.sleep(0.02 if experiment == "bad" else 0.1)
     for job in ("0", "1"):
         (sweep_dir / job).mkdir(parents=True, exist_ok=True)
     (sweep_dir / "multirun.yaml").write_text("{}\n")
@@ -187,18 +190,43 @@ def test_each_report_starts_once_its_experiments_are_swept_two_tasks_at_a_time(t
         assert written[name] == ([f"glance {entry['report']}"], [f"section {entry['report']}"])
     # p0 and p1 have the most runs (5 and 4): their experiments go first, largest first; p2's d last
     assert sorted(swept, key=lambda e: swept[e]["start"])[-1] == "d"
-    assert sum(line.startswith("experiment ") for line in lines) == 4
+    counted = [line.split(":")[0].split(" experiment ") for line in lines if " experiment " in line]
+    assert [count for count, _ in counted] == ["[1/4]", "[2/4]", "[3/4]", "[4/4]"]
+    assert sorted(experiment for _, experiment in counted) == ["a", "b", "c", "d"]
     assert sum(line.startswith("report ") for line in lines) == 3
     assert "4 experiments (8 jobs) and 3 reports" in lines[-1]
+
+
+def test_two_sweeps_at_once_write_their_output_to_their_own_logs(tmp_path, monkeypatch, capfd):
+    """Swept two at a time, each experiment's output (stdout and stderr, down to the file descriptors) goes to
+    SWEEPS/EXPERIMENT.log, whole and its own; the terminal gets the counted lines only."""
+    monkeypatch.setattr(papers, "write_paper_report", _report_stub)
+    monkeypatch.setattr(papers, "sweep_size", {"a": 2, "b": 1, "c": 1}.get)
+    lines: list[str] = []
+    papers.sweep_and_report(_papers(["a", "b"], ["c"]), tmp_path / "sweeps", tmp_path, tmp_path, _timed_sweep,
+                            echo=lines.append, at_once=2)
+    captured = capfd.readouterr()
+    assert "line" not in captured.out + captured.err
+    for experiment in "abc":
+        log = (tmp_path / "sweeps" / f"{experiment}.log").read_text().splitlines()
+        assert sorted(log) == sorted([f"job line of {experiment}",
+                                      *(f"stderr line {i} of {experiment}" for i in range(3))]), log
+    assert len([line for line in lines if " experiment " in line]) == 3
 
 
 def test_a_failed_experiment_stops_new_tasks_and_is_named(tmp_path, monkeypatch):
     monkeypatch.setattr(papers, "write_paper_report", _report_stub)
     monkeypatch.setattr(papers, "sweep_size", {"bad": 9, "a": 1, "b": 1, "c": 1}.get)
     selected = _papers(["bad", "a"], ["b"], ["c"])
-    with pytest.raises(RuntimeError, match="experiment bad failed with exit code 1"):
-        papers.sweep_and_report(selected, tmp_path / "sweeps", tmp_path, tmp_path, _timed_sweep, at_once=2)
+    lines: list[str] = []
+    log = tmp_path / "sweeps" / "bad.log"
+    with pytest.raises(RuntimeError, match=f"experiment bad failed with exit code 1 \\(its output: {log}\\)"):
+        papers.sweep_and_report(selected, tmp_path / "sweeps", tmp_path, tmp_path, _timed_sweep, echo=lines.append,
+                                at_once=2)
     assert not (tmp_path / "p0.md").exists()  # its experiment failed: no report
+    failed = next(i for i, line in enumerate(lines) if "experiment bad:" in line)
+    assert lines[failed].endswith("FAILED (exit code 1)")
+    assert lines[failed + 1] == f"  the last lines of {log}:" and "  | stderr line 2 of bad" in lines[failed + 2:]
     # bad ran first and failed first: the task beside it (a) ends, nothing starts after the failure
     assert [e for e in ("a", "b", "c") if (tmp_path / "sweeps" / e / "swept.json").exists()] == ["a"]
 

@@ -5,13 +5,14 @@ Hydra composes a config in two parts (``ConfigLoaderImpl._load_configuration_imp
 overrides that choose config groups (``controller=fsmc2``, ``+experiment=jafari``, ``hydra/launcher=joblib``);
 then the value overrides (``uncertainty.seed=3``) applied to the merged config with ``OmegaConf.update``, and
 the hydra node's bookkeeping (the override lists, ``runtime.choices``, ``job.override_dirname``). The first part
-is ≈ 0.1 s; the second is milliseconds. A sweep's jobs differ mostly in values, and each job is composed again
-in the process that runs it (the launcher's ``load_sweep_config``), so the first part is kept here, keyed by
-everything it depends on, and each composition takes a copy of it and does the second part as Hydra
-does. The copies are made from a pickle of the config (:class:`Frozen`): OmegaConf supports pickling, and
-unpickling rebuilds the same nodes, flags and types ≈ 3 × faster than ``copy.deepcopy`` walks them. :func:`install` replaces the method with :func:`load_configuration_impl`, the same steps in the same order
-(``tests/test_compose_cache.py`` compares the two on group, value, list, dict, addition, deletion, hydra and
-sweep overrides, and on refusals). hydra-core is pinned below 1.4 for this internal.
+is ≈ 0.1 s; the second is milliseconds. A sweep's jobs differ mostly in values, and each job is composed again in
+the process that runs it (the launcher's ``load_sweep_config``), so the first part is kept here, keyed by everything
+it depends on, and each composition takes a copy of it and does the second part as Hydra does. The copies are made
+from a pickle of the config (:class:`Frozen`): OmegaConf supports pickling, and unpickling rebuilds the same nodes,
+flags and types ≈ 3 × faster than ``copy.deepcopy`` walks them. :func:`install` replaces the method with
+:func:`load_configuration_impl`, the same steps in the same order (``tests/test_compose_cache.py`` compares the two
+on group, value, list, dict, addition, deletion, hydra and sweep overrides, and on refusals). hydra-core is pinned
+below 1.4 for this internal.
 
 The key holds the config sources (so the validation's Hydra instance and the launch's share it), the run
 mode and the group choices as Hydra reads them (in any order: :func:`structure_key`); a RUN-mode structure also

@@ -13,10 +13,12 @@ This module sits above both the registry and the report engine; neither imports 
 
 from __future__ import annotations
 
+import os
 import re
 import subprocess
 import sys
 from collections.abc import Callable
+from contextlib import contextmanager
 from pathlib import Path
 
 import numpy as np
@@ -139,13 +141,16 @@ def sweep_and_report(selected: list[tuple[str, dict]], sweeps_root: Path, report
     as its experiments are swept, ``at_once`` of these tasks at a time on processes kept for the whole suite
     (:func:`suite_processes`): (the experiments' timing rows, in order; each paper's :func:`write_paper_report` parts).
 
-    A suite of many small sweeps keeps every core busy that way: one sweep at a time on two workers leaves a
-    core idle while its main process validates and composes the jobs, and both at each sweep's end, and the
-    reports after all the sweeps leave one core idle behind the longest report. The papers with the most runs
-    (:func:`sweep_size`) are swept first, each paper's report before the experiments still waiting. Each sweep
-    is still one Hydra multirun (``fsmc-lab run -m``, through ``invoke``, which must pickle: a module-level
-    function). An experiment that fails stops the starting of new tasks; once those under way end,
-    ``RuntimeError`` names it.
+    A suite of many small sweeps keeps every core busy that way: one sweep at a time on two workers leaves a core
+    idle while its main process validates and composes the jobs, and both at each sweep's end, and the reports after
+    all the sweeps leave one core idle behind the longest report. The papers with the most run directories
+    (:func:`sweep_size` over :func:`sweep_draws`) are swept first, each paper's report before the experiments still
+    waiting. Each sweep is still one Hydra multirun (``fsmc-lab run -m``, through ``invoke``, which must pickle: a
+    module-level function). Two sweeps at once would interleave their output line by line, so each sweep's output
+    (Hydra's job lines, its summary table, its errors) goes to ``SWEEPS_ROOT/EXPERIMENT.log`` (:func:`sweep_log`)
+    and ``echo`` gets one line per experiment and report as each ends, counted. An experiment that fails stops the
+    starting of new tasks, and ``echo`` gets the end of its log; once the tasks under way end, ``RuntimeError``
+    names it and its log.
     """
     import time
     from concurrent.futures import FIRST_COMPLETED, wait
@@ -157,9 +162,11 @@ def sweep_and_report(selected: list[tuple[str, dict]], sweeps_root: Path, report
     experiments = selected_experiments(entries, None)
     waiting = {name: set(entry["experiments"]) for name, entry in selected}
     size = {experiment: sweep_size(experiment) for experiment in experiments}
-    # The papers with the most runs first (their reports are the longest: started early, they overlap the other
-    # papers' sweeps), each paper's experiments largest first.
-    papers_first = sorted(selected, key=lambda item: -sum(size[e] for e in item[1]["experiments"]))
+    # The papers with the most run directories first (their reports, which read each directory's time series,
+    # are the longest: started early, they overlap the other papers' sweeps; the last report runs alone), each
+    # paper's experiments largest first (the most runs, draws included).
+    directories = {experiment: size[experiment] // max(1, sweep_draws(experiment)) for experiment in experiments}
+    papers_first = sorted(selected, key=lambda item: -sum(directories[e] for e in item[1]["experiments"]))
     queue = list(dict.fromkeys(experiment for _, entry in papers_first
                                for experiment in sorted(entry["experiments"], key=lambda e: -size[e])))
     ready = [name for name, left in waiting.items() if not left]
@@ -178,7 +185,8 @@ def sweep_and_report(selected: list[tuple[str, dict]], sweeps_root: Path, report
                     running[future] = ("report", name, time.perf_counter())
                 else:
                     experiment = queue.pop(0)
-                    future = executor.submit(sweep_experiment, experiment, sweeps_root, "basic", invoke, argv)
+                    future = executor.submit(sweep_experiment, experiment, sweeps_root, "basic", invoke, argv,
+                                             sweep_log(sweeps_root, experiment))
                     running[future] = ("sweep", experiment, None)
             done, _ = wait(running, return_when=FIRST_COMPLETED)
             for future in done:
@@ -189,9 +197,11 @@ def sweep_and_report(selected: list[tuple[str, dict]], sweeps_root: Path, report
                         echo(f"report {entries[name]['report']}: {time.perf_counter() - started:.1f} s wall")
                     continue
                 row = rows[name] = future.result()
-                _echo_row(echo, row)
+                _echo_row(echo, row, f"[{len(rows)}/{len(experiments)}] ")
                 if row["code"] != 0:
                     failed.append(name)
+                    if echo is not None:
+                        _echo_log_tail(echo, sweep_log(sweeps_root, name))
                     continue
                 for paper, left in waiting.items():
                     if name in left:
@@ -210,8 +220,29 @@ def sweep_and_report(selected: list[tuple[str, dict]], sweeps_root: Path, report
              f"{time.perf_counter() - wall:.1f} s wall, {tree_cpu_seconds() - cpu:.1f} s CPU")
     for experiment in experiments:
         if experiment in failed:
-            raise RuntimeError(f"experiment {experiment} failed with exit code {rows[experiment]['code']}")
+            raise RuntimeError(f"experiment {experiment} failed with exit code {rows[experiment]['code']} "
+                               f"(its output: {sweep_log(sweeps_root, experiment)})")
     return ordered, written
+
+
+#: Lines of a failed sweep's log that :func:`sweep_and_report` shows.
+LOG_TAIL_LINES = 15
+
+
+def sweep_log(sweeps_root: Path, experiment: str) -> Path:
+    """Where :func:`sweep_and_report` writes an experiment's output: beside its sweep directory (which must not
+    exist before the sweep: ``run --move-existing`` moves an earlier one aside), replaced by each suite."""
+    return sweeps_root / f"{experiment}.log"
+
+
+def _echo_log_tail(echo, log: Path) -> None:
+    try:
+        lines = log.read_text(encoding="utf-8", errors="replace").splitlines()
+    except OSError:
+        return
+    echo(f"  the last lines of {log}:")
+    for line in lines[-LOG_TAIL_LINES:]:
+        echo(f"  | {line}")
 
 
 def suite_processes(workers: int):
@@ -229,17 +260,18 @@ def suite_processes(workers: int):
     return ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context(start))
 
 
-def _echo_row(echo, row: dict) -> None:
+def _echo_row(echo, row: dict, prefix: str = "") -> None:
     if echo is not None:
-        echo(f"experiment {row['experiment']}: {row['jobs']} jobs, {row['wall_s']:.1f} s wall, "
-             f"{row['cpu_s']:.1f} s CPU")
+        outcome = "" if row["code"] == 0 else f", FAILED (exit code {row['code']})"
+        echo(f"{prefix}experiment {row['experiment']}: {row['jobs']} jobs, {row['wall_s']:.1f} s wall, "
+             f"{row['cpu_s']:.1f} s CPU{outcome}")
 
 
 def sweep_experiment(experiment: str, sweeps_root: Path, launcher: str, invoke: Callable[[list[str]], int],
-                     argv: list[str] | None = None) -> dict:
+                     argv: list[str] | None = None, log: Path | None = None) -> dict:
     """:func:`run_experiment` into ``SWEEPS_ROOT/EXPERIMENT``, timed: its row of :func:`run_experiments` (with its
     exit ``code``). ``argv``: the suite's command line, in a process that sweeps for it (the runs' ``run.json``
-    record it)."""
+    record it). ``log``: a file that takes the sweep's output instead of this process's stdout and stderr."""
     import time
 
     from fsmc_lab.experiment.progress import tree_cpu_seconds
@@ -248,15 +280,54 @@ def sweep_experiment(experiment: str, sweeps_root: Path, launcher: str, invoke: 
         sys.argv = argv
     sweep_dir = sweeps_root / experiment
     wall, cpu = time.perf_counter(), tree_cpu_seconds()
-    code = run_experiment(experiment, sweep_dir, launcher, invoke)
+    with output_to(log):
+        code = run_experiment(experiment, sweep_dir, launcher, invoke)
     return {"experiment": experiment, "jobs": sum(1 for p in sweep_dir.glob("[0-9]*") if p.is_dir()),
             "wall_s": time.perf_counter() - wall, "cpu_s": tree_cpu_seconds() - cpu, "code": code}
+
+
+@contextmanager
+def output_to(log: Path | None):
+    """This process's stdout and stderr into ``log`` for the block: ``sys.stdout`` and ``sys.stderr`` and the
+    file descriptors 1 and 2 (what C code and child processes print); nothing changes with None."""
+    if log is None:
+        yield
+        return
+    log.parent.mkdir(parents=True, exist_ok=True)
+    streams = sys.stdout, sys.stderr
+    for stream in streams:
+        stream.flush()
+    saved = [os.dup(1), os.dup(2)]
+    try:
+        with open(log, "w", encoding="utf-8", buffering=1) as sink:
+            os.dup2(sink.fileno(), 1)
+            os.dup2(sink.fileno(), 2)
+            sys.stdout = sys.stderr = sink
+            try:
+                yield
+            finally:
+                sys.stdout, sys.stderr = streams
+    finally:
+        os.dup2(saved[0], 1)
+        os.dup2(saved[1], 2)
+        for fd in saved:
+            os.close(fd)
 
 
 def sweep_size(experiment: str) -> int:
     """The runs an experiment's sweep makes, from its file (the product of its sweep parameters' value counts,
     times ``draws``): the order in which :func:`sweep_and_report` starts them, the largest first, so that no
     long one comes last. 1 for a sweep it cannot count (the Optuna sweeper's trials are one parameter)."""
+    jobs, draws = _sweep_shape(experiment)
+    return jobs * draws
+
+
+def sweep_draws(experiment: str) -> int:
+    """``draws`` of an experiment's file (each of its jobs runs that many draws in one directory); 1 if unknown."""
+    return _sweep_shape(experiment)[1]
+
+
+def _sweep_shape(experiment: str) -> tuple[int, int]:
     import yaml
     from hydra.core.override_parser.overrides_parser import OverridesParser
 
@@ -269,9 +340,9 @@ def sweep_size(experiment: str) -> int:
         for key, value in params.items():
             override = parser.parse_override(f"{key}={value}")
             size *= len(list(override.sweep_string_iterator())) if override.is_sweep_override() else 1
-        return size * max(1, int(data.get("draws") or 1))
+        return size, max(1, int(data.get("draws") or 1))
     except Exception:  # noqa: BLE001 — an estimate for the order only; the sweep reports its own errors
-        return 1
+        return 1, 1
 
 
 def _committed_section(name: str, entry: dict, index: Path) -> list[str]:
