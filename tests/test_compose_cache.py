@@ -121,6 +121,33 @@ def test_a_run_mode_structure_serves_the_multirun_composition_and_another_hydra_
     assert got == expected
 
 
+def test_a_choice_the_defaults_already_made_reuses_the_structure_composed_without_it(hydra, monkeypatch):
+    """+experiment=marques1999 picks controller smc: with controller=smc added the merged config is the same,
+    so it is not composed again; controller=fsmc2 is. Each equals Hydra's own composition."""
+    merges = []
+    merge = ConfigLoaderImpl._compose_config_from_defaults_list  # noqa: SLF001
+
+    def counted(self, *args, **kwargs):
+        merges.append(1)
+        return merge(self, *args, **kwargs)
+
+    cases = [["+experiment=marques1999"], ["+experiment=marques1999", "controller=smc", "uncertainty.seed=2"],
+             ["controller=smc", "+experiment=marques1999", "task=plane"],
+             ["+experiment=marques1999", "controller=fsmc2"],
+             ["+experiment=marques1999", "controller=fsmc2", "task=plane"]]
+    compose_cache.uninstall()
+    hydras_own = [composed_text(compose(hydra, case)) for case in cases]
+    monkeypatch.setattr(ConfigLoaderImpl, "_compose_config_from_defaults_list", counted)
+    compose_cache.install()
+    try:
+        memoized = [composed_text(compose(hydra, case)) for case in cases]
+    finally:
+        compose_cache.uninstall()
+    assert memoized == hydras_own
+    assert "controller=smc" in memoized[1] and "name: fsmc2" in memoized[3]
+    assert len(merges) == 2  # marques1999 alone, and with fsmc2: the others are the same defaults tree
+
+
 @pytest.mark.parametrize("bad", REFUSED)
 def test_a_refused_override_is_refused_the_same_way(hydra, bad):
     def refusal() -> str:

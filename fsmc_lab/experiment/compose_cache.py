@@ -205,6 +205,10 @@ def load_configuration_impl(self, config_name, overrides, run_mode, from_shell=T
     if key in cache:
         cache.move_to_end(key)
         known_choices, frozen = cache[key]
+    elif (same := _structure_with_these_choices(cache, key, parsed_overrides)) is not None:
+        known_choices, frozen = cache[key] = same
+        cache.move_to_end(key)
+        _bound()
     else:
         defaults_list = create_defaults_list(repo=caching_repo, config_name=config_name,
                                              overrides_list=parsed_overrides, prepend_hydra=True,
@@ -251,6 +255,33 @@ def load_configuration_impl(self, config_name, overrides, run_mode, from_shell=T
         exclude_keys=cfg.hydra.job.config.override_dirname.exclude_keys)
     cfg.hydra.job.config_name = config_name
     return cfg
+
+
+def _structure_with_these_choices(cache, key: tuple, parsed_overrides):
+    """A kept structure whose own group choices are among ``key``'s and whose defaults already chose the rest
+    as ``key`` does (``+experiment=marques1999 controller=smc`` after ``+experiment=marques1999``, whose file
+    picks smc): the defaults tree, so the merged config, is the same. None if there is none.
+
+    The validation composes an experiment alone before its jobs, and a sweep's first value is often the
+    experiment's own default, so this saves one composition per such sweep. Only plain ``group=option``
+    choices count (no package ``@``, no interpolation); the rest of ``key`` must be equal."""
+    choices = set(key[4])
+    wanted = {}
+    for override in parsed_overrides:
+        if override.input_line in choices:
+            value = override.value()
+            if "@" in override.key_or_group or not isinstance(value, str) or "$" in value:
+                return None
+            wanted[override.input_line] = (override.get_key_element(), value)
+    if len(wanted) != len(choices):
+        return None
+    for other, entry in reversed(cache.items()):
+        if other[:4] != key[:4] or not set(other[4]) < choices:
+            continue
+        known = entry[0]
+        if all(known.get(group) == value for line, (group, value) in wanted.items() if line not in other[4]):
+            return entry
+    return None
 
 
 def snapshot() -> list:
