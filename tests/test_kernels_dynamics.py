@@ -194,3 +194,24 @@ def test_jacobian_time_variation_and_the_coriolis_offset_equal_pinocchio(chain):
         assert _relative(tau - offset, expected) <= RTOL
         # the check tells factorizations apart: Cᵀ y (a plausible slip, Ṁ = C + Cᵀ) gives another torque
         assert _relative(tau - offset, pin.rnea(model, data, q, qd, qdd) - pin.computeCoriolisMatrix(model, data, q, qd).T @ y) > 1e-6
+
+
+def test_the_placed_variants_equal_aba_and_rnea_bit_for_bit_after_kinematics_at_the_same_q(chain):
+    """aba_placed / rnea_placed skip the joint placements the last kinematics call left: the same floats as
+    aba / rnea (the plant's RK4 stages and the laws call them so); at placements of another q they differ,
+    so the precondition is what makes them equal."""
+    robot, packed, scratch = chain
+    n = robot.n
+    full, placed, position = np.empty(n), np.empty(n), np.empty(3)
+    for q, qd, qdd, tau in _states(n, 50, 7):
+        kd.kinematics(packed, scratch, q, position)
+        kd.aba_placed(packed, scratch, q, qd, tau, placed)
+        kd.aba(packed, scratch, q, qd, tau, full)
+        assert np.array_equal(placed, full)
+        kd.kinematics(packed, scratch, q, position)
+        kd.rnea_placed(packed, scratch, q, qd, qdd, placed)
+        kd.rnea(packed, scratch, q, qd, qdd, full)
+        assert np.array_equal(placed, full)
+    kd.kinematics(packed, scratch, q + 0.1, position)
+    kd.aba_placed(packed, scratch, q, qd, tau, placed)
+    assert not np.allclose(placed, full)

@@ -128,6 +128,25 @@ def test_jacobian_condition_kernel_equals_numpy_cond():
     assert kh.jacobian_condition(np.diag([1.0, 0.0, 2.0])) == np.inf
 
 
+def test_tracked_jacobian_condition_follows_a_moving_jacobian_as_numpy_cond_does():
+    """The tracked SVD (sweeps from the last call's right singular vectors) along a smooth path of J, as a run
+    samples it: cond equals numpy's to 1e-12 relative at every step (the stopping rule is the fresh SVD's,
+    whose singular values are relatively accurate to a few ulps per sweep; measured ≤ 1e-14), V stays
+    orthogonal, and J moving by a large step (V no longer near the answer) still converges."""
+    rng = np.random.default_rng(11)
+    for n in (3, 5, 6):
+        u0, _, vt0 = np.linalg.svd(rng.normal(size=(n, n)))
+        a, b = rng.normal(size=(n, n)), rng.normal(size=(n, n))
+        basis = np.eye(n)
+        for k in range(400):
+            t = 1e-3 * k
+            jac = (u0 @ np.diag(np.logspace(0.0, 1.5, n)) @ vt0) + np.sin(3.0 * t) * a + np.cos(2.0 * t) * b * 0.5
+            if k == 200:
+                jac = rng.normal(size=(n, n))  # a jump: the tracked start is then no better than I
+            assert kh.jacobian_condition_tracked(jac, basis) == pytest.approx(np.linalg.cond(jac), rel=1e-12)
+            assert np.abs(basis.T @ basis - np.eye(n)).max() < 1e-12
+
+
 def test_compiled_law_is_none_for_a_subclass():
     robot, uncertainty = load_robot("puma560_3link"), make_uncertainty("mass30")
     controller = make_controller("fsmhic", robot, uncertainty, task=make_task("plane"))

@@ -523,6 +523,26 @@ def test_a_run_saved_before_sim_law_existed_reproduces_with_the_law_its_run_json
     assert invoke("reproduce", str(run_dir))[0] == 1
 
 
+def test_an_fsmhic_run_saved_before_condition_start_existed_reproduces_with_its_sweeps_started_from_j(tmp_path):
+    """fsmhic's kernel took cond(J) from Jacobi sweeps started from J itself before ``condition_start``: a saved
+    config without the key reproduces so (``fresh``), bit for bit; the same config with the default
+    (``tracked``) is DIFFERENT, in the cond_J series only, so the check is not vacuous."""
+    codes = {}
+    for start in ("fresh", "tracked"):
+        run_dir = tmp_path / start
+        code, stderr = invoke("run", "controller=fsmhic", "task=tilted_plane", "sim.duration=0.3", "record=false",
+                              f"controller.condition_start={start}", f"hydra.run.dir={run_dir}")
+        assert code == 0, stderr
+        config = run_dir / ".hydra" / "config.yaml"
+        text = config.read_text()
+        assert f"  condition_start: {start}\n" in text
+        config.write_text(text.replace(f"  condition_start: {start}\n", ""))
+        result = CliRunner().invoke(app, ["reproduce", str(run_dir)])
+        codes[start] = (result.exit_code, result.output)
+    assert codes["fresh"][0] == 0, codes["fresh"][1]
+    assert codes["tracked"][0] == 1 and "1 columns differ: ctrl_cond_J" in codes["tracked"][1], codes["tracked"]
+
+
 @pytest.mark.slow
 def test_reproduce_and_report_refuse_a_file_an_empty_directory_and_a_missing_path(good_run, tmp_path):
     empty = tmp_path / "empty"

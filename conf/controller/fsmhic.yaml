@@ -27,6 +27,7 @@ robust_inertia_error: 0.3    # relative bound on M_r in delta_T
 robust_gravity_error: 0.3    # relative bound on G_r in delta_T
 robust_bound: [0.0, 0.0, 0.0, 0.0, 0.0, 0.0]          # N (N m), constant part of delta_T
 singular_condition: 100.0    # cond(J) above which metrics flag near_singularity
+condition_start: tracked     # cond(J)'s Jacobi SVD from the last sample's singular vectors | fresh: from J
 cores: [-1.0, -0.666667, -0.333333, 0.0, 0.333333, 0.666667, 1.0]   # NB NM NS ZE PS PM PB, both inputs
 output_sets: {NB: -1.0, NM: -0.666667, NS: -0.333333, ZE: 0.0, PS: 0.333333, PM: 0.666667, PB: 1.0}
 table:                       # J Table 1 as printed: rows ds_s = PB ... NB, columns s_s = PB ... NB

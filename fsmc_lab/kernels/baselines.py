@@ -21,7 +21,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from fsmc_lab.kernels.dynamics import frame_kinematics, jacobian_view, rnea
+from fsmc_lab.kernels.dynamics import frame_kinematics, jacobian_view, rnea_placed
 from fsmc_lab.kernels.task_space import ED, FRAME, E, evaluate_pose, evaluate_position, jacobian_transpose_wrench
 
 HYBRID_PI, IMPEDANCE = 0, 1
@@ -102,7 +102,7 @@ def baseline_sample(law, ts, model, scratch, q, qd, p, rot, x_d, v_d, a_d, frame
     n = q.shape[0]
     zeros = np.zeros(n)
     frame_kinematics(model, scratch, q, zeros[:0], p, rot, zeros)
-    rnea(model, scratch, q, zeros, zeros, tau)
+    rnea_placed(model, scratch, q, zeros, zeros, tau)  # at frame_kinematics' placements
     jac6 = jacobian_view(scratch, n)
     if n == 3:
         baseline_position(law, ts, jac6, qd, p, x_d, v_d, a_d, frame, force, f_d, tau)

@@ -170,13 +170,14 @@ def _bias_force(v, h, out):
 
 
 @njit(cache=True)
-def _velocity_pass(model, scratch, q, qd, n):
-    """liMi, v_i and c_i = v_i × S_i q̇_i of every joint."""
+def _velocity_pass(model, scratch, q, qd, n, placed):
+    """liMi (unless ``placed``: the scratch holds them for this q), v_i and c_i = v_i × S_i q̇_i of every joint."""
     zero = scratch[n * _PER_JOINT + _VEC:n * _PER_JOINT + _VEC + 6]
     for r in range(6):
         zero[r] = 0.0
     for i in range(n):
-        _joint_placement(model, scratch, i, q[i])
+        if not placed:
+            _joint_placement(model, scratch, i, q[i])
         base = i * _PER_JOINT
         v = scratch[base + _V:base + _V + 6]
         c = scratch[base + _C:base + _C + 6]
@@ -277,11 +278,24 @@ def _pa_row(s, pa, uv, ia, cv, r, scale):
 @njit(cache=True)
 def aba(model, scratch, q, qd, tau, qdd):
     """q̈ = M(q)⁻¹ (τ − C(q, q̇) q̇ − g(q)) into ``qdd`` (Featherstone's articulated-body algorithm, rotor
-    inertia as armature: ``pinocchio.aba``). Indexes the scratch directly (no array views: each would cost a
-    reference count)."""
+    inertia as armature: ``pinocchio.aba``)."""
+    _aba(model, scratch, q, qd, tau, qdd, False)
+
+
+@njit(cache=True)
+def aba_placed(model, scratch, q, qd, tau, qdd):
+    """:func:`aba` right after :func:`kinematics` (or another kernel here) at the same ``q`` on the same model
+    rows and scratch: the joint placements it left are the ones aba would compute (the same arithmetic, so
+    the same floats), and are not computed again (≈ 60 ns a joint: a sine, a cosine, a 3 × 3 product)."""
+    _aba(model, scratch, q, qd, tau, qdd, True)
+
+
+@njit(cache=True)
+def _aba(model, scratch, q, qd, tau, qdd, placed):
+    """:func:`aba`, indexing the scratch directly (no array views: each would cost a reference count)."""
     n = q.shape[0]
     s = scratch
-    _velocity_pass(model, s, q, qd, n)
+    _velocity_pass(model, s, q, qd, n, placed)
     for i in range(n):
         b = i * _PER_JOINT
         for k in range(36):
@@ -366,8 +380,20 @@ def aba(model, scratch, q, qd, tau, qdd):
 def rnea(model, scratch, q, qd, qdd, tau):
     """τ = M(q) q̈ + C(q, q̇) q̇ + g(q) into ``tau`` (recursive Newton–Euler, armature included:
     ``pinocchio.rnea``)."""
+    _rnea(model, scratch, q, qd, qdd, tau, False)
+
+
+@njit(cache=True)
+def rnea_placed(model, scratch, q, qd, qdd, tau):
+    """:func:`rnea` at the joint placements the last kernel here left for the same ``q`` (see
+    :func:`aba_placed`); ``model`` may differ from that kernel's in its inertias and gravity only."""
+    _rnea(model, scratch, q, qd, qdd, tau, True)
+
+
+@njit(cache=True)
+def _rnea(model, scratch, q, qd, qdd, tau, placed):
     n = q.shape[0]
-    _velocity_pass(model, scratch, q, qd, n)
+    _velocity_pass(model, scratch, q, qd, n, placed)
     tail = n * _PER_JOINT
     base_acc = scratch[tail + _VEC:tail + _VEC + 6]
     _gravity_acceleration(model, n, base_acc)

@@ -44,7 +44,7 @@ from fsmc_lab.kernels.dynamics import (
     jacobian_time_variation,
     jacobian_view,
     kinematics,
-    rnea,
+    rnea_placed,
     tool_rotation_into,
 )
 from fsmc_lab.kernels.laws import fuzzy2
@@ -73,7 +73,8 @@ SETTINGS = 7  # [reaching law (FUZZY/SIGN/SATURATION), z(0) on the surface (1/0)
 TIMING = 8  # [control period T, low-pass factor α of ṡ_s, 0]
 ROBUST = 9  # [K, ε_M, ε_G]
 BOUNDARY_LAYER = 10  # φ of the saturation law
-GAIN_ROWS = 11
+CONDITION = 11  # [cond J's Jacobi sweeps started from the last sample's rotation (1) or from J itself (0)]
+GAIN_ROWS = 12
 #: The gain matrices (m×m each).
 A, F1, F2, KPZ, KVZ, KFZ, F2_INV, F2_INV_F1 = range(8)
 MATRICES = 8
@@ -82,13 +83,23 @@ MATRICES = 8
 Z, S_PREV, SDOT = 0, 1, 2
 S, REACH, Z_OLD, COND = 3, 4, 5, 6
 E_SEL, ED_SEL, ED_I, E_F, ZDOT, RDD_EQ, LAW, EXTRA, DELTA_QD, CORIOLIS_DELTA, RDOT = range(7, 18)
-FLAGS = 18  # [started (1/0)]
-MASS = 19  # M̂(q) (m rows), then ĝ(q) (row MASS + m): read by the robust term only
+FLAGS = 18  # [started (1/0), samples since V was last set to I]
+MASS = 19  # M̂(q) (m rows), then ĝ(q) (row MASS + m): read by the robust term only; then V (m rows, basis_row)
+
+
+#: Samples between two restarts of the tracked SVD from V = I (each rotation rounds V; a restart costs one
+#: sweep series from J itself, ≈ 3 µs, once per 256 samples).
+BASIS_RESTART = 256
+
+
+def basis_row(m: int) -> int:
+    """First row of V, the right singular vectors of J at the last sample (m rows; J is square)."""
+    return MASS + m + 1
 
 
 def law_rows(m: int) -> int:
     """Rows of the law's state for task dimension ``m``."""
-    return MASS + m + 1
+    return MASS + 2 * m + 1
 
 
 @njit(cache=True)
@@ -293,6 +304,57 @@ def jacobian_condition(jac):
 
 
 @njit(cache=True)
+def jacobian_condition_tracked(jac, basis):
+    """cond₂(J) by :func:`jacobian_condition`'s one-sided Jacobi SVD and stopping rule, its sweeps started from
+    the columns of J V, V = ``basis`` (n × n, orthogonal: the previous call's right singular vectors, updated in
+    place with each rotation; the identity at a run's first sample). J moves little between two samples, so
+    J V is nearly column-orthogonal and one or two sweeps do what six or seven do from J itself (the singular
+    values are the column norms of J V whatever the orthogonal V)."""
+    rows, cols = jac.shape
+    a = np.empty((cols, rows))  # the columns of J V as rows (contiguous)
+    norms = np.zeros(cols)
+    for c in range(cols):
+        for r in range(rows):
+            acc = 0.0
+            for k in range(cols):
+                acc += jac[r, k] * basis[k, c]
+            a[c, r] = acc
+            norms[c] += acc * acc
+    for _sweep in range(60):
+        rotated = False
+        for p in range(cols - 1):
+            for q in range(p + 1, cols):
+                gamma = 0.0
+                for r in range(rows):
+                    gamma += a[p, r] * a[q, r]
+                if abs(gamma) <= 1e-15 * math.sqrt(norms[p] * norms[q]):
+                    continue
+                rotated = True
+                zeta = (norms[q] - norms[p]) / (2.0 * gamma)
+                t = math.copysign(1.0, zeta) / (abs(zeta) + math.sqrt(1.0 + zeta * zeta))
+                c = 1.0 / math.sqrt(1.0 + t * t)
+                s = c * t
+                for r in range(rows):
+                    ap, aq = a[p, r], a[q, r]
+                    a[p, r], a[q, r] = c * ap - s * aq, s * ap + c * aq
+                for r in range(cols):
+                    vp, vq = basis[r, p], basis[r, q]
+                    basis[r, p], basis[r, q] = c * vp - s * vq, s * vp + c * vq
+                norms[p] -= t * gamma
+                norms[q] += t * gamma
+        if not rotated:
+            break
+    largest, smallest = 0.0, math.inf
+    for c in range(cols):
+        norm = 0.0
+        for r in range(rows):
+            norm += a[c, r] * a[c, r]
+        norm = math.sqrt(norm)
+        largest, smallest = max(largest, norm), min(smallest, norm)
+    return largest / smallest if smallest > 0.0 else math.inf
+
+
+@njit(cache=True)
 def vsmrc_command(ts, law, gains, matrices, fuzzy, jac6, djac6, qd, p, rot, x_d, v_d, a_d, frame, rot_d,
                   w_d, wd_d, force, f_d):
     """One sample of FsmhicController.step up to its rnea call: the task coordinates into ``ts``
@@ -349,7 +411,17 @@ def vsmrc_command(ts, law, gains, matrices, fuzzy, jac6, djac6, qd, p, rot, x_d,
         law[REACH, i] = gains[REACHING_GAIN, i] * law[LAW, i]
         law[Z_OLD, i] = law[Z, i]
         law[Z, i] = law[Z, i] + period * law[ZDOT, i]
-    law[COND, 0] = jacobian_condition(jac)
+    if gains[CONDITION, 0] != 0.0:
+        basis = law[MASS + m + 1:MASS + 2 * m + 1]
+        if not started or law[FLAGS, 1] >= BASIS_RESTART:  # V = I: rounding in V does not build up over a run
+            law[FLAGS, 1] = 0.0
+            for r in range(m):
+                for c in range(m):
+                    basis[r, c] = 1.0 if r == c else 0.0
+        law[FLAGS, 1] += 1.0
+        law[COND, 0] = jacobian_condition_tracked(jac, basis)
+    else:
+        law[COND, 0] = jacobian_condition(jac)
     law[FLAGS, 0] = 1.0
 
 
@@ -374,7 +446,7 @@ def fsmhic_sample(law, ts, gains, matrices, fuzzy, model, model_without_gravity,
     jacobian_time_variation(model, scratch, qd, djac)
     if gains[ROBUST, 0] > 0.0:
         crba(model, scratch, q, law[MASS:MASS + m])
-        rnea(model, scratch, q, zeros, zeros, law[MASS + m])  # neither touches the placements J̇ and J read
+        rnea_placed(model, scratch, q, zeros, zeros, law[MASS + m])  # neither touches the placements J̇ and J read
     vsmrc_command(ts, law, gains, matrices, fuzzy, jacobian_view(scratch, n), djac, qd, p, rot, x_d, v_d, a_d,
                   frame, rot_d, w_d, wd_d, force, f_d)
     # rnea(q, q̇, q̈_eq) − Ĉ(q, q̇) δ with δ = q̇ − q̇_eq and Ĉ Pinocchio's (Christoffel-consistent) C, whose polar
@@ -384,8 +456,8 @@ def fsmhic_sample(law, ts, gains, matrices, fuzzy, model, model_without_gravity,
     for j in range(n):
         half[j] = 0.5 * law[DELTA_QD, j]
         reduced[j] = qd[j] - half[j]
-    rnea(model, scratch, q, reduced, ts[JOINT_ACC], tau)
-    rnea(model_without_gravity, scratch, q, half, zeros, law[CORIOLIS_DELTA])
+    rnea_placed(model, scratch, q, reduced, ts[JOINT_ACC], tau)  # at the placements kinematics left above
+    rnea_placed(model_without_gravity, scratch, q, half, zeros, law[CORIOLIS_DELTA])
     vsmrc_torque(tau, ts, law, force)
 
 

@@ -21,7 +21,7 @@ import math
 
 from numba import njit
 
-from fsmc_lab.kernels.dynamics import frame_kinematics, jacobian_view, rnea
+from fsmc_lab.kernels.dynamics import frame_kinematics, jacobian_view, rnea_placed
 from fsmc_lab.kernels.task_space import (
     COMMAND,
     ED,
@@ -150,5 +150,5 @@ def sliding_mode_sample(law, ts, model, scratch, q, qd, p, rot, acc6, x_d, v_d, 
         sliding_mode_position(law, ts, jac6, acc6, qd, p, x_d, v_d, a_d, frame)
     else:
         sliding_mode_pose(law, ts, jac6, acc6, qd, p, rot, x_d, v_d, a_d, frame, rot_d, w_d, wd_d)
-    rnea(model, scratch, q, qd, ts[JOINT_ACC], tau)
+    rnea_placed(model, scratch, q, qd, ts[JOINT_ACC], tau)  # at frame_kinematics' placements
     task_torque(tau, ts, force)

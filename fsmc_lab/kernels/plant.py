@@ -19,7 +19,7 @@ import math
 from numba import njit
 
 from fsmc_lab.kernels.contact import contact_force
-from fsmc_lab.kernels.dynamics import aba, jacobian_view, kinematics
+from fsmc_lab.kernels.dynamics import aba_placed, jacobian_view, kinematics
 from fsmc_lab.kernels.friction import joint_friction
 
 # Rows of the work array (width n ≥ 3; the 3-vectors use the first three columns).
@@ -153,7 +153,9 @@ def rk4_advance(work, scratch, model, surface, friction, tau, t, dt):
             plant_contact(work, scratch, model, surface)
             plant_torque(work, jac, friction)
         accel = work[A1 + stage]
-        aba(model, scratch, work[Q_STAGE], work[QD_STAGE], work[TOTAL], accel)
+        # At the joint placements plant_contact left at this stage's q: just above, or for stage 0 the state's
+        # (this function's precondition: its Jacobian gave the contact torque above).
+        aba_placed(model, scratch, work[Q_STAGE], work[QD_STAGE], work[TOTAL], accel)
         speed = rk4_stage(work, accel, stage, dt)
     if math.isfinite(speed):
         plant_contact(work, scratch, model, surface)

@@ -552,6 +552,9 @@ def reproduce_run(run_dir: Path) -> dict:
         # A run from before sim.law existed ran the law its run.json records (a law gained a kernel since).
         recorded = _recorded_law_backend(run_dir)
         cfg.sim.law = recorded if recorded in ("compiled", "python") else "compiled"
+    if (OmegaConf.select(cfg, "controller.name") == "fsmhic"
+            and OmegaConf.select(cfg, "controller.condition_start") is None):
+        cfg.controller.condition_start = "fresh"  # a run from before the key: cond(J)'s sweeps started from J
     results, draws = simulate_draws(cfg, build(cfg))
     result = results[0]
     now = json.loads(json.dumps(_clean({**result.metrics, "status": result.status,

@@ -51,7 +51,10 @@ Our choices where J is silent (docs/controllers.md#fsmhic, all configurable):
   s_s,i ≠ 0: it holds for the ``sign`` law; the fuzzy law's ZE column gives τ_fs → 0 as s_s → 0, so its
   reaching is asymptotic and the bound does not apply.
 - Singularities: cond(J) is logged every sample (signal ``cond_J``); :meth:`metrics` reports its maximum
-  and flags ``near_singularity`` above ``singular_condition``.
+  and flags ``near_singularity`` above ``singular_condition``. This law takes it from numpy (LAPACK's SVD);
+  the kernel's one-sided Jacobi SVD starts its sweeps from the last sample's right singular vectors
+  (``condition_start=tracked``, the default) or from J itself (``fresh``, as runs saved before the key did:
+  ``reproduce`` reruns those so). The two agree to rounding (docs/controllers.md#fsmhic).
 
 5-DOF robots (tilt coordinates Uᵀω): J̇_r is taken as [J̇_p; UᵀJ̇_ω] (U̇ᵀJ_ω δq̇ is second order in the
 small s_s). 3-DOF: position axes only.
@@ -71,6 +74,7 @@ from fsmc_lab.core.schema import MISSING, defaults, param
 
 REACHING_LAWS = ("fuzzy", "sign", "saturation")
 Z_INITIAL = ("sliding", "zero")
+CONDITION_STARTS = ("tracked", "fresh")
 
 #: J Table 1 as printed: rows ṡ_s = PB … NB (top to bottom), columns s_s = PB … NB (left to right).
 JAFARI_TABLE = [
@@ -122,6 +126,7 @@ class FsmhicConf:
     robust_gravity_error: float = param(0.3, "", ">= 0")
     robust_bound: list[float] = param([0.0] * 6, "N (N m)", ">= 0", length=AXES, per_axis=True)
     singular_condition: float = param(100.0, "", ">= 1")
+    condition_start: str = param("tracked", choices=CONDITION_STARTS)
     cores: list[float] = param([-1.0, -2 / 3, -1 / 3, 0.0, 1 / 3, 2 / 3, 1.0], order="<")
     output_sets: dict[str, float] = param(JAFARI_OUTPUT_SETS)
     table: list = param(JAFARI_TABLE)
@@ -282,6 +287,9 @@ class FsmhicController:
         φ of the ``saturation`` law, m/s (rad/s); None = s_normalization (the fuzzy law's slope E/σ at s_s = 0).
     singular_condition : float
         cond(J) above which :meth:`metrics` flags ``near_singularity``.
+    condition_start : str
+        Where the compiled law's Jacobi SVD for cond(J) starts: ``tracked`` (the last sample's right singular
+        vectors) or ``fresh`` (J itself); this Python law uses numpy's either way.
     q_initial : (n,) or None
         Pose at which D and σ̇ are evaluated (the task's q0); None = the first control sample.
     frame : (3, 3) or None
@@ -295,7 +303,8 @@ class FsmhicController:
                  sdot_normalization_factor: float = 3.0, z_initial: str = "sliding",
                  tangential_force_error: bool = True, robust_gain: float = 0.0,
                  robust_inertia_error: float = 0.3, robust_gravity_error: float = 0.3, robust_bound=None,
-                 singular_condition: float = 100.0, q_initial=None, frame=None, boundary_layer=None) -> None:
+                 singular_condition: float = 100.0, q_initial=None, frame=None, boundary_layer=None,
+                 condition_start: str = "tracked") -> None:
         if reaching not in REACHING_LAWS:
             raise ValueError(f"controller.reaching must be one of {', '.join(REACHING_LAWS)}, got {reaching!r}")
         if z_initial not in Z_INITIAL:
@@ -322,6 +331,10 @@ class FsmhicController:
         self.robust_gravity_error = float(robust_gravity_error)
         self.robust_bound = np.zeros(m) if robust_bound is None else per_axis(robust_bound, m, "robust_bound")
         self.singular_condition = float(singular_condition)
+        if condition_start not in CONDITION_STARTS:
+            raise ValueError(f"controller.condition_start must be one of {', '.join(CONDITION_STARTS)}, "
+                             f"got {condition_start!r}")
+        self.condition_start = condition_start
         self.boundary_layer = (gains.s_normalization.copy() if boundary_layer is None
                                else per_axis(boundary_layer, m, "boundary_layer"))
         if np.any(self.boundary_layer <= 0):
@@ -608,4 +621,5 @@ def build_fsmhic(name: str, robot, nominal, task, control_period: float, params:
         z_initial=p["z_initial"], tangential_force_error=p["tangential_force_error"],
         robust_gain=p["robust_gain"], robust_inertia_error=p["robust_inertia_error"],
         robust_gravity_error=p["robust_gravity_error"], robust_bound=p["robust_bound"],
-        singular_condition=p["singular_condition"], q_initial=q0, frame=frame, boundary_layer=p["boundary_layer"])
+        singular_condition=p["singular_condition"], q_initial=q0, frame=frame, boundary_layer=p["boundary_layer"],
+        condition_start=p["condition_start"])

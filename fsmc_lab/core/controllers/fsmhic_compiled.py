@@ -8,11 +8,11 @@ import pinocchio as pin
 
 from fsmc_lab.core.controllers.task_space import CompiledTaskSpace
 from fsmc_lab.kernels import dynamics as kd
-from fsmc_lab.kernels.run import FSMHIC
 from fsmc_lab.kernels.fsmhic import (
     BOUND,
     BOUNDARY_LAYER,
     COND,
+    CONDITION,
     DAMPING,
     F1,
     F2,
@@ -44,6 +44,7 @@ from fsmc_lab.kernels.fsmhic import (
     vsmrc_command,
     vsmrc_torque,
 )
+from fsmc_lab.kernels.run import FSMHIC
 from fsmc_lab.kernels.task_space import JOINT_ACC
 
 
@@ -59,6 +60,7 @@ def pack_gains(controller) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     gains[TIMING, :2] = controller.period, controller.alpha
     gains[ROBUST, :3] = (controller.robust_gain, controller.robust_inertia_error, controller.robust_gravity_error)
     gains[BOUNDARY_LAYER] = controller.boundary_layer
+    gains[CONDITION, 0] = float(controller.condition_start == "tracked")
     matrices = np.zeros((MATRICES, m, m))
     matrices[A], matrices[F1], matrices[F2] = g.a, g.f1, g.f2
     matrices[KPZ], matrices[KVZ], matrices[KFZ] = g.kpz, g.kvz, g.kfz
