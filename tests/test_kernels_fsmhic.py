@@ -143,7 +143,8 @@ def test_tracked_jacobian_condition_follows_a_moving_jacobian_as_numpy_cond_does
             jac = (u0 @ np.diag(np.logspace(0.0, 1.5, n)) @ vt0) + np.sin(3.0 * t) * a + np.cos(2.0 * t) * b * 0.5
             if k == 200:
                 jac = rng.normal(size=(n, n))  # a jump: the tracked start is then no better than I
-            assert kh.jacobian_condition_tracked(jac, basis) == pytest.approx(np.linalg.cond(jac), rel=1e-12)
+            got = kh.jacobian_condition_tracked(jac, basis, np.empty((n, n)), np.empty(n))
+            assert got == pytest.approx(np.linalg.cond(jac), rel=1e-12)
             assert np.abs(basis.T @ basis - np.eye(n)).max() < 1e-12
 
 

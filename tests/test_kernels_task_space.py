@@ -211,3 +211,22 @@ def test_fast_run_with_compiled_law_equals_python_run(controller, task_name, dur
     for column in columns:
         values = table[column].to_numpy()
         assert np.abs(got[column].to_numpy() - values).max() <= 1e-9 * np.abs(values).max(), column
+
+
+def test_lu_factor_and_lu_solve_give_solve_smalls_floats():
+    """fsmhic factors J once for its two solves: each solution is bit for bit solve_small's (the same
+    multipliers and U, each row meeting them in the same order; the swaps only relabel rows), pivoting
+    included (scaled and permuted matrices make every pivot order occur)."""
+    from fsmc_lab.kernels.task_space import lu_factor, lu_solve, solve_small
+
+    rng = np.random.default_rng(3)
+    for _ in range(2000):
+        n = int(rng.choice([3, 5, 6]))
+        jac = rng.normal(size=(n, n)) * rng.choice([1e-3, 1.0, 1e3]) * rng.uniform(0.1, 10.0, n)[:, None]
+        lu, pivots = np.empty((n, n)), np.empty(n)
+        lu_factor(jac, lu, pivots)
+        for rhs in rng.normal(size=(2, n)):
+            expected, got = np.empty(n), np.empty(n)
+            solve_small(jac, rhs, expected)
+            lu_solve(lu, pivots, rhs, got)
+            assert np.array_equal(got, expected)

@@ -605,7 +605,8 @@ def jacobian_time_variation(model, scratch, qd, djac):
     tail = n * _PER_JOINT
     p = scratch[tail + _TOOL_P:tail + _TOOL_P + 3]
     jac = jacobian_view(scratch, n)
-    tmp = np.empty((6, n))  # ȯ_j (rows 0–2), ż_j (rows 3–5)
+    # ȯ_j (rows 0–2), ż_j (rows 3–5): in the scratch's two 6×6 temporaries (no allocation) up to 12 joints
+    tmp = scratch[tail + _TMP:tail + _TMP + 6 * n].reshape((6, n)) if n <= 12 else np.empty((6, n))
     w0 = w1 = w2 = 0.0
     v0 = v1 = v2 = 0.0
     prev0 = prev1 = prev2 = 0.0

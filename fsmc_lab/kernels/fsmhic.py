@@ -59,6 +59,8 @@ from fsmc_lab.kernels.task_space import (
     evaluate_pose,
     evaluate_position,
     jacobian_transpose_wrench,
+    lu_factor,
+    lu_solve,
     solve_small,
     task_torque,
     to_task_vector,
@@ -97,9 +99,21 @@ def basis_row(m: int) -> int:
     return MASS + m + 1
 
 
+#: The work rows after V (offsets from :func:`work_row`): a row of zeros (never written), δ/2 and q̇ − δ/2 for
+#: rnea, two task vectors, J̇'s angular product (5 DOF), J̇q̇ (two rows, six values), the LU pivots, the SVD's
+#: column norms, its columns (m rows), the LU factors of J (m rows). Kept in the law so that a sample allocates
+#: nothing (each array numba allocates costs ≈ 20 ns).
+W_ZERO, W_HALF, W_REDUCED, W_WORLD, W_DJAC, W_ANGULAR, W_ACC6, W_PIVOTS, W_NORMS, W_SVD = 0, 1, 2, 3, 4, 5, 6, 8, 9, 10
+
+
+def work_row(m: int) -> int:
+    """First of the law's work rows (after V)."""
+    return MASS + 2 * m + 1
+
+
 def law_rows(m: int) -> int:
     """Rows of the law's state for task dimension ``m``."""
-    return MASS + 2 * m + 1
+    return work_row(m) + W_SVD + 2 * m
 
 
 @njit(cache=True)
@@ -304,15 +318,16 @@ def jacobian_condition(jac):
 
 
 @njit(cache=True)
-def jacobian_condition_tracked(jac, basis):
+def jacobian_condition_tracked(jac, basis, a, norms):
     """cond₂(J) by :func:`jacobian_condition`'s one-sided Jacobi SVD and stopping rule, its sweeps started from
     the columns of J V, V = ``basis`` (n × n, orthogonal: the previous call's right singular vectors, updated in
     place with each rotation; the identity at a run's first sample). J moves little between two samples, so
     J V is nearly column-orthogonal and one or two sweeps do what six or seven do from J itself (the singular
-    values are the column norms of J V whatever the orthogonal V)."""
+    values are the column norms of J V whatever the orthogonal V). ``a`` (n × n) and ``norms`` (n) are its work
+    space: the columns of J V as rows (contiguous), their squared norms."""
     rows, cols = jac.shape
-    a = np.empty((cols, rows))  # the columns of J V as rows (contiguous)
-    norms = np.zeros(cols)
+    for c in range(cols):
+        norms[c] = 0.0
     for c in range(cols):
         for r in range(rows):
             acc = 0.0
@@ -362,7 +377,8 @@ def vsmrc_command(ts, law, gains, matrices, fuzzy, jac6, djac6, qd, p, rot, x_d,
     ``law``, q̈_eq into ts[JOINT_ACC], q̇ − q̇_eq into row DELTA_QD, z ← z + T ż and the signals. Ĉ(q̇ − q̇_eq)
     goes into row CORIOLIS_DELTA after it (:func:`coriolis_delta` or :func:`fsmhic_sample`)."""
     m = ts.shape[1]
-    acc6 = np.empty(6)  # J̇q̇ (world-aligned): the frame's classical acceleration at q̈ = 0
+    w = MASS + 2 * m + 1  # work_row(m)
+    acc6 = law[w + W_ACC6:w + W_ACC6 + 2].reshape(-1)[:6]  # J̇q̇ (world-aligned): the classical acceleration at q̈ = 0
     for r in range(6):
         acc6[r] = _row_dot(djac6, r, qd)
     if m == 3:
@@ -379,19 +395,21 @@ def vsmrc_command(ts, law, gains, matrices, fuzzy, jac6, djac6, qd, p, rot, x_d,
     equivalent_acceleration(ts, law, gains, matrices)
     reaching_law(law, gains, fuzzy)
     jac = ts[JAC:JAC + m]
+    lu, pivots = law[w + W_SVD + m:w + W_SVD + 2 * m], law[w + W_PIVOTS]
+    lu_factor(jac, lu, pivots)  # J once for both solves (each the floats solve_small gives)
     # q̇ − q̇_eq = J_r⁻¹ s_s (in the robot's task vector: J⁻¹ T s_s)
-    world = np.empty(m)
+    world = law[w + W_WORLD]
     to_task_vector(ts, law[S], world)
-    solve_small(jac, world, law[DELTA_QD])
+    lu_solve(lu, pivots, world, law[DELTA_QD])
     # q̈_eq = J⁻¹(T r̈_eq − J̇q̇ + J̇_r(q̇ − q̇_eq)), J̇_r = [J̇_p; UᵀJ̇_ω] (5 DOF) or the first m rows (3, 6 DOF)
-    djac_delta = np.empty(m)
+    djac_delta = law[w + W_DJAC]
     for r in range(3):
         djac_delta[r] = _row_dot(djac6, r, law[DELTA_QD])
     if m == 6:
         for r in range(3, 6):
             djac_delta[r] = _row_dot(djac6, r, law[DELTA_QD])
     elif m == 5:
-        angular = np.empty(3)
+        angular = law[w + W_ANGULAR]
         for r in range(3):
             angular[r] = _row_dot(djac6, 3 + r, law[DELTA_QD])
         for i in range(2):
@@ -399,7 +417,7 @@ def vsmrc_command(ts, law, gains, matrices, fuzzy, jac6, djac6, qd, p, rot, x_d,
     to_task_vector(ts, law[RDD_EQ], world)
     for r in range(m):
         world[r] = (world[r] - ts[BIAS, r]) + djac_delta[r]
-    solve_small(jac, world, ts[JOINT_ACC])
+    lu_solve(lu, pivots, world, ts[JOINT_ACC])
     robust_gain = gains[ROBUST, 0]
     if robust_gain > 0.0:
         bound = np.empty(m)
@@ -419,7 +437,7 @@ def vsmrc_command(ts, law, gains, matrices, fuzzy, jac6, djac6, qd, p, rot, x_d,
                 for c in range(m):
                     basis[r, c] = 1.0 if r == c else 0.0
         law[FLAGS, 1] += 1.0
-        law[COND, 0] = jacobian_condition_tracked(jac, basis)
+        law[COND, 0] = jacobian_condition_tracked(jac, basis, law[w + W_SVD:w + W_SVD + m], law[w + W_NORMS])
     else:
         law[COND, 0] = jacobian_condition(jac)
     law[FLAGS, 0] = 1.0
@@ -440,7 +458,8 @@ def fsmhic_sample(law, ts, gains, matrices, fuzzy, model, model_without_gravity,
     robust term, :func:`vsmrc_command`, rnea(q, q̇, q̈_eq) − Ĉ(q̇ − q̇_eq) (two rnea calls, below) and
     :func:`vsmrc_torque`."""
     n, m = q.shape[0], law.shape[1]
-    zeros = np.zeros(n)
+    w = MASS + 2 * m + 1  # work_row(m); J is square, n = m
+    zeros = law[w + W_ZERO]
     kinematics(model, scratch, q, p)
     tool_rotation_into(scratch, n, rot)
     jacobian_time_variation(model, scratch, qd, djac)
@@ -452,7 +471,7 @@ def fsmhic_sample(law, ts, gains, matrices, fuzzy, model, model_without_gravity,
     # rnea(q, q̇, q̈_eq) − Ĉ(q, q̇) δ with δ = q̇ − q̇_eq and Ĉ Pinocchio's (Christoffel-consistent) C, whose polar
     # form is rnea's velocity product c(x) = C(q, x) x: c(q̇) − C(q, q̇) δ = c(q̇ − δ/2) − c(δ/2), so two rnea
     # calls, the second without gravity, into tau and the row CORIOLIS_DELTA that vsmrc_torque subtracts.
-    half, reduced = np.empty(n), np.empty(n)
+    half, reduced = law[w + W_HALF], law[w + W_REDUCED]
     for j in range(n):
         half[j] = 0.5 * law[DELTA_QD, j]
         reduced[j] = qd[j] - half[j]

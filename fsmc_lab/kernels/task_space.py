@@ -45,7 +45,7 @@ JOINT_ACC = 6  # J⁻¹(T a − J̇q̇), the input of rnea
 QD = 7  # q̇ of the sample
 FRAME = 8  # R_t, three rows
 FRICTION = 11  # the nominal model's friction, four rows (:func:`fsmc_lab.kernels.friction.pack_friction`)
-JAC = 15  # the m rows of the task Jacobian J
+JAC = 15  # the m rows of the task Jacobian J; then two work rows (:func:`work_rows`)
 TASK_DIMS = (3, 5, 6)
 
 EPS = np.finfo(np.float64).eps
@@ -55,7 +55,14 @@ LOG3_PRECISION = math.pow(EPS, 1.0 / 3.0)
 
 def state_rows(m: int) -> int:
     """Rows of the packed state for task dimension ``m``."""
-    return JAC + m
+    return JAC + m + 2
+
+
+@njit(cache=True)
+def work_rows(ts):
+    """The state's two work rows after J (the kernels below allocate nothing per sample: ≈ 20 ns an array)."""
+    m = ts.shape[1]
+    return ts[JAC + m], ts[JAC + m + 1]
 
 
 @njit(cache=True)
@@ -81,6 +88,53 @@ def solve_small(jac, rhs, out):
                 lu[r, c] -= factor * lu[col, c]
     for r in range(n - 1, -1, -1):
         acc = lu[r, n]
+        for c in range(r + 1, n):
+            acc -= lu[r, c] * out[c]
+        out[r] = acc / lu[r, r]
+
+
+@njit(cache=True)
+def lu_factor(jac, lu, pivots):
+    """:func:`solve_small`'s elimination of J alone, for several right-hand sides: ``lu`` (n × n) gets U on and
+    above the diagonal and each multiplier below it, ``pivots[col]`` the row swapped with ``col``. Each of
+    U's entries is the one :func:`solve_small` computes, by the same operations."""
+    n = jac.shape[0]
+    for r in range(n):
+        for c in range(n):
+            lu[r, c] = jac[r, c]
+    for col in range(n):
+        pivot = col
+        for r in range(col + 1, n):
+            if abs(lu[r, col]) > abs(lu[pivot, col]):
+                pivot = r
+        pivots[col] = pivot
+        if pivot != col:
+            for c in range(n):
+                lu[col, c], lu[pivot, c] = lu[pivot, c], lu[col, c]
+        for r in range(col + 1, n):
+            factor = lu[r, col] / lu[col, col]
+            for c in range(col + 1, n):
+                lu[r, c] -= factor * lu[col, c]
+            lu[r, col] = factor
+
+
+@njit(cache=True)
+def lu_solve(lu, pivots, rhs, out):
+    """x with J x = b from :func:`lu_factor`'s factors: the same floats as ``solve_small(J, b, out)``. The row
+    swaps are applied first (a swap only relabels rows; each row meets the same multipliers, in the same
+    order, as in :func:`solve_small`), then the elimination and the back substitution."""
+    n = rhs.shape[0]
+    for r in range(n):
+        out[r] = rhs[r]
+    for col in range(n):
+        pivot = int(pivots[col])
+        if pivot != col:
+            out[col], out[pivot] = out[pivot], out[col]
+    for col in range(n):
+        for r in range(col + 1, n):
+            out[r] -= lu[r, col] * out[col]
+    for r in range(n - 1, -1, -1):
+        acc = out[r]
         for c in range(r + 1, n):
             acc -= lu[r, c] * out[c]
         out[r] = acc / lu[r, r]
@@ -251,7 +305,7 @@ def to_task_vector(ts, a, out):
 def joint_acceleration(ts):
     """q̈ = J⁻¹(T a − J̇q̇) of the command in row COMMAND into row JOINT_ACC (TaskSpaceModel.torque up to rnea)."""
     m = ts.shape[1]
-    world = np.empty(m)
+    world = work_rows(ts)[1]
     to_task_vector(ts, ts[COMMAND], world)
     for r in range(m):
         world[r] -= ts[BIAS, r]
@@ -262,7 +316,7 @@ def joint_acceleration(ts):
 def task_torque(tau, ts, force):
     """τ = rnea − τ̂_f(q̇) + J_pᵀ f_e in place (TaskSpaceModel.torque after its rnea; M99 eq. 1 carries −f_e)."""
     n = tau.shape[0]
-    tau_f = np.empty(n)
+    tau_f = work_rows(ts)[0]  # n = m: J is square
     joint_friction(ts[FRICTION:FRICTION + 4], ts[QD], tau_f)
     for j in range(n):
         tau[j] = (tau[j] - tau_f[j]) + (ts[JAC, j] * force[0] + ts[JAC + 1, j] * force[1]
@@ -274,7 +328,7 @@ def jacobian_transpose_wrench(ts, wrench, out):
     """out += Jᵀ(T F) for a task-space wrench F in task coordinates (the baselines' J_rᵀF,
     ``docs/controllers.md#baselines``)."""
     m, n = ts.shape[1], out.shape[0]
-    world = np.empty(m)
+    world = work_rows(ts)[1]
     to_task_vector(ts, wrench, world)
     for j in range(n):
         acc = 0.0
