@@ -319,12 +319,12 @@ def jacobian_condition(jac):
 
 @njit(cache=True)
 def jacobian_condition_tracked(jac, basis, a, norms):
-    """cond₂(J) by :func:`jacobian_condition`'s one-sided Jacobi SVD and stopping rule, its sweeps started from
-    the columns of J V, V = ``basis`` (n × n, orthogonal: the previous call's right singular vectors, updated in
-    place with each rotation; the identity at a run's first sample). J moves little between two samples, so
-    J V is nearly column-orthogonal and one or two sweeps do what six or seven do from J itself (the singular
-    values are the column norms of J V whatever the orthogonal V). ``a`` (n × n) and ``norms`` (n) are its work
-    space: the columns of J V as rows (contiguous), their squared norms."""
+    """cond₂(J) by :func:`jacobian_condition`'s one-sided Jacobi SVD and stopping rule (compared squared), its
+    sweeps started from the columns of J V, V = ``basis`` (n × n, orthogonal: the previous call's right singular
+    vectors, updated in place with each rotation; the identity at a run's first sample). J moves little between
+    two samples, so J V is nearly column-orthogonal and one or two sweeps do what six or seven do from J itself
+    (the singular values are the column norms of J V whatever the orthogonal V). ``a`` (n × n) and ``norms``
+    (n) are its work space: the columns of J V as rows (contiguous), their squared norms."""
     rows, cols = jac.shape
     for c in range(cols):
         norms[c] = 0.0
@@ -342,7 +342,7 @@ def jacobian_condition_tracked(jac, basis, a, norms):
                 gamma = 0.0
                 for r in range(rows):
                     gamma += a[p, r] * a[q, r]
-                if abs(gamma) <= 1e-15 * math.sqrt(norms[p] * norms[q]):
+                if gamma * gamma <= 1e-30 * (norms[p] * norms[q]):  # |γ| ≤ 1e-15 ‖a_p‖‖a_q‖, without a square root
                     continue
                 rotated = True
                 zeta = (norms[q] - norms[p]) / (2.0 * gamma)
