@@ -20,7 +20,9 @@ serves MULTIRUN, whose only difference is to skip a ``???`` group default, which
 had. :func:`install` empties the cache: at the start of each ``fsmc-lab run -m`` and, in a launcher's worker, of
 each launch, where the main process's structures arrive with the launch's shared arguments
 (:func:`fsmc_lab.experiment.sweeps.share_job_arguments`, :func:`snapshot`, :func:`seed`): the validation composed
-every structure of the sweep, so no worker composes one again.
+every structure of the sweep, so no worker composes one again. A structure whose extra group choices are the
+ones a kept structure's defaults already made (``+experiment=X controller=smc`` after ``+experiment=X``, whose
+file picks smc) has the same defaults tree and takes that composition (:func:`_structure_with_these_choices`).
 
 Below the structures, every config file a composition loads is kept for the process while it does not change
 on disk (:func:`load_config_result`; Hydra reads each again for every composition), and Hydra's repository is
