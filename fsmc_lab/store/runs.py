@@ -257,11 +257,22 @@ def write_run_start(run_dir: Path, info: dict, *, diff: bytes | None | object = 
         diff = git_diff() if diff is _TAKE else diff
         git["diff_sha256"] = hashlib.sha256(diff).hexdigest() if diff else None
         if diff:
-            (run_dir / DIFF_FILE).write_bytes(diff)
+            _write_named(run_dir / DIFF_FILE, diff)
             git["diff_file"] = DIFF_FILE
     packages = environment_packages() if packages is None else packages
-    (run_dir / PACKAGES_FILE).write_text(packages_text(packages), encoding="utf-8")
+    _write_named(run_dir / PACKAGES_FILE, packages_text(packages).encode("utf-8"))
     write_json_atomic(run_dir / RUN_FILE, info)
+
+
+def _write_named(path: Path, data: bytes) -> None:
+    """``path.write_bytes(data)``; a failed write (a full disk) names the file, which ``write()``'s OSError
+    does not."""
+    try:
+        path.write_bytes(data)
+    except OSError as err:
+        if err.filename is not None or err.errno is None:
+            raise
+        raise OSError(err.errno, err.strerror, str(path)) from err
 
 
 def start_run(run_dir: Path, seed: int, overrides: list[str], extra: dict | None = None) -> dict:
