@@ -94,7 +94,8 @@ MASS = 19  # M̂(q) (m rows), then ĝ(q) (row MASS + m): read by the robust term
 BASIS_RESTART = 256
 
 
-def basis_row(m: int) -> int:
+@njit(cache=True)
+def basis_row(m):
     """First row of V, the right singular vectors of J at the last sample (m rows; J is square)."""
     return MASS + m + 1
 
@@ -106,7 +107,8 @@ def basis_row(m: int) -> int:
 W_ZERO, W_HALF, W_REDUCED, W_WORLD, W_DJAC, W_ANGULAR, W_ACC6, W_PIVOTS, W_NORMS, W_SVD = 0, 1, 2, 3, 4, 5, 6, 8, 9, 10
 
 
-def work_row(m: int) -> int:
+@njit(cache=True)
+def work_row(m):
     """First of the law's work rows (after V)."""
     return MASS + 2 * m + 1
 
@@ -377,7 +379,7 @@ def vsmrc_command(ts, law, gains, matrices, fuzzy, jac6, djac6, qd, p, rot, x_d,
     ``law``, q̈_eq into ts[JOINT_ACC], q̇ − q̇_eq into row DELTA_QD, z ← z + T ż and the signals. Ĉ(q̇ − q̇_eq)
     goes into row CORIOLIS_DELTA after it (:func:`coriolis_delta` or :func:`fsmhic_sample`)."""
     m = ts.shape[1]
-    w = MASS + 2 * m + 1  # work_row(m)
+    w = work_row(m)
     acc6 = law[w + W_ACC6:w + W_ACC6 + 2].reshape(-1)[:6]  # J̇q̇ (world-aligned): the classical acceleration at q̈ = 0
     for r in range(6):
         acc6[r] = _row_dot(djac6, r, qd)
@@ -430,7 +432,7 @@ def vsmrc_command(ts, law, gains, matrices, fuzzy, jac6, djac6, qd, p, rot, x_d,
         law[Z_OLD, i] = law[Z, i]
         law[Z, i] = law[Z, i] + period * law[ZDOT, i]
     if gains[CONDITION, 0] != 0.0:
-        basis = law[MASS + m + 1:MASS + 2 * m + 1]
+        basis = law[basis_row(m):basis_row(m) + m]
         if not started or law[FLAGS, 1] >= BASIS_RESTART:  # V = I: rounding in V does not build up over a run
             law[FLAGS, 1] = 0.0
             for r in range(m):
@@ -458,7 +460,7 @@ def fsmhic_sample(law, ts, gains, matrices, fuzzy, model, model_without_gravity,
     robust term, :func:`vsmrc_command`, rnea(q, q̇, q̈_eq) − Ĉ(q̇ − q̇_eq) (two rnea calls, below) and
     :func:`vsmrc_torque`."""
     n, m = q.shape[0], law.shape[1]
-    w = MASS + 2 * m + 1  # work_row(m); J is square, n = m
+    w = work_row(m)  # J is square, n = m
     zeros = law[w + W_ZERO]
     kinematics(model, scratch, q, p)
     tool_rotation_into(scratch, n, rot)
