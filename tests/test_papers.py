@@ -355,3 +355,22 @@ def test_reports_written_two_at_a_time_equal_the_ones_written_one_after_the_othe
             assert filecmp.cmp(path, parallel / path.relative_to(serial), shallow=False), path
     index = (serial / "README.md").read_text()
     assert index.index("Paper first") < index.index("Paper second")  # registry order, whatever the writing order
+
+
+def test_output_to_leaves_no_logging_handler_on_its_closed_log(tmp_path):
+    """Hydra's job logging binds its console handler to sys.stdout as it is while the sweep runs (the log file);
+    after the block the handler writes to the stdout of before, so a later warning (a report's, in the same
+    process) is printed, not a logging error about a closed file."""
+    import logging
+
+    log, before = tmp_path / "x.log", sys.stdout
+    logger = logging.getLogger("fsmc_lab.test_output_to")
+    with papers.output_to(log):
+        handler = logging.StreamHandler(sys.stdout)
+        logger.addHandler(handler)
+        logger.warning("inside")
+    try:
+        assert handler.stream is before
+        assert log.read_text() == "inside\n"
+    finally:
+        logger.removeHandler(handler)

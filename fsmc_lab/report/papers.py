@@ -235,6 +235,20 @@ def sweep_log(sweeps_root: Path, experiment: str) -> Path:
     return sweeps_root / f"{experiment}.log"
 
 
+def _rebind_log_handlers(old, new) -> None:
+    """Point every logging stream handler writing to ``old`` at ``new``: Hydra's job logging sets its console
+    handler on the stream ``sys.stdout`` is when it configures, the log file of :func:`output_to`, which closes at
+    the block's end (a later warning, from a report in the same process, would print a logging error)."""
+    import logging
+
+    loggers = [logging.getLogger(), *(logger for logger in logging.Logger.manager.loggerDict.values()
+                                      if isinstance(logger, logging.Logger))]
+    for logger in loggers:
+        for handler in logger.handlers:
+            if isinstance(handler, logging.StreamHandler) and getattr(handler, "stream", None) is old:
+                handler.setStream(new)
+
+
 def _echo_log_tail(echo, log: Path) -> None:
     try:
         lines = log.read_text(encoding="utf-8", errors="replace").splitlines()
@@ -307,6 +321,7 @@ def output_to(log: Path | None):
                 yield
             finally:
                 sys.stdout, sys.stderr = streams
+                _rebind_log_handlers(sink, streams[0])
     finally:
         os.dup2(saved[0], 1)
         os.dup2(saved[1], 2)
