@@ -374,3 +374,20 @@ def test_output_to_leaves_no_logging_handler_on_its_closed_log(tmp_path):
         assert log.read_text() == "inside\n"
     finally:
         logger.removeHandler(handler)
+
+
+def test_a_suite_process_ignores_ctrl_c_and_leaves_ending_it_to_the_main_process(capfd):
+    """Ctrl-C reaches the whole process group; an idle suite process (between two tasks) would die printing a
+    KeyboardInterrupt traceback. It ignores SIGINT: still alive and silent after one, the main process ends it."""
+    import signal
+    import time
+
+    executor = papers.suite_processes(1)
+    try:
+        pid = executor.submit(os.getpid).result(timeout=60)
+        os.kill(pid, signal.SIGINT)
+        time.sleep(0.3)
+        assert executor.submit(os.getpid).result(timeout=60) == pid
+    finally:
+        executor.shutdown(wait=True)
+    assert "Traceback" not in capfd.readouterr().err

@@ -271,7 +271,16 @@ def suite_processes(workers: int):
     from fsmc_lab.experiment.workers import fork_wanted, why_not_fork
 
     start = "fork" if fork_wanted() and why_not_fork() is None else "spawn"
-    return ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context(start))
+    return ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context(start),
+                               initializer=ignore_interrupts)
+
+
+def ignore_interrupts() -> None:
+    """A suite process's SIGINT (Ctrl-C reaches the whole process group) is ignored: :func:`sweep_and_report`,
+    in the main process, ends them all; an idle one would otherwise die printing a KeyboardInterrupt traceback."""
+    import signal
+
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
 
 
 def _echo_row(echo, row: dict, prefix: str = "") -> None:
