@@ -365,6 +365,7 @@ def test_output_to_leaves_no_logging_handler_on_its_closed_log(tmp_path):
 
     log, before = tmp_path / "x.log", sys.stdout
     logger = logging.getLogger("fsmc_lab.test_output_to")
+    logger.propagate = False  # the root logger's handlers are whatever earlier tests in this process left
     with papers.output_to(log):
         handler = logging.StreamHandler(sys.stdout)
         logger.addHandler(handler)
