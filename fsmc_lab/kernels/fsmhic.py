@@ -288,35 +288,7 @@ def jacobian_condition(jac):
         for r in range(rows):
             a[c, r] = jac[r, c]
             norms[c] += jac[r, c] * jac[r, c]
-    for _sweep in range(60):
-        rotated = False
-        for p in range(cols - 1):
-            for q in range(p + 1, cols):
-                gamma = 0.0
-                for r in range(rows):
-                    gamma += a[p, r] * a[q, r]
-                if abs(gamma) <= 1e-15 * math.sqrt(norms[p] * norms[q]):
-                    continue
-                rotated = True
-                zeta = (norms[q] - norms[p]) / (2.0 * gamma)
-                t = math.copysign(1.0, zeta) / (abs(zeta) + math.sqrt(1.0 + zeta * zeta))
-                c = 1.0 / math.sqrt(1.0 + t * t)
-                s = c * t
-                for r in range(rows):
-                    ap, aq = a[p, r], a[q, r]
-                    a[p, r], a[q, r] = c * ap - s * aq, s * ap + c * aq
-                norms[p] -= t * gamma
-                norms[q] += t * gamma
-        if not rotated:
-            break
-    largest, smallest = 0.0, math.inf
-    for c in range(cols):
-        norm = 0.0
-        for r in range(rows):
-            norm += a[c, r] * a[c, r]
-        norm = math.sqrt(norm)
-        largest, smallest = max(largest, norm), min(smallest, norm)
-    return largest / smallest if smallest > 0.0 else math.inf
+    return _jacobi_condition(a, norms, a[:0, :0], False)
 
 
 @njit(cache=True)
@@ -337,6 +309,16 @@ def jacobian_condition_tracked(jac, basis, a, norms):
                 acc += jac[r, k] * basis[k, c]
             a[c, r] = acc
             norms[c] += acc * acc
+    return _jacobi_condition(a, norms, basis, True)
+
+
+@njit(cache=True)
+def _jacobi_condition(a, norms, basis, tracked):
+    """The sweeps of the two functions above on the columns ``a`` (as rows) with squared norms ``norms``, then
+    σ_max/σ_min of the final column norms. ``tracked``: each rotation is also applied to ``basis``'s columns,
+    and a pair counts as orthogonal when γ² ≤ 1e-30 ‖a_p‖²‖a_q‖² (no square root); otherwise when
+    |γ| ≤ 1e-15 √(‖a_p‖²‖a_q‖²), the fresh SVD's rule, kept as it was (its floats are saved runs')."""
+    cols, rows = a.shape
     for _sweep in range(60):
         rotated = False
         for p in range(cols - 1):
@@ -344,7 +326,10 @@ def jacobian_condition_tracked(jac, basis, a, norms):
                 gamma = 0.0
                 for r in range(rows):
                     gamma += a[p, r] * a[q, r]
-                if gamma * gamma <= 1e-30 * (norms[p] * norms[q]):  # |γ| ≤ 1e-15 ‖a_p‖‖a_q‖, without a square root
+                if tracked:
+                    if gamma * gamma <= 1e-30 * (norms[p] * norms[q]):
+                        continue
+                elif abs(gamma) <= 1e-15 * math.sqrt(norms[p] * norms[q]):
                     continue
                 rotated = True
                 zeta = (norms[q] - norms[p]) / (2.0 * gamma)
@@ -354,9 +339,10 @@ def jacobian_condition_tracked(jac, basis, a, norms):
                 for r in range(rows):
                     ap, aq = a[p, r], a[q, r]
                     a[p, r], a[q, r] = c * ap - s * aq, s * ap + c * aq
-                for r in range(cols):
-                    vp, vq = basis[r, p], basis[r, q]
-                    basis[r, p], basis[r, q] = c * vp - s * vq, s * vp + c * vq
+                if tracked:
+                    for r in range(cols):
+                        vp, vq = basis[r, p], basis[r, q]
+                        basis[r, p], basis[r, q] = c * vp - s * vq, s * vp + c * vq
                 norms[p] -= t * gamma
                 norms[q] += t * gamma
         if not rotated:
