@@ -212,18 +212,31 @@ def _clean(value):
 def write_json_atomic(path: Path, data: dict) -> None:
     """Write JSON to a temporary file in the same directory, fsync, then rename over ``path``."""
     path = Path(path)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    with naming_failed_writes(path):
+        fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+        try:
+            with os.fdopen(fd, "w") as handle:
+                json.dump(_clean(data), handle, indent=2, sort_keys=True)
+                handle.write("\n")
+                handle.flush()
+                os.fsync(handle.fileno())
+            os.chmod(tmp, 0o644)  # mkstemp makes it private; run files are meant to be shared
+            os.replace(tmp, path)
+        except BaseException:
+            Path(tmp).unlink(missing_ok=True)
+            raise
+
+
+@contextlib.contextmanager
+def naming_failed_writes(path: Path):
+    """An OSError of the block without a file name (``write()``'s, on a full disk) gets ``path`` as its name, so
+    the one-line error says which file could not be written."""
     try:
-        with os.fdopen(fd, "w") as handle:
-            json.dump(_clean(data), handle, indent=2, sort_keys=True)
-            handle.write("\n")
-            handle.flush()
-            os.fsync(handle.fileno())
-        os.chmod(tmp, 0o644)  # mkstemp makes it private; run files are meant to be shared
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
+        yield
+    except OSError as err:
+        if err.filename is not None or err.errno is None:
+            raise
+        raise OSError(err.errno, err.strerror, str(path)) from err
 
 
 #: Written when a run is interrupted (Ctrl-C): the directory stays incomplete (no metrics.json, so resume reruns
@@ -257,22 +270,13 @@ def write_run_start(run_dir: Path, info: dict, *, diff: bytes | None | object = 
         diff = git_diff() if diff is _TAKE else diff
         git["diff_sha256"] = hashlib.sha256(diff).hexdigest() if diff else None
         if diff:
-            _write_named(run_dir / DIFF_FILE, diff)
+            with naming_failed_writes(run_dir / DIFF_FILE):
+                (run_dir / DIFF_FILE).write_bytes(diff)
             git["diff_file"] = DIFF_FILE
     packages = environment_packages() if packages is None else packages
-    _write_named(run_dir / PACKAGES_FILE, packages_text(packages).encode("utf-8"))
+    with naming_failed_writes(run_dir / PACKAGES_FILE):
+        (run_dir / PACKAGES_FILE).write_text(packages_text(packages), encoding="utf-8")
     write_json_atomic(run_dir / RUN_FILE, info)
-
-
-def _write_named(path: Path, data: bytes) -> None:
-    """``path.write_bytes(data)``; a failed write (a full disk) names the file, which ``write()``'s OSError
-    does not."""
-    try:
-        path.write_bytes(data)
-    except OSError as err:
-        if err.filename is not None or err.errno is None:
-            raise
-        raise OSError(err.errno, err.strerror, str(path)) from err
 
 
 def start_run(run_dir: Path, seed: int, overrides: list[str], extra: dict | None = None) -> dict:
