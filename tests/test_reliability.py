@@ -90,6 +90,14 @@ def metrics(run_dir: Path) -> dict:
     return json.loads((run_dir / METRICS_FILE).read_text())
 
 
+def saved_without(run_dir: Path, line: str) -> None:
+    """Take ``line`` (a key as Hydra wrote it) out of the run's saved config, as in a run saved before the key."""
+    config = run_dir / ".hydra" / "config.yaml"
+    text = config.read_text()
+    assert line in text
+    config.write_text(text.replace(line, ""))
+
+
 def saved_controller(run_dir: Path) -> str:
     import yaml
 
@@ -495,10 +503,7 @@ def test_a_run_saved_before_sim_dynamics_existed_reproduces_on_pinocchios_dynami
         code, stderr = invoke("run", "controller=fsmc2", "sim.duration=0.05", "record=false",
                               f"sim.dynamics={dynamics}", f"hydra.run.dir={run_dir}")
         assert code == 0, stderr
-        config = run_dir / ".hydra" / "config.yaml"
-        text = config.read_text()
-        assert f"  dynamics: {dynamics}\n" in text
-        config.write_text(text.replace(f"  dynamics: {dynamics}\n", ""))
+        saved_without(run_dir, f"  dynamics: {dynamics}\n")
         codes[dynamics] = invoke("reproduce", str(run_dir))[0]
     assert codes == {"pinocchio": 0, "compiled": 1}
 
@@ -511,10 +516,7 @@ def test_a_run_saved_before_sim_law_existed_reproduces_with_the_law_its_run_json
     code, stderr = invoke("run", "controller=afcf", "task=plane", "sim.duration=0.1", "record=false",
                           "sim.law=python", f"hydra.run.dir={run_dir}")
     assert code == 0, stderr
-    config = run_dir / ".hydra" / "config.yaml"
-    text = config.read_text()
-    assert "  law: python\n" in text
-    config.write_text(text.replace("  law: python\n", ""))
+    saved_without(run_dir, "  law: python\n")
     run_json = run_dir / "run.json"
     assert json.loads(run_json.read_text())["law_backend"] == "python"
     assert invoke("reproduce", str(run_dir))[0] == 0
@@ -533,10 +535,7 @@ def test_an_fsmhic_run_saved_before_condition_start_existed_reproduces_with_its_
         code, stderr = invoke("run", "controller=fsmhic", "task=tilted_plane", "sim.duration=0.3", "record=false",
                               f"controller.condition_start={start}", f"hydra.run.dir={run_dir}")
         assert code == 0, stderr
-        config = run_dir / ".hydra" / "config.yaml"
-        text = config.read_text()
-        assert f"  condition_start: {start}\n" in text
-        config.write_text(text.replace(f"  condition_start: {start}\n", ""))
+        saved_without(run_dir, f"  condition_start: {start}\n")
         result = CliRunner().invoke(app, ["reproduce", str(run_dir)])
         codes[start] = (result.exit_code, result.output)
     assert codes["fresh"][0] == 0, codes["fresh"][1]
