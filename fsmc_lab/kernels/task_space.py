@@ -97,7 +97,8 @@ def solve_small(jac, rhs, out):
 def lu_factor(jac, lu, pivots):
     """:func:`solve_small`'s elimination of J alone, for several right-hand sides: ``lu`` (n × n) gets U on and
     above the diagonal and each multiplier below it, ``pivots[col]`` the row swapped with ``col``. Each of
-    U's entries is the one :func:`solve_small` computes, by the same operations."""
+    U's entries is the one :func:`solve_small` computes, by the same operations. (For one right-hand side
+    :func:`solve_small`, which eliminates b beside J in one pass, is faster: 95 against 140 ns at n = 3.)"""
     n = jac.shape[0]
     for r in range(n):
         for c in range(n):
