@@ -130,9 +130,11 @@ def test_jacobian_condition_kernel_equals_numpy_cond():
 
 def test_tracked_jacobian_condition_follows_a_moving_jacobian_as_numpy_cond_does():
     """The tracked SVD (sweeps from the last call's right singular vectors) along a smooth path of J, as a run
-    samples it: cond equals numpy's to 1e-12 relative at every step (the stopping rule is the fresh SVD's,
-    whose singular values are relatively accurate to a few ulps per sweep; measured ≤ 1e-14), V stays
-    orthogonal, and J moving by a large step (V no longer near the answer) still converges."""
+    samples it: cond equals numpy's to 1e-12 relative at every step, V stays orthogonal, and J moving by a
+    large step (V no longer near the answer) still converges. The bound: the Jacobi SVD's singular values are
+    relatively accurate to a few ulps per sweep whatever cond(J); LAPACK's σ_min is accurate to ≈ n ε σ_max,
+    so ≈ 3e-13 relative at the path's worst cond(J) ≈ 210 (6 × 2.2e-16 × 210), on any CPU (no fused
+    multiply-adds in numba's kernels; OpenBLAS's may differ by the same order); measured ≤ 1e-14."""
     rng = np.random.default_rng(11)
     for n in (3, 5, 6):
         u0, _, vt0 = np.linalg.svd(rng.normal(size=(n, n)))
